@@ -1,0 +1,2 @@
+//! Spray coating of tablets (work in progress).
+#![warn(missing_docs)]

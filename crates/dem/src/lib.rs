@@ -1,0 +1,2 @@
+//! The pancoat DEM engine (work in progress).
+#![warn(missing_docs)]

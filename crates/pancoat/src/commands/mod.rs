@@ -1,0 +1,4 @@
+//! One module per subcommand.
+
+// commands: modules
+pub mod shapes;
