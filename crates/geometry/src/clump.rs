@@ -503,7 +503,7 @@ pub fn read_template(text: &str, source: &str) -> Result<Vec<ClumpSphere>, Geome
         if values.len() != 4 {
             return Err(parse_error("expected four numbers `x y z r` in metres"));
         }
-        if !(values[3] > 0.0) || values.iter().any(|v| !v.is_finite()) {
+        if values[3] <= 0.0 || values.iter().any(|v| !v.is_finite()) {
             return Err(parse_error(
                 "the radius must be positive and every value finite",
             ));

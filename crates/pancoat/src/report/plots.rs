@@ -1,0 +1,223 @@
+//! Charts for the report, drawn as SVG with plotters and an embedded font
+//! (no system font libraries needed).
+
+use std::sync::Once;
+
+use anyhow::{anyhow, Result};
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn ensure_font() {
+    REGISTER.call_once(|| {
+        // Registration only fails on a malformed font, which is a build asset.
+        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// A polyline through the points.
+    Line,
+    /// A dashed-looking thin line (reference lines).
+    Reference,
+    /// Dots at the points.
+    Dots,
+}
+
+/// One named series of (x, y) points.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
+    /// How to draw it.
+    pub mark: Mark,
+}
+
+impl Series {
+    /// A line series.
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series { label: label.into(), points, mark: Mark::Line }
+    }
+
+    /// A dot series.
+    pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series { label: label.into(), points, mark: Mark::Dots }
+    }
+
+    /// A thin reference line.
+    pub fn reference(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series { label: label.into(), points, mark: Mark::Reference }
+    }
+}
+
+/// A chart: title, axis labels (with units) and series.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// Title above the plot.
+    pub title: String,
+    /// x axis label, with unit.
+    pub x_label: String,
+    /// y axis label, with unit.
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<Series>,
+    /// Log scale on x.
+    pub log_x: bool,
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = (hi - lo).max(1e-12 * hi.abs().max(1.0));
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+impl Chart {
+    /// Renders the chart as an SVG document of `width` x `height` pixels.
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String> {
+        ensure_font();
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+            root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
+            let points = || self.series.iter().flat_map(|s| s.points.iter());
+            let (x0, x1) = padded_range(points().map(|p| p.0));
+            let (y0, y1) = padded_range(points().map(|p| p.1));
+            if self.log_x {
+                let lo = points().map(|p| p.0).filter(|x| *x > 0.0).fold(f64::INFINITY, f64::min);
+                let lo = if lo.is_finite() { lo * 0.8 } else { 1.0 };
+                let hi = (x1 * 1.2).max(lo * 10.0);
+                let mut chart = ChartBuilder::on(&root)
+                    .caption(&self.title, ("sans-serif", 18))
+                    .margin(12)
+                    .x_label_area_size(40)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d((lo..hi).log_scale(), y0..y1)
+                    .map_err(|e| anyhow!("{e:?}"))?;
+                chart
+                    .configure_mesh()
+                    .x_desc(&self.x_label)
+                    .y_desc(&self.y_label)
+                    .label_style(("sans-serif", 13))
+                    .draw()
+                    .map_err(|e| anyhow!("{e:?}"))?;
+                self.draw_series(&mut chart)?;
+            } else {
+                let mut chart = ChartBuilder::on(&root)
+                    .caption(&self.title, ("sans-serif", 18))
+                    .margin(12)
+                    .x_label_area_size(40)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d(x0..x1, y0..y1)
+                    .map_err(|e| anyhow!("{e:?}"))?;
+                chart
+                    .configure_mesh()
+                    .x_desc(&self.x_label)
+                    .y_desc(&self.y_label)
+                    .label_style(("sans-serif", 13))
+                    .draw()
+                    .map_err(|e| anyhow!("{e:?}"))?;
+                self.draw_series(&mut chart)?;
+            }
+            root.present().map_err(|e| anyhow!("{e:?}"))?;
+        }
+        Ok(svg)
+    }
+
+    fn draw_series<DB, X, Y>(&self, chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>) -> Result<()>
+    where
+        DB: DrawingBackend,
+        X: Ranged<ValueType = f64>,
+        Y: Ranged<ValueType = f64>,
+    {
+        for (k, series) in self.series.iter().enumerate() {
+            let colour = PALETTE[k % PALETTE.len()];
+            let points: Vec<(f64, f64)> =
+                series.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+            let anno = match series.mark {
+                Mark::Line => chart.draw_series(LineSeries::new(points, colour.stroke_width(2))),
+                Mark::Reference => chart.draw_series(LineSeries::new(points, colour.mix(0.7).stroke_width(1))),
+                Mark::Dots => chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, colour.filled()))),
+            }
+            .map_err(|e| anyhow!("{e:?}"))?;
+            anno.label(series.label.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| anyhow!("{e:?}"))?;
+        Ok(())
+    }
+}
+
+/// Bins `values` into `bins` equal bins; returns (bin centre, count) pairs.
+pub fn histogram(values: &[f64], bins: usize) -> Vec<(f64, f64)> {
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    if finite.is_empty() || bins == 0 {
+        return Vec::new();
+    }
+    let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let width = ((hi - lo) / bins as f64).max(f64::MIN_POSITIVE);
+    let mut counts = vec![0usize; bins];
+    for v in finite {
+        let k = (((v - lo) / width) as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    counts.iter().enumerate().map(|(k, c)| (lo + (k as f64 + 0.5) * width, *c as f64)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chart_renders_axes_labels_and_legend_as_svg() {
+        let chart = Chart {
+            title: "Cap-to-band thickness ratio".into(),
+            x_label: "time (s)".into(),
+            y_label: "ratio (-)".into(),
+            series: vec![
+                Series::line("30 deg", vec![(0.0, 0.8), (1.0, 0.85), (2.0, 0.83)]),
+                Series::reference("1", vec![(0.0, 1.0), (2.0, 1.0)]),
+            ],
+            log_x: false,
+        };
+        let svg = chart.to_svg(640, 400).expect("renders");
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"));
+        assert!(svg.contains("time (s)") && svg.contains("30 deg"));
+        assert!(svg.contains("<polyline") || svg.contains("<path"));
+    }
+
+    #[test]
+    fn histogram_counts_every_value_once() {
+        let values: Vec<f64> = (0..100).map(f64::from).collect();
+        let bins = histogram(&values, 10);
+        assert_eq!(bins.len(), 10);
+        assert_eq!(bins.iter().map(|b| b.1).sum::<f64>(), 100.0);
+    }
+}
