@@ -1,2 +1,34 @@
-//! The pancoat DEM engine (work in progress).
+//! The pancoat DEM engine: rigid multi-sphere tablets (clumps) tumbling in a
+//! rotating pan, with the Hertz-Mindlin contact law of LIGGGHTS
+//! `gran model hertz tangential history` (the study's Section 3.1, Table 2).
+//!
+//! World frame: pan axis along z, gravity along -y, origin at the pan's
+//! centre (on the axis, mid-length); positive rotation about +z lifts the bed
+//! on the +x side.
+//!
+//! A run: [`Simulation::new`] (validates everything), [`Simulation::fill`],
+//! [`Simulation::settle`], [`Simulation::start_rotation`], then
+//! [`Simulation::run_observed`] / [`Simulation::step`]. Poses handed out
+//! ([`Simulation::pose`]) map the tablet MESH frame to the world frame.
 #![warn(missing_docs)]
+
+pub mod config;
+pub mod contact;
+pub mod error;
+mod fill;
+pub mod forces;
+pub mod material;
+pub mod neighbour;
+pub mod pan;
+pub mod rigid;
+pub mod simulation;
+pub mod state;
+pub mod timestep;
+pub mod validate;
+
+pub use config::{DemConfig, MaterialsConfig, PanConfig, Preset, SettleConfig};
+pub use error::DemError;
+pub use material::{Material, PairCoefficients};
+pub use simulation::{Diagnostics, Simulation, SimulationSetup, Stage, GRAVITY_M_S2};
+pub use state::ShapeTemplate;
+pub use timestep::TimeScales;

@@ -4,6 +4,8 @@
 //! in its own module under `commands/`.
 
 mod commands;
+mod config;
+mod report;
 
 use std::process::ExitCode;
 
@@ -22,15 +24,33 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     // commands: variants (one line each, keep sorted by pipeline order)
+    /// Fill, settle and rotate the pan (DEM); write trajectory.pctraj and diagnostics.csv.
+    Simulate(commands::simulate::SimulateArgs),
+    /// The main job: simulate, coat, analyse and report, in one command.
+    Run(commands::run::RunArgs),
     /// The built-in tablets: table, JSON, mesh and clump export.
     Shapes(commands::shapes::ShapesArgs),
+    /// Trajectories: info, and conversion between .pctraj, CSV and LIGGGHTS/LAMMPS dumps.
+    Trajectory(commands::trajectory::TrajectoryArgs),
+    /// Export a trajectory for other tools (ParaView VTU/PVD).
+    Export(commands::export::ExportArgs),
+    /// Spray a trajectory (image method, ray sampler) and analyse the cap-to-band coating.
+    Coat(commands::coat::CoatArgs),
+    /// Print the default study config, or check a config file.
+    Config(commands::config_cmd::ConfigArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         // commands: dispatch
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Run(args) => commands::run::run(args),
         Command::Shapes(args) => commands::shapes::run(args),
+        Command::Trajectory(args) => commands::trajectory::run(args),
+        Command::Export(args) => commands::export::run(args),
+        Command::Coat(args) => commands::coat::run(args),
+        Command::Config(args) => commands::config_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

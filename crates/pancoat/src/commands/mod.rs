@@ -1,4 +1,10 @@
 //! One module per subcommand.
 
 // commands: modules
+pub mod coat;
+pub mod config_cmd;
+pub mod export;
+pub mod run;
 pub mod shapes;
+pub mod simulate;
+pub mod trajectory;

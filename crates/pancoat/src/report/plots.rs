@@ -42,17 +42,29 @@ pub struct Series {
 impl Series {
     /// A line series.
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, mark: Mark::Line }
+        Series {
+            label: label.into(),
+            points,
+            mark: Mark::Line,
+        }
     }
 
     /// A dot series.
     pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, mark: Mark::Dots }
+        Series {
+            label: label.into(),
+            points,
+            mark: Mark::Dots,
+        }
     }
 
     /// A thin reference line.
     pub fn reference(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series { label: label.into(), points, mark: Mark::Reference }
+        Series {
+            label: label.into(),
+            points,
+            mark: Mark::Reference,
+        }
     }
 }
 
@@ -83,7 +95,9 @@ const PALETTE: [RGBColor; 6] = [
 fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -103,7 +117,10 @@ impl Chart {
             let (x0, x1) = padded_range(points().map(|p| p.0));
             let (y0, y1) = padded_range(points().map(|p| p.1));
             if self.log_x {
-                let lo = points().map(|p| p.0).filter(|x| *x > 0.0).fold(f64::INFINITY, f64::min);
+                let lo = points()
+                    .map(|p| p.0)
+                    .filter(|x| *x > 0.0)
+                    .fold(f64::INFINITY, f64::min);
                 let lo = if lo.is_finite() { lo * 0.8 } else { 1.0 };
                 let hi = (x1 * 1.2).max(lo * 10.0);
                 let mut chart = ChartBuilder::on(&root)
@@ -143,24 +160,38 @@ impl Chart {
         Ok(svg)
     }
 
-    fn draw_series<DB, X, Y>(&self, chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>) -> Result<()>
+    fn draw_series<'a, DB, X, Y>(
+        &self,
+        chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    ) -> Result<()>
     where
-        DB: DrawingBackend,
+        DB: DrawingBackend + 'a,
         X: Ranged<ValueType = f64>,
         Y: Ranged<ValueType = f64>,
     {
         for (k, series) in self.series.iter().enumerate() {
             let colour = PALETTE[k % PALETTE.len()];
-            let points: Vec<(f64, f64)> =
-                series.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect();
+            let points: Vec<(f64, f64)> = series
+                .points
+                .iter()
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
             let anno = match series.mark {
                 Mark::Line => chart.draw_series(LineSeries::new(points, colour.stroke_width(2))),
-                Mark::Reference => chart.draw_series(LineSeries::new(points, colour.mix(0.7).stroke_width(1))),
-                Mark::Dots => chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, colour.filled()))),
+                Mark::Reference => {
+                    chart.draw_series(LineSeries::new(points, colour.mix(0.7).stroke_width(1)))
+                }
+                Mark::Dots => chart.draw_series(
+                    points
+                        .into_iter()
+                        .map(|p| Circle::new(p, 3, colour.filled())),
+                ),
             }
             .map_err(|e| anyhow!("{e:?}"))?;
-            anno.label(series.label.clone())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled()));
+            anno.label(series.label.clone()).legend(move |(x, y)| {
+                Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
+            });
         }
         chart
             .configure_series_labels()
@@ -188,7 +219,11 @@ pub fn histogram(values: &[f64], bins: usize) -> Vec<(f64, f64)> {
         let k = (((v - lo) / width) as usize).min(bins - 1);
         counts[k] += 1;
     }
-    counts.iter().enumerate().map(|(k, c)| (lo + (k as f64 + 0.5) * width, *c as f64)).collect()
+    counts
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (lo + (k as f64 + 0.5) * width, *c as f64))
+        .collect()
 }
 
 #[cfg(test)]

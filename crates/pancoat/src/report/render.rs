@@ -58,21 +58,38 @@ pub fn render(triangles: &[ColouredTriangle], camera: Camera, width: u32) -> Ima
         }
     }
     if !lo.is_finite() {
-        return Image { width, height: width, rgb: vec![255; (width * width * 3) as usize] };
+        return Image {
+            width,
+            height: width,
+            rgb: vec![255; (width * width * 3) as usize],
+        };
     }
     let span = (hi - lo).max(DVec3::splat(1e-12));
     let margin = 0.04 * span.x.max(span.y);
     let scale = (width as f64 - 1.0) / (span.x + 2.0 * margin);
     let height = ((span.y + 2.0 * margin) * scale).ceil().max(1.0) as u32;
-    let mut image = Image { width, height, rgb: vec![255; (width * height * 3) as usize] };
+    let mut image = Image {
+        width,
+        height,
+        rgb: vec![255; (width * height * 3) as usize],
+    };
     let mut depth = vec![f64::INFINITY; (width * height) as usize];
-    let to_pixel = |p: DVec3| DVec3::new((p.x - lo.x + margin) * scale, (hi.y + margin - p.y) * scale, p.z);
+    let to_pixel = |p: DVec3| {
+        DVec3::new(
+            (p.x - lo.x + margin) * scale,
+            (hi.y + margin - p.y) * scale,
+            p.z,
+        )
+    };
     let light = (-forward + 0.6 * up + 0.3 * right).normalize();
     for (tri, source) in projected.iter().zip(triangles) {
-        let normal = (source.corners[1] - source.corners[0]).cross(source.corners[2] - source.corners[0]);
+        let normal =
+            (source.corners[1] - source.corners[0]).cross(source.corners[2] - source.corners[0]);
         let n = normal.normalize_or_zero();
         let shade = 0.45 + 0.55 * n.dot(light).abs();
-        let colour = source.colour.map(|c| (c as f64 * shade).round().min(255.0) as u8);
+        let colour = source
+            .colour
+            .map(|c| (c as f64 * shade).round().min(255.0) as u8);
         fill_triangle(&mut image, &mut depth, tri.map(to_pixel), colour);
     }
     image
@@ -140,7 +157,10 @@ impl Image {
     /// The PNG as a `data:` URI for inline `<img>` tags.
     pub fn to_data_uri(&self) -> Result<String> {
         let png = self.to_png()?;
-        Ok(format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(png)))
+        Ok(format!(
+            "data:image/png;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(png)
+        ))
     }
 }
 
@@ -158,16 +178,33 @@ mod tests {
                 DVec3::new(-1.0, 1.0, z),
             );
             vec![
-                ColouredTriangle { corners: [a, b, c], colour },
-                ColouredTriangle { corners: [a, c, d], colour },
+                ColouredTriangle {
+                    corners: [a, b, c],
+                    colour,
+                },
+                ColouredTriangle {
+                    corners: [a, c, d],
+                    colour,
+                },
             ]
         };
         let mut scene = square(0.0, [255, 0, 0]);
         scene.extend(square(-1.0, [0, 0, 255]));
         // Looking along -z, the square at z = 0 is nearer and must win.
-        let image = render(&scene, Camera { view: DVec3::NEG_Z, up: DVec3::Y }, 64);
+        let image = render(
+            &scene,
+            Camera {
+                view: DVec3::NEG_Z,
+                up: DVec3::Y,
+            },
+            64,
+        );
         let centre = ((image.height / 2) * image.width + image.width / 2) as usize * 3;
-        assert!(image.rgb[centre] > 100 && image.rgb[centre + 2] < 50, "{:?}", &image.rgb[centre..centre + 3]);
+        assert!(
+            image.rgb[centre] > 100 && image.rgb[centre + 2] < 50,
+            "{:?}",
+            &image.rgb[centre..centre + 3]
+        );
         let png = image.to_png().expect("encodes");
         assert_eq!(&png[1..4], b"PNG");
     }

@@ -1,0 +1,547 @@
+//! The coating run: one pass over the frames, every spray set-up at once,
+//! accumulating thickness per tablet per triangle (Eq. 18) and ray hits.
+
+use pancoat_geometry::Pose;
+use pancoat_trajectory::PanRecord;
+use rayon::prelude::*;
+
+use crate::analysis;
+use crate::bed::bed_distance;
+use crate::image::{count_zone_pixels, render_frame, PixelCounts};
+use crate::raster::IdBuffer;
+use crate::rays::{random_zone_points, trace_zone_rays, RayKind, TabletHit};
+use crate::results::{
+    AverageTablet, CoatingResults, SetupResult, ShapeSummary, TabletCoating, TimeSeries,
+};
+use crate::rng::SplitMix64;
+use crate::scene::Scene;
+use crate::setup::{Projection, SprayGeometry, SpraySetup};
+use crate::view::View;
+use crate::zone::ZoneGrid;
+use crate::CoatingError;
+
+/// What the coating of a trajectory needs besides the set-ups and shapes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoatingOptions {
+    /// Time each frame stands for, Delta t of Eq. 18, s (the trajectory's
+    /// frame interval).
+    pub frame_interval_s: f64,
+    /// The pan, when known (set-ups are checked against it; the cone's bed
+    /// distance falls back to its wall).
+    pub pan: Option<PanRecord>,
+}
+
+/// What every set-up needs to spray one frame.
+#[derive(Debug, Clone, Copy)]
+struct FrameContext<'a> {
+    scene: &'a Scene,
+    options: &'a CoatingOptions,
+    /// Frame index (the ray sampler's stream).
+    frame: usize,
+    time_s: f64,
+    poses: &'a [Pose],
+    /// Index of the main shape (the one most tablets have).
+    main: usize,
+    /// Tablets of the main shape.
+    main_tablets: usize,
+}
+
+/// What one frame put into the zone, for the time series.
+#[derive(Debug, Clone, Copy)]
+struct FrameTally {
+    cap_pixels: u64,
+    band_pixels: u64,
+    tablets_in_zone: usize,
+    bed_distance_m: Option<f64>,
+}
+
+/// The running state of one spray set-up.
+#[derive(Debug)]
+struct SetupState {
+    setup: SpraySetup,
+    geometry: SprayGeometry,
+    grid: ZoneGrid,
+    buffer: IdBuffer,
+    scratch: Vec<u32>,
+    /// h_ij per global triangle ID, m.
+    thickness_m: Vec<f64>,
+    /// Per shape, sum over its tablets of h_ij (N times Eq. 19's h_j).
+    shape_sums_m: Vec<Vec<f64>>,
+    tablet_volume_m3: Vec<f64>,
+    tablet_in_zone: Vec<bool>,
+    tablet_visits: Vec<u32>,
+    tablet_frames_in_zone: Vec<u32>,
+    /// [kind][shape] = [cap, band] ray hits.
+    hits: [Vec<[u64; 2]>; 2],
+    deposited_m3: f64,
+    sprayed_m3: f64,
+    missed_m3: f64,
+    last_bed_distance_m: Option<f64>,
+    series: TimeSeries,
+}
+
+/// Coats tablets frame by frame for any number of spray set-ups.
+#[derive(Debug)]
+pub struct Coater {
+    scene: Scene,
+    states: Vec<SetupState>,
+    options: CoatingOptions,
+    frames: usize,
+    main_shape: usize,
+    shape_tablet_counts: Vec<usize>,
+}
+
+impl Coater {
+    /// A coater for `scene` and `setups` (each validated against the pan).
+    pub fn new(
+        scene: Scene,
+        setups: Vec<SpraySetup>,
+        options: CoatingOptions,
+    ) -> Result<Self, CoatingError> {
+        if setups.is_empty() {
+            return Err(CoatingError::NoSetup);
+        }
+        if !(options.frame_interval_s.is_finite() && options.frame_interval_s > 0.0) {
+            return Err(CoatingError::InvalidFrameInterval {
+                value: options.frame_interval_s,
+            });
+        }
+        for setup in &setups {
+            setup.validate(options.pan.as_ref())?;
+        }
+        let mut shape_tablet_counts = vec![0usize; scene.shapes.len()];
+        for &shape in &scene.tablet_shapes {
+            shape_tablet_counts[shape as usize] += 1;
+        }
+        let main_shape = (0..scene.shapes.len())
+            .max_by_key(|&s| (shape_tablet_counts[s], std::cmp::Reverse(s)))
+            .unwrap_or(0);
+        let states = setups
+            .into_iter()
+            .map(|setup| SetupState::new(setup, &scene))
+            .collect();
+        Ok(Coater {
+            scene,
+            states,
+            options,
+            frames: 0,
+            main_shape,
+            shape_tablet_counts,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Frames added so far.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// h_ij of set-up `setup` per global triangle ID (Eq. 13), m.
+    pub fn thickness(&self, setup: usize) -> &[f64] {
+        &self.states[setup].thickness_m
+    }
+
+    /// The spray set-ups, in the order given.
+    pub fn setups(&self) -> impl Iterator<Item = &SpraySetup> {
+        self.states.iter().map(|state| &state.setup)
+    }
+
+    /// The zone grid of set-up `setup`.
+    pub fn grid(&self, setup: usize) -> &ZoneGrid {
+        &self.states[setup].grid
+    }
+
+    /// Sprays one frame: the image method deposits by Eq. 18 and the ray
+    /// sampler counts cap and band hits, for every set-up. Refuses a frame
+    /// with the wrong number of poses or a non-finite one.
+    pub fn add_frame(&mut self, time_s: f64, poses: &[Pose]) -> Result<(), CoatingError> {
+        self.scene.check_poses(self.frames, time_s, poses)?;
+        let context = FrameContext {
+            scene: &self.scene,
+            options: &self.options,
+            frame: self.frames,
+            time_s,
+            poses,
+            main: self.main_shape,
+            main_tablets: self.shape_tablet_counts[self.main_shape],
+        };
+        self.states
+            .par_iter_mut()
+            .for_each(|state| state.spray(&context));
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Renders the ID image of set-up `setup` for `poses` without depositing
+    /// (for inspection, e.g. [`crate::image::write_id_png`]).
+    pub fn id_image(
+        &self,
+        setup: usize,
+        poses: &[Pose],
+    ) -> Result<(IdBuffer, ZoneGrid), CoatingError> {
+        self.scene.check_poses(self.frames, f64::NAN, poses)?;
+        let state = &self.states[setup];
+        let mut buffer = IdBuffer::new(state.grid.width, state.grid.height);
+        let bed = state.frame_bed_distance(&self.scene, &self.options, poses);
+        if let Some(view) = state.image_view(bed) {
+            render_frame(&mut buffer, &state.grid, &view, &self.scene, poses);
+        }
+        Ok((buffer, state.grid.clone()))
+    }
+
+    /// The results so far.
+    pub fn results(&self) -> CoatingResults {
+        CoatingResults {
+            frames: self.frames,
+            frame_interval_s: self.options.frame_interval_s,
+            tablets: self.scene.tablet_count(),
+            setups: self.states.iter().map(|s| s.result(self)).collect(),
+        }
+    }
+}
+
+impl SetupState {
+    fn new(setup: SpraySetup, scene: &Scene) -> Self {
+        let geometry = setup.geometry();
+        let grid = ZoneGrid::new(
+            geometry.semi_major_m,
+            geometry.semi_minor_m,
+            setup.pixels_across,
+            setup.pixels_down(),
+        );
+        let tablets = scene.tablet_count();
+        let per_shape_hits = vec![[0u64; 2]; scene.shapes.len()];
+        SetupState {
+            buffer: IdBuffer::new(grid.width, grid.height),
+            grid,
+            geometry,
+            setup,
+            scratch: Vec::new(),
+            thickness_m: vec![0.0; scene.total_triangles()],
+            shape_sums_m: scene
+                .shapes
+                .iter()
+                .map(|s| vec![0.0; s.triangle_count()])
+                .collect(),
+            tablet_volume_m3: vec![0.0; tablets],
+            tablet_in_zone: vec![false; tablets],
+            tablet_visits: vec![0; tablets],
+            tablet_frames_in_zone: vec![0; tablets],
+            hits: [per_shape_hits.clone(), per_shape_hits],
+            deposited_m3: 0.0,
+            sprayed_m3: 0.0,
+            missed_m3: 0.0,
+            last_bed_distance_m: None,
+            series: TimeSeries::default(),
+        }
+    }
+
+    /// The bed distance for this frame: fixed, else the spray axis's first
+    /// tablet hit, else the pan wall, else the last frame's.
+    fn frame_bed_distance(
+        &self,
+        scene: &Scene,
+        options: &CoatingOptions,
+        poses: &[Pose],
+    ) -> Option<f64> {
+        self.geometry
+            .bed_distance_m
+            .or_else(|| bed_distance(&self.geometry, scene, poses, options.pan.as_ref()))
+            .or(self.last_bed_distance_m)
+    }
+
+    fn image_view(&self, bed_distance_m: Option<f64>) -> Option<View> {
+        match self.setup.image_projection {
+            Projection::Orthographic => Some(View::Orthographic(self.geometry)),
+            Projection::Perspective => bed_distance_m.map(|d| View::Perspective(self.geometry, d)),
+        }
+    }
+
+    fn spray(&mut self, context: &FrameContext) {
+        let (scene, poses) = (context.scene, context.poses);
+        let bed = self.frame_bed_distance(scene, context.options, poses);
+        self.last_bed_distance_m = bed.or(self.last_bed_distance_m);
+        let counts = match self.image_view(bed) {
+            Some(view) => {
+                render_frame(&mut self.buffer, &self.grid, &view, scene, poses);
+                count_zone_pixels(
+                    &self.buffer,
+                    &self.grid,
+                    &mut self.scratch,
+                    scene.total_triangles(),
+                )
+            }
+            None => PixelCounts {
+                per_triangle: Vec::new(),
+                missed: self.grid.pixels_in_zone,
+            },
+        };
+        let (cap_pixels, band_pixels, in_zone) = self.deposit(
+            scene,
+            &counts,
+            context.options.frame_interval_s,
+            context.main,
+        );
+        self.update_visits(&in_zone);
+        self.sample_rays(scene, poses, context.frame, bed);
+        let tally = FrameTally {
+            cap_pixels,
+            band_pixels,
+            tablets_in_zone: in_zone.len(),
+            bed_distance_m: bed,
+        };
+        self.record(context, tally);
+    }
+
+    /// Eq. 18 for every triangle that holds pixels; returns the main
+    /// shape's cap and band pixels and the tablets in the zone.
+    fn deposit(
+        &mut self,
+        scene: &Scene,
+        counts: &PixelCounts,
+        dt_s: f64,
+        main: usize,
+    ) -> (u64, u64, Vec<usize>) {
+        let rate = self.setup.volume_rate_per_pixel_m3_s;
+        let pixel_volume_m3 = rate * dt_s;
+        let (mut cap, mut band) = (0u64, 0u64);
+        let mut in_zone = Vec::new();
+        for &(id, pixels) in &counts.per_triangle {
+            let (tablet, triangle) = scene.locate(id);
+            let shape_index = scene.tablet_shapes[tablet] as usize;
+            let shape = &scene.shapes[shape_index];
+            let increment = analysis::thickness_increment(
+                pixels as u64,
+                rate,
+                dt_s,
+                shape.triangle_areas_m2[triangle],
+            );
+            self.thickness_m[id as usize] += increment;
+            self.shape_sums_m[shape_index][triangle] += increment;
+            let volume = pixels as f64 * pixel_volume_m3;
+            self.tablet_volume_m3[tablet] += volume;
+            self.deposited_m3 += volume;
+            if shape_index == main {
+                if shape.is_cap[triangle] {
+                    cap += pixels as u64;
+                } else {
+                    band += pixels as u64;
+                }
+            }
+            if in_zone.last() != Some(&tablet) {
+                in_zone.push(tablet);
+            }
+        }
+        self.sprayed_m3 += self.grid.pixels_in_zone as f64 * pixel_volume_m3;
+        self.missed_m3 += counts.missed as f64 * pixel_volume_m3;
+        (cap, band, in_zone)
+    }
+
+    fn update_visits(&mut self, in_zone: &[usize]) {
+        let mut now = vec![false; self.tablet_in_zone.len()];
+        for &tablet in in_zone {
+            now[tablet] = true;
+            self.tablet_frames_in_zone[tablet] += 1;
+            if !self.tablet_in_zone[tablet] {
+                self.tablet_visits[tablet] += 1;
+            }
+        }
+        self.tablet_in_zone = now;
+    }
+
+    /// Casts `rays_per_frame` rays of each kind (seeded per set-up and frame).
+    fn sample_rays(&mut self, scene: &Scene, poses: &[Pose], frame: usize, bed: Option<f64>) {
+        let count = self.setup.rays_per_frame as usize;
+        if count == 0 {
+            return;
+        }
+        let (a, b) = (self.geometry.semi_major_m, self.geometry.semi_minor_m);
+        for (k, kind) in [RayKind::Cylinder, RayKind::Cone].into_iter().enumerate() {
+            let view = match kind {
+                RayKind::Cylinder => View::Orthographic(self.geometry),
+                RayKind::Cone => match bed {
+                    Some(d) => View::Perspective(self.geometry, d),
+                    None => continue,
+                },
+            };
+            let mut rng = SplitMix64::for_stream(self.setup.seed, 2 * frame as u64 + k as u64);
+            let points = random_zone_points(&mut rng, count, a, b);
+            let hits = trace_zone_rays(&view, scene, poses, &points);
+            self.tally(scene, k, &hits);
+        }
+    }
+
+    fn tally(&mut self, scene: &Scene, kind: usize, hits: &[Option<TabletHit>]) {
+        for hit in hits.iter().flatten() {
+            let shape_index = scene.tablet_shapes[hit.tablet as usize] as usize;
+            let side = if scene.shapes[shape_index].is_cap[hit.triangle as usize] {
+                0
+            } else {
+                1
+            };
+            self.hits[kind][shape_index][side] += 1;
+        }
+    }
+
+    fn record(&mut self, context: &FrameContext, tally: FrameTally) {
+        let summary = self.summary(context.scene, context.main, context.main_tablets, None);
+        let s = &mut self.series;
+        s.time_s.push(context.time_s);
+        s.thickness_ratio.push(summary.thickness_ratio);
+        s.projected_area_ratio.push(summary.projected_area_ratio);
+        s.sample_ratio_cylinder.push(summary.sample_ratio_cylinder);
+        s.sample_ratio_cone.push(summary.sample_ratio_cone);
+        s.rsd_average_tablet.push(summary.rsd_average_tablet);
+        s.rsd_cap_band.push(summary.rsd_cap_band);
+        s.inter_tablet_cov.push(summary.inter_tablet_cov);
+        s.deposited_volume_m3.push(self.deposited_m3);
+        s.sprayed_volume_m3.push(self.sprayed_m3);
+        s.missed_volume_m3.push(self.missed_m3);
+        s.frame_cap_pixels.push(tally.cap_pixels);
+        s.frame_band_pixels.push(tally.band_pixels);
+        s.frame_tablets_in_zone.push(tally.tablets_in_zone as u32);
+        s.bed_distance_m.push(tally.bed_distance_m);
+    }
+
+    /// The tablets of shape `shape`, as indices.
+    fn tablets_of(scene: &Scene, shape: usize) -> impl Iterator<Item = usize> + '_ {
+        (0..scene.tablet_count()).filter(move |&t| scene.tablet_shapes[t] as usize == shape)
+    }
+
+    /// The summary of shape `shape` (with the frame interval `dt_s`, also the
+    /// per-tablet RSD and visit statistics, which cost a pass over every triangle).
+    fn summary(
+        &self,
+        scene: &Scene,
+        shape: usize,
+        tablets: usize,
+        dt_s: Option<f64>,
+    ) -> ShapeSummary {
+        let model = &scene.shapes[shape];
+        let average: Vec<f64> = self.shape_sums_m[shape]
+            .iter()
+            .map(|s| s / tablets.max(1) as f64)
+            .collect();
+        let (cap_mean, band_mean) =
+            analysis::cap_band_means(&average, &model.triangle_areas_m2, &model.is_cap);
+        let beta = model.beta();
+        let ratio = analysis::thickness_ratio(cap_mean, band_mean);
+        let alpha = analysis::projected_area_ratio(ratio, beta);
+        let volumes: Vec<f64> = Self::tablets_of(scene, shape)
+            .map(|t| self.tablet_volume_m3[t])
+            .collect();
+        let [cylinder, cone] = [&self.hits[0][shape], &self.hits[1][shape]]
+            .map(|h| analysis::sample_ratio(h[0], h[1]));
+        let mut summary = ShapeSummary {
+            shape: model.name.clone(),
+            tablets,
+            cap_band_area_ratio: beta,
+            thickness_ratio: ratio,
+            projected_area_ratio: alpha,
+            sample_ratio_cylinder: cylinder,
+            sample_ratio_cone: cone,
+            normalised_sample_ratio_cylinder: analysis::normalised_sample_ratio(cylinder, beta),
+            normalised_sample_ratio_cone: analysis::normalised_sample_ratio(cone, beta),
+            cylinder_hits_cap_band: self.hits[0][shape],
+            cone_hits_cap_band: self.hits[1][shape],
+            rsd_average_tablet: analysis::relative_standard_deviation(
+                &average,
+                &model.triangle_areas_m2,
+            ),
+            rsd_cap_band: analysis::rsd_cap_band(alpha, beta),
+            inter_tablet_cov: analysis::coefficient_of_variation(&volumes),
+            mean_intra_tablet_rsd: f64::NAN,
+            coating_volume_m3: volumes.iter().sum(),
+            mean_visits_per_tablet: f64::NAN,
+            mean_time_per_visit_s: f64::NAN,
+        };
+        if let Some(dt_s) = dt_s {
+            self.add_tablet_statistics(scene, shape, dt_s, &mut summary);
+        }
+        summary
+    }
+
+    fn add_tablet_statistics(
+        &self,
+        scene: &Scene,
+        shape: usize,
+        dt_s: f64,
+        summary: &mut ShapeSummary,
+    ) {
+        let rsds: Vec<f64> = Self::tablets_of(scene, shape)
+            .map(|t| self.tablet_rsd(scene, t))
+            .filter(|r| r.is_finite())
+            .collect();
+        summary.mean_intra_tablet_rsd = rsds.iter().sum::<f64>() / rsds.len() as f64;
+        let tablets: Vec<usize> = Self::tablets_of(scene, shape).collect();
+        let visits: u64 = tablets.iter().map(|&t| self.tablet_visits[t] as u64).sum();
+        let frames: u64 = tablets
+            .iter()
+            .map(|&t| self.tablet_frames_in_zone[t] as u64)
+            .sum();
+        summary.mean_visits_per_tablet = visits as f64 / tablets.len() as f64;
+        summary.mean_time_per_visit_s = frames as f64 * dt_s / visits as f64;
+    }
+
+    fn tablet_rsd(&self, scene: &Scene, tablet: usize) -> f64 {
+        let model = scene.shape_of(tablet);
+        let first = scene.global_id(tablet, 0) as usize;
+        let thickness = &self.thickness_m[first..first + model.triangle_count()];
+        analysis::relative_standard_deviation(thickness, &model.triangle_areas_m2)
+    }
+
+    fn result(&self, coater: &Coater) -> SetupResult {
+        let scene = &coater.scene;
+        let dt = coater.options.frame_interval_s;
+        let per_shape: Vec<ShapeSummary> = (0..scene.shapes.len())
+            .map(|s| self.summary(scene, s, coater.shape_tablet_counts[s], Some(dt)))
+            .collect();
+        let main_model = &scene.shapes[coater.main_shape];
+        let tablets_of_main = coater.shape_tablet_counts[coater.main_shape].max(1) as f64;
+        let known: Vec<f64> = self
+            .series
+            .bed_distance_m
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        SetupResult {
+            setup: self.setup.clone(),
+            spray_angle_deg: self.setup.spray_angle_deg,
+            main: per_shape[coater.main_shape].clone(),
+            per_shape,
+            deposited_volume_m3: self.deposited_m3,
+            sprayed_volume_m3: self.sprayed_m3,
+            missed_volume_m3: self.missed_m3,
+            pixels_in_zone: self.grid.pixels_in_zone,
+            pixel_area_m2: self.grid.pixel_area_m2(),
+            mean_bed_distance_m: (!known.is_empty())
+                .then(|| known.iter().sum::<f64>() / known.len() as f64),
+            series: self.series.clone(),
+            average_tablet: AverageTablet {
+                shape: main_model.name.clone(),
+                thickness_m: self.shape_sums_m[coater.main_shape]
+                    .iter()
+                    .map(|s| s / tablets_of_main)
+                    .collect(),
+                area_m2: main_model.triangle_areas_m2.clone(),
+                is_cap: main_model.is_cap.clone(),
+            },
+            tablets: (0..scene.tablet_count())
+                .map(|t| TabletCoating {
+                    shape: scene.tablet_shapes[t],
+                    volume_m3: self.tablet_volume_m3[t],
+                    intra_rsd: self.tablet_rsd(scene, t),
+                    visits: self.tablet_visits[t],
+                    time_in_zone_s: self.tablet_frames_in_zone[t] as f64 * dt,
+                    time_per_visit_s: self.tablet_frames_in_zone[t] as f64 * dt
+                        / self.tablet_visits[t] as f64,
+                })
+                .collect(),
+        }
+    }
+}

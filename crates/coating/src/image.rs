@@ -1,0 +1,262 @@
+//! The image method (Section 3.2): render every tablet triangle into an ID
+//! buffer seen along the spray, with a depth test, and count the pixels of
+//! the elliptic zone that each triangle holds (the n_ij of Eq. 18).
+
+use std::path::Path;
+
+use glam::DVec3;
+use pancoat_geometry::Pose;
+
+use crate::colour::{id_to_colour, BACKGROUND};
+use crate::occlusion::{PixelRect, TileMap};
+use crate::raster::{IdBuffer, RasterVertex, NO_ID};
+use crate::scene::Scene;
+use crate::view::View;
+use crate::zone::ZoneGrid;
+use crate::CoatingError;
+
+/// The pixels of one frame's zone that fell on tablets.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PixelCounts {
+    /// (global triangle ID, pixels in the zone), sorted by ID.
+    pub per_triangle: Vec<(u32, u32)>,
+    /// Pixels of the zone that hit no tablet.
+    pub missed: u64,
+}
+
+/// Renders the tablets of one frame into `buffer` (cleared first). Tablets
+/// whose bounding sphere cannot reach the image are culled, the rest are
+/// drawn nearest first and skipped when everything they could cover is
+/// already nearer ([`crate::occlusion`]); within a tablet, back faces are
+/// skipped (the mesh is closed, so they are hidden).
+pub fn render_frame(
+    buffer: &mut IdBuffer,
+    grid: &ZoneGrid,
+    view: &View,
+    scene: &Scene,
+    poses: &[Pose],
+) {
+    render(buffer, grid, view, scene, poses, true);
+}
+
+/// As [`render_frame`] but drawing every tablet that may reach the image,
+/// hidden or not: the reference the occlusion culling must reproduce.
+pub fn render_frame_without_occlusion(
+    buffer: &mut IdBuffer,
+    grid: &ZoneGrid,
+    view: &View,
+    scene: &Scene,
+    poses: &[Pose],
+) {
+    render(buffer, grid, view, scene, poses, false);
+}
+
+fn render(
+    buffer: &mut IdBuffer,
+    grid: &ZoneGrid,
+    view: &View,
+    scene: &Scene,
+    poses: &[Pose],
+    occlusion: bool,
+) {
+    buffer.clear();
+    let mut order: Vec<(f64, usize)> = poses
+        .iter()
+        .enumerate()
+        .filter(|(tablet, pose)| {
+            let radius = scene.shape_of(*tablet).bounding_radius_m;
+            view.sphere_may_reach(
+                pose.position,
+                radius,
+                grid.semi_major_m,
+                grid.half_height_m(),
+            )
+        })
+        .map(|(tablet, pose)| {
+            (
+                (pose.position - view.geometry().nozzle_m).dot(view.geometry().direction),
+                tablet,
+            )
+        })
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut tiles = TileMap::new(buffer.width, buffer.height);
+    let mut corners: Vec<Option<RasterVertex>> = Vec::new();
+    for (_, tablet) in order {
+        let pose = &poses[tablet];
+        let shape = scene.shape_of(tablet);
+        let bounds = sphere_bounds(view, grid, pose.position, shape.bounding_radius_m);
+        if let Some((rect, nearest)) = bounds {
+            if occlusion && tiles.hidden(rect, nearest) {
+                continue;
+            }
+        }
+        let orientation = pose.orientation.normalize();
+        corners.clear();
+        corners.extend(shape.mesh.vertices.iter().map(|&local| {
+            let world: DVec3 = pose.position + orientation * local;
+            view.project(world).map(|p| RasterVertex {
+                fixed: grid.to_fixed(p.x_m, p.y_m),
+                nearness: p.nearness,
+            })
+        }));
+        for (triangle, indices) in shape.mesh.triangles.iter().enumerate() {
+            let [a, b, c] = indices.map(|i| corners[i as usize]);
+            if let (Some(a), Some(b), Some(c)) = (a, b, c) {
+                buffer.fill_triangle(
+                    [a, b, c],
+                    scene.global_id(tablet, triangle),
+                    view.max_nearness(),
+                );
+            }
+        }
+        let rect = bounds.map_or(full_rect(buffer), |(rect, _)| rect);
+        tiles.update(buffer, rect);
+    }
+}
+
+/// The whole buffer as a pixel rectangle.
+fn full_rect(buffer: &IdBuffer) -> PixelRect {
+    PixelRect {
+        columns: (0, buffer.width - 1),
+        rows: (0, buffer.height - 1),
+    }
+}
+
+/// The pixels a sphere's image may cover and its largest nearness, or
+/// `None` when unbounded (a sphere across the perspective nozzle plane).
+fn sphere_bounds(
+    view: &View,
+    grid: &ZoneGrid,
+    centre: DVec3,
+    radius: f64,
+) -> Option<(PixelRect, f64)> {
+    let (x, y, spread) = view.sphere_disk(centre, radius)?;
+    let g = view.geometry();
+    let depth = (centre - g.nozzle_m).dot(g.direction);
+    let nearest = match view {
+        View::Orthographic(_) => -(depth - radius),
+        View::Perspective(..) => 1.0 / (depth - radius),
+    };
+    let to_pixel = |value: f64, offset: f64, count: u32| -> u32 {
+        ((value + offset) / grid.pixel_m)
+            .floor()
+            .clamp(0.0, (count - 1) as f64) as u32
+    };
+    let (a, h) = (grid.semi_major_m, grid.half_height_m());
+    let rect = PixelRect {
+        columns: (
+            to_pixel(x - spread, a, grid.width),
+            to_pixel(x + spread, a, grid.width),
+        ),
+        rows: (
+            to_pixel(y - spread, h, grid.height),
+            to_pixel(y + spread, h, grid.height),
+        ),
+    };
+    Some((rect, nearest))
+}
+
+/// Counts the zone's pixels per triangle ID, reusing `scratch` (one counter
+/// per global ID, left all zero on return).
+pub fn count_zone_pixels(
+    buffer: &IdBuffer,
+    grid: &ZoneGrid,
+    scratch: &mut Vec<u32>,
+    total_ids: usize,
+) -> PixelCounts {
+    scratch.resize(total_ids, 0);
+    let mut touched = Vec::new();
+    let mut missed = 0u64;
+    for row in 0..grid.height {
+        let (first, end) = grid.row_span(row);
+        for column in first..end {
+            let id = buffer.id_at(column, row);
+            if id == NO_ID {
+                missed += 1;
+                continue;
+            }
+            let counter = &mut scratch[id as usize];
+            if *counter == 0 {
+                touched.push(id);
+            }
+            *counter += 1;
+        }
+    }
+    touched.sort_unstable();
+    let per_triangle = touched
+        .into_iter()
+        .map(|id| {
+            let count = std::mem::take(&mut scratch[id as usize]);
+            (id, count)
+        })
+        .collect();
+    PixelCounts {
+        per_triangle,
+        missed,
+    }
+}
+
+/// Writes the ID image as a PNG with the study's colour code (Eqs. 14-16,
+/// white background), top row = largest y, as in Fig. 3. With `outline`,
+/// the pixels on the zone's boundary are drawn black.
+pub fn write_id_png(
+    path: &Path,
+    buffer: &IdBuffer,
+    grid: &ZoneGrid,
+    outline: bool,
+) -> Result<(), CoatingError> {
+    let png_error = |reason: String| CoatingError::Png {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let mut rgb = Vec::with_capacity(buffer.ids.len() * 3);
+    for row in (0..buffer.height).rev() {
+        let (first, end) = grid.row_span(row);
+        for column in 0..buffer.width {
+            let id = buffer.id_at(column, row);
+            let on_boundary = outline && (column == first || column + 1 == end) && first < end;
+            let colour = if on_boundary {
+                [0, 0, 0]
+            } else if id == NO_ID {
+                BACKGROUND
+            } else {
+                id_to_colour(id).ok_or_else(|| {
+                    png_error(format!(
+                        "triangle ID {id} exceeds the colour code's 255^3 - 1"
+                    ))
+                })?
+            };
+            rgb.extend_from_slice(&colour);
+        }
+    }
+    let file = std::fs::File::create(path).map_err(|e| png_error(e.to_string()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), buffer.width, buffer.height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder
+        .write_header()
+        .map_err(|e| png_error(e.to_string()))?;
+    writer
+        .write_image_data(&rgb)
+        .map_err(|e| png_error(e.to_string()))?;
+    writer.finish().map_err(|e| png_error(e.to_string()))
+}
+
+/// Reads a PNG written by [`write_id_png`] back into (width, height, RGB bytes, top row first).
+pub fn read_png_rgb(path: &Path) -> Result<(u32, u32, Vec<u8>), CoatingError> {
+    let png_error = |reason: String| CoatingError::Png {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let file = std::fs::File::open(path).map_err(|e| png_error(e.to_string()))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| png_error(e.to_string()))?;
+    let mut data = vec![0; reader.output_buffer_size()];
+    let info = reader
+        .next_frame(&mut data)
+        .map_err(|e| png_error(e.to_string()))?;
+    data.truncate(info.buffer_size());
+    Ok((info.width, info.height, data))
+}

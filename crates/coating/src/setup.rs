@@ -1,0 +1,309 @@
+//! The spray set-up: nozzle, direction, elliptic zone and flux (Section 3.2,
+//! Table 2), as written in configs (mm, deg) and as used inside (m, unit vectors).
+
+use glam::DVec3;
+use pancoat_trajectory::PanRecord;
+use serde::{Deserialize, Serialize};
+
+use crate::CoatingError;
+
+/// Which side of the pan the spray points to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SpraySide {
+    /// Towards +x, where the wall (rotating about +z) carries the bed up
+    /// (the study's Fig. 2).
+    #[default]
+    Rising,
+    /// Towards -x, the falling side of the bed.
+    Falling,
+}
+
+/// How the zone's major axis lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ZoneAxis {
+    /// Major axis along the pan axis (z), the study's Fig. 2.
+    #[default]
+    PanAxis,
+    /// Major axis in the pan's cross-section plane.
+    CrossSection,
+}
+
+/// How the image method projects the bed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Projection {
+    /// Parallel rays along the spray direction (the study's image method; the
+    /// elliptic cylinder of Fig. 4).
+    #[default]
+    Orthographic,
+    /// Rays from the nozzle through the pixels of the zone placed on the bed
+    /// (the elliptic cone of Fig. 4).
+    Perspective,
+}
+
+/// One spray set-up, in config units. Every default is the study's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpraySetup {
+    /// Nozzle position in the world frame, mm. Default the origin: on the pan
+    /// axis at mid-length ("the nozzle at the centre of the drum", Section 3.3).
+    pub nozzle_mm: [f64; 3],
+    /// Spray angle theta below the horizontal in the pan's cross-section
+    /// plane, degrees (Fig. 2; Table 2 uses 30 and 60). Default 30.
+    pub spray_angle_deg: f64,
+    /// The side the spray points to. Default the rising side (+x).
+    pub side: SpraySide,
+    /// Length of the elliptic zone's major axis, mm. Default 40 (Section 3.2).
+    pub zone_major_mm: f64,
+    /// Length of the elliptic zone's minor axis, mm. Default 20 (Section 3.2).
+    pub zone_minor_mm: f64,
+    /// Orientation of the zone's major axis. Default along the pan axis.
+    pub zone_major_axis: ZoneAxis,
+    /// Pixels across the zone's major axis. Default 800, which gives about
+    /// 251,000 pixels in the 40 x 20 mm ellipse (Fig. 3).
+    pub pixels_across: u32,
+    /// Spray volume rate per pixel V_p, m^3/s. Default 1e-13 (Table 2).
+    pub volume_rate_per_pixel_m3_s: f64,
+    /// Random rays per frame of each type (cylinder and cone). Default 6
+    /// (Section 3.3).
+    pub rays_per_frame: u32,
+    /// Seed of the ray sampler. Default 0.
+    pub seed: u64,
+    /// Projection of the image method. Default orthographic (the study's).
+    pub image_projection: Projection,
+    /// Distance from the nozzle to the bed along the spray axis, mm, where the
+    /// cone's ellipse is placed. Default none: found per frame as the first
+    /// tablet hit by the spray axis (see [`crate::bed`]).
+    pub bed_distance_mm: Option<f64>,
+}
+
+impl Default for SpraySetup {
+    fn default() -> Self {
+        SpraySetup {
+            nozzle_mm: [0.0; 3],
+            spray_angle_deg: 30.0,
+            side: SpraySide::Rising,
+            zone_major_mm: 40.0,
+            zone_minor_mm: 20.0,
+            zone_major_axis: ZoneAxis::PanAxis,
+            pixels_across: 800,
+            volume_rate_per_pixel_m3_s: 1e-13,
+            rays_per_frame: 6,
+            seed: 0,
+            image_projection: Projection::Orthographic,
+            bed_distance_mm: None,
+        }
+    }
+}
+
+/// A spray set-up in SI units with its frame: unit spray direction `d`, zone
+/// axes `u` (major) and `v` (minor) with `u x v = -d`, so a face wound
+/// counter-clockwise seen from outside and facing the nozzle appears
+/// counter-clockwise in the (u, v) image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SprayGeometry {
+    /// Nozzle position, m.
+    pub nozzle_m: DVec3,
+    /// Unit spray direction.
+    pub direction: DVec3,
+    /// Unit major axis of the zone.
+    pub major_axis: DVec3,
+    /// Unit minor axis of the zone.
+    pub minor_axis: DVec3,
+    /// Semi-major axis a, m.
+    pub semi_major_m: f64,
+    /// Semi-minor axis b, m.
+    pub semi_minor_m: f64,
+    /// Fixed bed distance, m, if given.
+    pub bed_distance_m: Option<f64>,
+}
+
+/// The unit spray direction at angle `theta_deg` below the horizontal in the
+/// x-y plane: (cos t, -sin t, 0) on the rising side, (-cos t, -sin t, 0) on
+/// the falling side (Fig. 2's OA).
+pub fn spray_direction(theta_deg: f64, side: SpraySide) -> DVec3 {
+    let theta = theta_deg.to_radians();
+    let sign = match side {
+        SpraySide::Rising => 1.0,
+        SpraySide::Falling => -1.0,
+    };
+    DVec3::new(sign * theta.cos(), -theta.sin(), 0.0)
+}
+
+impl SpraySetup {
+    /// A default set-up at spray angle `theta_deg`.
+    pub fn at_angle(theta_deg: f64) -> Self {
+        SpraySetup {
+            spray_angle_deg: theta_deg,
+            ..SpraySetup::default()
+        }
+    }
+
+    /// A short label for messages: the spray angle and side.
+    pub fn label(&self) -> String {
+        format!("(theta {} deg, {:?} side)", self.spray_angle_deg, self.side)
+    }
+
+    fn invalid(&self, key: &'static str, value: String, problem: String) -> CoatingError {
+        CoatingError::InvalidSetup {
+            setup: self.label(),
+            key,
+            value,
+            problem,
+        }
+    }
+
+    /// The set-up in SI units with its orthonormal frame.
+    pub fn geometry(&self) -> SprayGeometry {
+        let direction = spray_direction(self.spray_angle_deg, self.side);
+        let major_axis = match self.zone_major_axis {
+            ZoneAxis::PanAxis => DVec3::Z,
+            ZoneAxis::CrossSection => DVec3::Z.cross(direction).normalize(),
+        };
+        SprayGeometry {
+            nozzle_m: DVec3::from_array(self.nozzle_mm) * 1e-3,
+            direction,
+            major_axis,
+            minor_axis: major_axis.cross(direction),
+            semi_major_m: 0.5e-3 * self.zone_major_mm,
+            semi_minor_m: 0.5e-3 * self.zone_minor_mm,
+            bed_distance_m: self.bed_distance_mm.map(|mm| mm * 1e-3),
+        }
+    }
+
+    /// Pixels across the minor axis: `pixels_across` scaled by minor/major.
+    pub fn pixels_down(&self) -> u32 {
+        let ratio = self.zone_minor_mm / self.zone_major_mm;
+        ((self.pixels_across as f64 * ratio).round() as u32).max(1)
+    }
+
+    /// Checks every key, and with a pan that the nozzle is inside it and the
+    /// zone, where the spray starts at the nozzle plane, lies inside it too.
+    pub fn validate(&self, pan: Option<&PanRecord>) -> Result<(), CoatingError> {
+        self.validate_numbers()?;
+        if let Some(pan) = pan {
+            self.validate_in_pan(pan)?;
+        }
+        Ok(())
+    }
+
+    fn validate_numbers(&self) -> Result<(), CoatingError> {
+        let finite_positive = |key, value: f64, what: &str| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(self.invalid(
+                    key,
+                    value.to_string(),
+                    format!("{what} must be finite and above 0"),
+                ))
+            }
+        };
+        if !(self.spray_angle_deg.is_finite() && (0.0..=90.0).contains(&self.spray_angle_deg)) {
+            return Err(self.invalid(
+                "spray_angle_deg",
+                self.spray_angle_deg.to_string(),
+                "the angle below the horizontal must lie in 0..=90 degrees (use `side` for the other direction)".into(),
+            ));
+        }
+        if self.nozzle_mm.iter().any(|c| !c.is_finite()) {
+            return Err(self.invalid(
+                "nozzle_mm",
+                format!("{:?}", self.nozzle_mm),
+                "coordinates must be finite".into(),
+            ));
+        }
+        finite_positive("zone_major_mm", self.zone_major_mm, "the zone's major axis")?;
+        finite_positive("zone_minor_mm", self.zone_minor_mm, "the zone's minor axis")?;
+        if self.zone_minor_mm > self.zone_major_mm {
+            return Err(self.invalid(
+                "zone_minor_mm",
+                self.zone_minor_mm.to_string(),
+                format!("the minor axis exceeds the major axis ({} mm); swap them or set `zone_major_axis`", self.zone_major_mm),
+            ));
+        }
+        if self.pixels_across == 0 || self.pixels_across > 20_000 {
+            return Err(self.invalid(
+                "pixels_across",
+                self.pixels_across.to_string(),
+                "need 1 to 20000 pixels across the zone (the study: 800)".into(),
+            ));
+        }
+        finite_positive(
+            "volume_rate_per_pixel_m3_s",
+            self.volume_rate_per_pixel_m3_s,
+            "the spray rate per pixel",
+        )?;
+        if self.rays_per_frame > 10_000_000 {
+            return Err(self.invalid(
+                "rays_per_frame",
+                self.rays_per_frame.to_string(),
+                "at most 10,000,000 rays per frame".into(),
+            ));
+        }
+        if let Some(distance) = self.bed_distance_mm {
+            finite_positive("bed_distance_mm", distance, "the bed distance")?;
+        }
+        Ok(())
+    }
+
+    fn validate_in_pan(&self, pan: &PanRecord) -> Result<(), CoatingError> {
+        let geometry = self.geometry();
+        let nozzle = geometry.nozzle_m;
+        if !inside_pan(nozzle, pan) {
+            return Err(self.invalid(
+                "nozzle_mm",
+                format!("{:?}", self.nozzle_mm),
+                format!(
+                    "the nozzle is outside the pan (radius {} mm, length {} mm, centred on the origin, axis z)",
+                    pan.radius_m * 1e3,
+                    pan.length_m * 1e3
+                ),
+            ));
+        }
+        for (su, sv) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+            let corner = nozzle
+                + su * geometry.semi_major_m * geometry.major_axis
+                + sv * geometry.semi_minor_m * geometry.minor_axis;
+            if !inside_pan(corner, pan) {
+                return Err(self.invalid(
+                    if su != 0.0 { "zone_major_mm" } else { "zone_minor_mm" },
+                    format!("{} x {}", self.zone_major_mm, self.zone_minor_mm),
+                    format!(
+                        "the zone misses the pan: its edge at the nozzle plane, {:.1?} mm, lies outside the pan (radius {} mm, length {} mm); shrink the zone or move the nozzle",
+                        (corner * 1e3).to_array(),
+                        pan.radius_m * 1e3,
+                        pan.length_m * 1e3
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether `point` (m) lies strictly inside the pan's cylinder.
+pub fn inside_pan(point: DVec3, pan: &PanRecord) -> bool {
+    point.x.hypot(point.y) < pan.radius_m && point.z.abs() < 0.5 * pan.length_m
+}
+
+/// Distance along the ray from `origin` (inside the pan) in unit direction
+/// `direction` to the pan's cylindrical wall, m, or `None` if the ray runs
+/// parallel to the axis.
+pub fn distance_to_pan_wall(origin: DVec3, direction: DVec3, pan: &PanRecord) -> Option<f64> {
+    let (ox, oy, dx, dy) = (origin.x, origin.y, direction.x, direction.y);
+    let a = dx * dx + dy * dy;
+    if a < 1e-15 {
+        return None;
+    }
+    let b = ox * dx + oy * dy;
+    let c = ox * ox + oy * oy - pan.radius_m * pan.radius_m;
+    let disc = b * b - a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let t = (-b + disc.sqrt()) / a;
+    (t > 0.0).then_some(t)
+}

@@ -1,0 +1,197 @@
+//! Helpers shared by the coating tests.
+#![allow(dead_code)]
+
+use glam::{DQuat, DVec3};
+use pancoat_coating::rng::SplitMix64;
+use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup};
+use pancoat_geometry::{builtin_tablet, Pose, Surface, TabletMesh, TabletShape};
+
+/// Frame interval used throughout, s.
+pub const DT: f64 = 0.05;
+
+/// A built-in tablet's shape model.
+pub fn model(name: &str) -> ShapeModel {
+    let tablet = builtin_tablet(name)
+        .expect("built-in")
+        .build()
+        .expect("builds");
+    ShapeModel::new(name, tablet.mesh).expect("valid mesh")
+}
+
+/// The flat tablet's diameter and thickness, m.
+pub fn flat_dimensions() -> (f64, f64) {
+    match builtin_tablet("flat").expect("built-in").shape {
+        TabletShape::FlatFaced {
+            diameter_mm,
+            thickness_mm,
+        } => (diameter_mm * 1e-3, thickness_mm * 1e-3),
+        _ => unreachable!("flat is flat-faced"),
+    }
+}
+
+/// A coater for `tablets` tablets of one shape.
+pub fn coater(shape: ShapeModel, tablets: usize, setups: Vec<SpraySetup>) -> Coater {
+    let scene = Scene::new(vec![shape], vec![0; tablets]).expect("scene");
+    Coater::new(
+        scene,
+        setups,
+        CoatingOptions {
+            frame_interval_s: DT,
+            pan: None,
+        },
+    )
+    .expect("coater")
+}
+
+/// The rotation that turns the tablet axis (local z) to world +y (up) and
+/// then tilts it by `gamma` about the pan axis z: its axis then makes angle
+/// gamma with the upward vertical.
+pub fn tilted(gamma: f64) -> DQuat {
+    DQuat::from_rotation_z(gamma) * DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2)
+}
+
+/// A uniformly random rotation (Shoemake's method).
+pub fn random_rotation(rng: &mut SplitMix64) -> DQuat {
+    let (u1, u2, u3) = (rng.next_f64(), rng.next_f64(), rng.next_f64());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    DQuat::from_xyzw(
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+        b * (tau * u3).cos(),
+    )
+    .normalize()
+}
+
+/// A random bed: tablets on a jittered lattice in a slab below the nozzle
+/// (centres `spacing` apart, several layers), randomly turned.
+pub fn random_bed(
+    rng: &mut SplitMix64,
+    spacing: f64,
+    per_side: usize,
+    layers: usize,
+    top_y: f64,
+) -> Vec<Pose> {
+    let mut poses = Vec::new();
+    let half = (per_side as f64 - 1.0) / 2.0;
+    for layer in 0..layers {
+        for i in 0..per_side {
+            for k in 0..per_side {
+                let jitter = DVec3::new(
+                    rng.next_f64() - 0.5,
+                    rng.next_f64() - 0.5,
+                    rng.next_f64() - 0.5,
+                ) * 0.3
+                    * spacing;
+                let position = DVec3::new(
+                    (i as f64 - half) * spacing,
+                    top_y - layer as f64 * spacing,
+                    (k as f64 - half) * spacing,
+                ) + jitter;
+                poses.push(Pose {
+                    position,
+                    orientation: random_rotation(rng),
+                });
+            }
+        }
+    }
+    poses
+}
+
+/// An icosphere of radius `radius` (m) with `subdivisions` levels, triangles
+/// above z = 0 tagged cap, the rest band.
+pub fn icosphere(radius: f64, subdivisions: usize) -> TabletMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut vertices: Vec<DVec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut triangles: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..subdivisions {
+        let mut midpoints = std::collections::HashMap::new();
+        let mut midpoint = |a: u32, b: u32, vertices: &mut Vec<DVec3>| -> u32 {
+            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                vertices.push(((vertices[a as usize] + vertices[b as usize]) / 2.0).normalize());
+                vertices.len() as u32 - 1
+            })
+        };
+        let mut next = Vec::new();
+        for [a, b, c] in triangles {
+            let ab = midpoint(a, b, &mut vertices);
+            let bc = midpoint(b, c, &mut vertices);
+            let ca = midpoint(c, a, &mut vertices);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        triangles = next;
+    }
+    let vertices: Vec<DVec3> = vertices.iter().map(|v| *v * radius).collect();
+    let tags = triangles
+        .iter()
+        .map(|t| {
+            let centroid = t.iter().map(|&i| vertices[i as usize]).sum::<DVec3>();
+            if centroid.z > 0.0 {
+                Surface::Cap
+            } else {
+                Surface::Band
+            }
+        })
+        .collect();
+    TabletMesh {
+        vertices,
+        triangles,
+        tags,
+    }
+}
+
+/// Volume on the caps and on the bands of tablet `tablet` (Sum h_j A_j).
+pub fn cap_band_volumes(coater: &Coater, setup: usize, tablet: usize) -> (f64, f64) {
+    let scene = coater.scene();
+    let shape = scene.shape_of(tablet);
+    let first = scene.global_id(tablet, 0) as usize;
+    let thickness = &coater.thickness(setup)[first..first + shape.triangle_count()];
+    let mut volumes = (0.0, 0.0);
+    for (j, h) in thickness.iter().enumerate() {
+        let volume = h * shape.triangle_areas_m2[j];
+        if shape.is_cap[j] {
+            volumes.0 += volume;
+        } else {
+            volumes.1 += volume;
+        }
+    }
+    volumes
+}

@@ -1,0 +1,201 @@
+//! The DEM's parameters as they appear in a study config (TOML sections
+//! `[pan]`, `[materials]`, `[dem]`), with the study's values as defaults
+//! (Section 3.1, Table 2). Lengths in configs are in mm, converted once by
+//! [`PanConfig::radius_m`] and friends.
+
+use serde::{Deserialize, Serialize};
+
+use crate::material::{Material, PairCoefficients};
+
+/// The pan: a horizontal cylinder along z with flat end walls.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PanConfig {
+    /// Inner radius, mm. Default 35.8 mm: Froude number
+    /// `omega^2 R / g = 0.016` at 20 rpm, as the study.
+    pub radius_mm: f64,
+    /// Inner length between the end walls, mm. Default 150 mm: 1000 of the
+    /// study's tablets (153.8 mm^3 each) fill about 42-46 % of the
+    /// cross-section at rest (as the LIGGGHTS anchor case).
+    pub length_mm: f64,
+    /// Rotation speed about +z, rpm (positive lifts the bed on the +x side).
+    pub speed_rpm: f64,
+}
+
+impl Default for PanConfig {
+    fn default() -> Self {
+        PanConfig {
+            radius_mm: 35.8,
+            length_mm: 150.0,
+            speed_rpm: 20.0,
+        }
+    }
+}
+
+impl PanConfig {
+    /// Radius in m.
+    pub fn radius_m(&self) -> f64 {
+        self.radius_mm * 1e-3
+    }
+    /// Length in m.
+    pub fn length_m(&self) -> f64 {
+        self.length_mm * 1e-3
+    }
+    /// Angular speed about +z, rad/s.
+    pub fn omega_rad_s(&self) -> f64 {
+        self.speed_rpm * 2.0 * std::f64::consts::PI / 60.0
+    }
+    /// Inner volume, m^3.
+    pub fn volume_m3(&self) -> f64 {
+        std::f64::consts::PI * self.radius_m().powi(2) * self.length_m()
+    }
+}
+
+/// Materials and pair coefficients (Table 2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MaterialsConfig {
+    /// The tablets' material (E 5 GPa, nu 0.3, rho 1300 kg/m^3).
+    pub tablet: Material,
+    /// The pan's material (steel: E 210 GPa, nu 0.3, rho 7800 kg/m^3).
+    pub pan: Material,
+    /// Tablet-tablet friction and restitution (0.74, 0.74).
+    pub tablet_tablet: PairCoefficients,
+    /// Tablet-pan friction and restitution (0.74, 0.74).
+    pub tablet_pan: PairCoefficients,
+}
+
+impl Default for MaterialsConfig {
+    fn default() -> Self {
+        MaterialsConfig {
+            tablet: Material::study_tablet(),
+            pan: Material::study_pan(),
+            tablet_tablet: PairCoefficients::study(),
+            tablet_pan: PairCoefficients::study(),
+        }
+    }
+}
+
+/// A named set of run parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// Reduced stiffness (both Young's moduli times
+    /// [`Preset::QUICK_STIFFNESS_SCALE`], so the shear moduli scale alike),
+    /// a matching larger time step and a short rotation: minutes on a laptop.
+    #[default]
+    Quick,
+    /// The study: E 5 GPa, time step 1e-6 s, 60 s of rotation.
+    Paper,
+}
+
+impl Preset {
+    /// The factor on both Young's moduli in the quick preset.
+    pub const QUICK_STIFFNESS_SCALE: f64 = 1e-3;
+
+    /// Factor on the Young's (and so shear) moduli.
+    pub fn stiffness_scale(self) -> f64 {
+        match self {
+            Preset::Quick => Self::QUICK_STIFFNESS_SCALE,
+            Preset::Paper => 1.0,
+        }
+    }
+    /// Time step, s.
+    pub fn time_step_s(self) -> f64 {
+        match self {
+            Preset::Quick => 2.5e-5,
+            Preset::Paper => 1e-6,
+        }
+    }
+    /// Rotating time, s.
+    pub fn duration_s(self) -> f64 {
+        match self {
+            Preset::Quick => 6.0,
+            Preset::Paper => 60.0,
+        }
+    }
+    /// Its name in configs and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Quick => "quick",
+            Preset::Paper => "paper",
+        }
+    }
+}
+
+/// When the deposited bed counts as settled.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SettleConfig {
+    /// Settled when the mean kinetic energy per tablet (translational plus
+    /// rotational) is below `1/2 m v^2` at this speed, m/s.
+    pub speed_m_s: f64,
+    /// Give up settling (and go on rotating) after this long, s.
+    pub max_time_s: f64,
+    /// Time of deposition after each insertion batch while filling, s.
+    pub batch_fall_time_s: f64,
+}
+
+impl Default for SettleConfig {
+    fn default() -> Self {
+        SettleConfig {
+            speed_m_s: 0.005,
+            max_time_s: 2.0,
+            batch_fall_time_s: 0.12,
+        }
+    }
+}
+
+/// Time stepping and output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DemConfig {
+    /// `quick` (default) or `paper`.
+    pub preset: Preset,
+    /// Time step, s; default from the preset.
+    pub time_step_s: Option<f64>,
+    /// Rotating time, s; default from the preset.
+    pub duration_s: Option<f64>,
+    /// Factor on both Young's moduli; default from the preset.
+    pub stiffness_scale: Option<f64>,
+    /// Time between frames, s.
+    pub output_interval_s: f64,
+    /// Largest allowed time step as a fraction of the Rayleigh time.
+    pub max_rayleigh_fraction: f64,
+    /// Verlet skin of the neighbour list, as a fraction of the largest
+    /// sphere radius.
+    pub skin_fraction: f64,
+    /// Settling criteria.
+    pub settle: SettleConfig,
+}
+
+impl Default for DemConfig {
+    fn default() -> Self {
+        DemConfig {
+            preset: Preset::Quick,
+            time_step_s: None,
+            duration_s: None,
+            stiffness_scale: None,
+            output_interval_s: 0.05,
+            max_rayleigh_fraction: crate::timestep::DEFAULT_RAYLEIGH_FRACTION,
+            skin_fraction: 0.3,
+            settle: SettleConfig::default(),
+        }
+    }
+}
+
+impl DemConfig {
+    /// The time step in force, s.
+    pub fn time_step(&self) -> f64 {
+        self.time_step_s.unwrap_or(self.preset.time_step_s())
+    }
+    /// The rotating time in force, s.
+    pub fn duration(&self) -> f64 {
+        self.duration_s.unwrap_or(self.preset.duration_s())
+    }
+    /// The stiffness factor in force.
+    pub fn stiffness(&self) -> f64 {
+        self.stiffness_scale
+            .unwrap_or(self.preset.stiffness_scale())
+    }
+}

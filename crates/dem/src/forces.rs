@@ -1,0 +1,131 @@
+//! Force kernels: sphere-sphere pairs and sphere-wall contacts, each giving
+//! the force on a tablet and its torque about the tablet's centre of mass.
+//! Kernels write into per-pair or per-sphere buffers; the sums per tablet
+//! are taken afterwards in a fixed order, so results do not depend on the
+//! number of threads.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::contact::{contact_force, effective_mass, effective_radius, ContactKinematics, PairLaw};
+use crate::neighbour::ContactHistory;
+use crate::pan::{wall_overlap, Pan, Wall};
+use crate::state::{Spheres, Tablets};
+
+/// Force and torques of one sphere pair.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairOutput {
+    /// Force on the tablet of sphere `i` (the other gets minus this), N.
+    pub force: DVec3,
+    /// Torque on `i`'s tablet about its centre of mass, N m.
+    pub torque_i: DVec3,
+    /// Torque on `j`'s tablet about its centre of mass, N m.
+    pub torque_j: DVec3,
+}
+
+/// Force and torque of the walls on one sphere.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WallOutput {
+    /// Force, N.
+    pub force: DVec3,
+    /// Torque about the owner's centre of mass, N m.
+    pub torque: DVec3,
+}
+
+/// The tangential histories of one sphere with the three walls.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct WallHistory {
+    /// With the cylinder, m.
+    pub cylinder_shear_m: DVec3,
+    /// With the end wall at `z = -L/2`, m.
+    pub low_end_shear_m: DVec3,
+    /// With the end wall at `z = +L/2`, m.
+    pub high_end_shear_m: DVec3,
+}
+
+/// Velocity of tablet `t`'s material at world point `x`.
+fn point_velocity(tablets: &Tablets, t: usize, x: DVec3) -> DVec3 {
+    tablets.velocity[t] + tablets.angular_velocity[t].cross(x - tablets.position[t])
+}
+
+/// The contact of pair `[i, j]`, updating its history (reset when apart).
+pub fn pair_contact(
+    pair: [u32; 2],
+    history: &mut ContactHistory,
+    spheres: &Spheres,
+    tablets: &Tablets,
+    law: &PairLaw,
+    dt_s: f64,
+) -> PairOutput {
+    let (i, j) = (pair[0] as usize, pair[1] as usize);
+    let delta = spheres.position[i] - spheres.position[j];
+    let (ri, rj) = (spheres.radius[i], spheres.radius[j]);
+    let reach = ri + rj;
+    let distance_sq = delta.length_squared();
+    if distance_sq >= reach * reach {
+        if history.shear_m != DVec3::ZERO {
+            history.shear_m = DVec3::ZERO;
+        }
+        return PairOutput::default();
+    }
+    let distance = distance_sq.sqrt();
+    let normal = delta / distance;
+    let overlap_m = reach - distance;
+    let contact_point = spheres.position[i] - normal * (ri - 0.5 * overlap_m);
+    let (ti, tj) = (spheres.owner[i] as usize, spheres.owner[j] as usize);
+    let kinematics = ContactKinematics {
+        overlap_m,
+        normal,
+        relative_velocity: point_velocity(tablets, ti, contact_point)
+            - point_velocity(tablets, tj, contact_point),
+        radius_eff_m: effective_radius(ri, rj),
+        mass_eff_kg: effective_mass(tablets.mass[ti], tablets.mass[tj]),
+    };
+    let force = contact_force(law, &kinematics, &mut history.shear_m, dt_s);
+    PairOutput {
+        force,
+        torque_i: (contact_point - tablets.position[ti]).cross(force),
+        torque_j: (contact_point - tablets.position[tj]).cross(-force),
+    }
+}
+
+/// The walls' force on sphere `s`, updating its wall histories.
+pub fn wall_contact(
+    s: usize,
+    history: &mut WallHistory,
+    spheres: &Spheres,
+    tablets: &Tablets,
+    pan: &Pan,
+    law: &PairLaw,
+    dt_s: f64,
+) -> WallOutput {
+    let mut output = WallOutput::default();
+    let slots = [
+        (Wall::Cylinder, &mut history.cylinder_shear_m),
+        (Wall::LowEnd, &mut history.low_end_shear_m),
+        (Wall::HighEnd, &mut history.high_end_shear_m),
+    ];
+    for (wall, shear) in slots {
+        let centre = spheres.position[s];
+        let radius = spheres.radius[s];
+        let overlap = wall_overlap(pan, wall, centre, radius);
+        if overlap.overlap_m <= 0.0 {
+            *shear = DVec3::ZERO;
+            continue;
+        }
+        let t = spheres.owner[s] as usize;
+        let contact_point = centre - overlap.normal * (radius - 0.5 * overlap.overlap_m);
+        let kinematics = ContactKinematics {
+            overlap_m: overlap.overlap_m,
+            normal: overlap.normal,
+            relative_velocity: point_velocity(tablets, t, contact_point)
+                - pan.wall_velocity(contact_point),
+            radius_eff_m: radius,
+            mass_eff_kg: tablets.mass[t],
+        };
+        let force = contact_force(law, &kinematics, shear, dt_s);
+        output.force += force;
+        output.torque += (contact_point - tablets.position[t]).cross(force);
+    }
+    output
+}

@@ -1,0 +1,268 @@
+//! Neighbour search: a cell list over the pan's bounding box with a Verlet
+//! skin. The pair list holds every sphere pair `i < j` of different tablets
+//! closer than `r_i + r_j + skin`, sorted by `(i, j)`; it is rebuilt when a
+//! sphere has moved more than half the skin since the last build. The
+//! contact history (one [`ContactHistory`] per pair) is carried across
+//! rebuilds by merging the old and new sorted lists.
+
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::state::Spheres;
+
+/// The history of one sphere-sphere contact.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactHistory {
+    /// Accumulated tangential displacement (Mindlin spring), m.
+    pub shear_m: DVec3,
+}
+
+/// The Verlet pair list and its history.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct NeighbourList {
+    /// Candidate pairs `[i, j]`, `i < j`, sorted.
+    pub pairs: Vec<[u32; 2]>,
+    /// Contact history, one per pair.
+    pub history: Vec<ContactHistory>,
+    /// Sphere positions at the last build, m.
+    pub reference: Vec<DVec3>,
+    /// Verlet skin, m.
+    pub skin_m: f64,
+    /// Number of builds so far.
+    pub builds: u64,
+    /// Per tablet, where its entries start in `tablet_entries` (CSR).
+    pub tablet_start: Vec<u32>,
+    /// Per tablet, its pairs as `pair << 1 | side` (side 0: the tablet owns
+    /// sphere `i`, 1: sphere `j`), in increasing pair order.
+    pub tablet_entries: Vec<u32>,
+}
+
+/// A uniform grid of cells over a box.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    low: DVec3,
+    cell_m: f64,
+    dims: [usize; 3],
+}
+
+impl Grid {
+    fn new(low: DVec3, high: DVec3, min_cell_m: f64) -> Self {
+        let extent = (high - low).max(DVec3::splat(min_cell_m));
+        let dims = [0, 1, 2].map(|k| ((extent[k] / min_cell_m).floor() as usize).clamp(1, 256));
+        let cell_m = (0..3)
+            .map(|k| extent[k] / dims[k] as f64)
+            .fold(f64::INFINITY, f64::min);
+        Grid {
+            low,
+            cell_m: cell_m.max(min_cell_m),
+            dims,
+        }
+    }
+
+    fn coords(&self, p: DVec3) -> [usize; 3] {
+        let rel = (p - self.low) / self.cell_m;
+        [0, 1, 2].map(|k| (rel[k].max(0.0) as usize).min(self.dims[k] - 1))
+    }
+
+    fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    fn count(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+}
+
+/// Spheres sorted by cell (counting sort, so by index within a cell).
+struct CellList {
+    grid: Grid,
+    start: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl CellList {
+    fn build(grid: Grid, positions: &[DVec3]) -> Self {
+        let mut start = vec![0u32; grid.count() + 1];
+        let cells: Vec<usize> = positions
+            .iter()
+            .map(|&p| grid.index(grid.coords(p)))
+            .collect();
+        for &c in &cells {
+            start[c + 1] += 1;
+        }
+        for c in 0..grid.count() {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut entries = vec![0u32; positions.len()];
+        for (i, &c) in cells.iter().enumerate() {
+            entries[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        CellList {
+            grid,
+            start,
+            entries,
+        }
+    }
+
+    /// Neighbours `j > i` of sphere `i` within `r_i + r_j + skin`, sorted.
+    fn partners(&self, i: usize, spheres: &Spheres, skin_m: f64) -> Vec<u32> {
+        let (p, r, owner) = (spheres.position[i], spheres.radius[i], spheres.owner[i]);
+        let c = self.grid.coords(p);
+        let mut found = Vec::new();
+        for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.grid.dims[2] - 1) {
+            for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.grid.dims[1] - 1) {
+                for x in c[0].saturating_sub(1)..=(c[0] + 1).min(self.grid.dims[0] - 1) {
+                    let cell = self.grid.index([x, y, z]);
+                    let range = self.start[cell] as usize..self.start[cell + 1] as usize;
+                    for &j in &self.entries[range] {
+                        let ju = j as usize;
+                        if ju <= i || spheres.owner[ju] == owner {
+                            continue;
+                        }
+                        let reach = r + spheres.radius[ju] + skin_m;
+                        if (spheres.position[ju] - p).length_squared() < reach * reach {
+                            found.push(j);
+                        }
+                    }
+                }
+            }
+        }
+        found.sort_unstable();
+        found
+    }
+}
+
+impl NeighbourList {
+    /// An empty list with the given skin.
+    pub fn new(skin_m: f64) -> Self {
+        NeighbourList {
+            skin_m,
+            ..Default::default()
+        }
+    }
+
+    /// Whether some sphere has moved more than half the skin since the last
+    /// build (or the sphere count changed).
+    pub fn needs_rebuild(&self, spheres: &Spheres) -> bool {
+        if self.reference.len() != spheres.len() {
+            return true;
+        }
+        let limit = 0.25 * self.skin_m * self.skin_m;
+        spheres
+            .position
+            .par_iter()
+            .zip(&self.reference)
+            .with_min_len(1024)
+            .any(|(p, q)| (*p - *q).length_squared() > limit)
+    }
+
+    /// Rebuilds the pair list from the current positions (the cell grid
+    /// covers the spheres' bounding box), carrying the history of pairs
+    /// still listed.
+    pub fn rebuild(&mut self, spheres: &Spheres, tablet_count: usize) {
+        self.builds += 1;
+        if spheres.is_empty() {
+            *self = NeighbourList {
+                skin_m: self.skin_m,
+                builds: self.builds,
+                tablet_start: vec![0; tablet_count + 1],
+                ..Default::default()
+            };
+            return;
+        }
+        let max_radius = spheres.radius.iter().copied().fold(0.0, f64::max);
+        let (low, high) = bounding_box(&spheres.position);
+        let grid = Grid::new(low, high, 2.0 * max_radius + self.skin_m);
+        let cells = CellList::build(grid, &spheres.position);
+        let partners: Vec<Vec<u32>> = (0..spheres.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| cells.partners(i, spheres, self.skin_m))
+            .collect();
+        let mut pairs = Vec::with_capacity(partners.iter().map(Vec::len).sum());
+        for (i, list) in partners.iter().enumerate() {
+            pairs.extend(list.iter().map(|&j| [i as u32, j]));
+        }
+        self.history = carry_history(&self.pairs, &self.history, &pairs);
+        self.pairs = pairs;
+        self.reference.clone_from(&spheres.position);
+        self.index_by_tablet(spheres, tablet_count);
+    }
+
+    /// Builds the per-tablet CSR of pair entries.
+    fn index_by_tablet(&mut self, spheres: &Spheres, tablet_count: usize) {
+        let mut start = vec![0u32; tablet_count + 1];
+        for pair in &self.pairs {
+            for &s in pair {
+                start[spheres.owner[s as usize] as usize + 1] += 1;
+            }
+        }
+        for t in 0..tablet_count {
+            start[t + 1] += start[t];
+        }
+        let mut fill = start.clone();
+        let mut entries = vec![0u32; self.pairs.len() * 2];
+        for (k, pair) in self.pairs.iter().enumerate() {
+            for (side, &s) in pair.iter().enumerate() {
+                let t = spheres.owner[s as usize] as usize;
+                entries[fill[t] as usize] = ((k as u32) << 1) | side as u32;
+                fill[t] += 1;
+            }
+        }
+        self.tablet_start = start;
+        self.tablet_entries = entries;
+    }
+}
+
+/// The smallest box holding all `points`.
+fn bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
+    points.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(low, high), &p| (low.min(p), high.max(p)),
+    )
+}
+
+/// The history of each pair of `new_pairs`: taken from `old_pairs` where
+/// the pair was listed before, else empty. Both lists are sorted.
+fn carry_history(
+    old_pairs: &[[u32; 2]],
+    old_history: &[ContactHistory],
+    new_pairs: &[[u32; 2]],
+) -> Vec<ContactHistory> {
+    let mut history = Vec::with_capacity(new_pairs.len());
+    let mut k = 0;
+    for pair in new_pairs {
+        while k < old_pairs.len() && old_pairs[k] < *pair {
+            k += 1;
+        }
+        if k < old_pairs.len() && old_pairs[k] == *pair {
+            history.push(old_history[k]);
+        } else {
+            history.push(ContactHistory::default());
+        }
+    }
+    history
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn history_survives_a_rebuild_that_keeps_the_pair() {
+        let old = [[0, 5], [1, 2], [3, 4]];
+        let shear = |x| ContactHistory {
+            shear_m: DVec3::new(x, 0.0, 0.0),
+        };
+        let history = [shear(1.0), shear(2.0), shear(3.0)];
+        let new = [[0, 1], [1, 2], [3, 4], [4, 9]];
+        let carried = carry_history(&old, &history, &new);
+        assert_eq!(
+            carried,
+            vec![shear(0.0), shear(2.0), shear(3.0), shear(0.0)]
+        );
+    }
+}

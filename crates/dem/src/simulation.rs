@@ -1,0 +1,619 @@
+//! The simulation: state, one time step, and the stages of a run (fill,
+//! settle, rotate).
+
+use glam::{DQuat, DVec3};
+use pancoat_geometry::Pose;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::config::{DemConfig, MaterialsConfig, PanConfig};
+use crate::contact::PairLaw;
+use crate::error::DemError;
+use crate::forces::{pair_contact, wall_contact, PairOutput, WallHistory, WallOutput};
+use crate::material::{mix, Material};
+use crate::neighbour::NeighbourList;
+use crate::pan::{wall_overlap, Pan, Wall};
+use crate::rigid;
+use crate::state::{push_tablet, ShapeTemplate, Spheres, Tablets};
+use crate::timestep::TimeScales;
+use crate::validate;
+
+/// Standard gravity along -y, m/s^2.
+pub const GRAVITY_M_S2: DVec3 = DVec3::new(0.0, -9.81, 0.0);
+
+/// What the run is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    /// Inserting tablets and letting them fall.
+    Fill,
+    /// Waiting for the bed to come to rest.
+    Settle,
+    /// The pan rotates (the trajectory's time runs from here).
+    Rotate,
+}
+
+impl Stage {
+    /// Its name in the diagnostics.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Fill => "fill",
+            Stage::Settle => "settle",
+            Stage::Rotate => "rotate",
+        }
+    }
+}
+
+/// Everything needed to start a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationSetup {
+    /// The tablet shapes.
+    pub shapes: Vec<ShapeTemplate>,
+    /// Shape index of every tablet to insert (its length is the count).
+    pub tablet_shapes: Vec<u32>,
+    /// The pan.
+    pub pan: PanConfig,
+    /// Materials and pair coefficients (unscaled).
+    pub materials: MaterialsConfig,
+    /// Time stepping, stiffness, output, settling.
+    pub dem: DemConfig,
+    /// Seed of the random filling.
+    pub seed: u64,
+    /// Gravity, m/s^2.
+    pub gravity_m_s2: DVec3,
+}
+
+impl SimulationSetup {
+    /// `count` tablets of one shape, gravity along -y.
+    pub fn single_shape(
+        shape: ShapeTemplate,
+        count: usize,
+        pan: PanConfig,
+        materials: MaterialsConfig,
+        dem: DemConfig,
+        seed: u64,
+    ) -> Self {
+        SimulationSetup {
+            shapes: vec![shape],
+            tablet_shapes: vec![0; count],
+            pan,
+            materials,
+            dem,
+            seed,
+            gravity_m_s2: GRAVITY_M_S2,
+        }
+    }
+
+    /// The materials with both Young's moduli times the stiffness factor
+    /// (shear moduli scale alike, Poisson's ratios unchanged).
+    pub fn scaled_materials(&self) -> (Material, Material) {
+        let scale = self.dem.stiffness();
+        let scaled = |m: &Material| Material {
+            youngs_modulus_pa: m.youngs_modulus_pa * scale,
+            ..*m
+        };
+        (scaled(&self.materials.tablet), scaled(&self.materials.pan))
+    }
+
+    /// Checks every parameter (see [`crate::validate`]) and returns the
+    /// set-up's time scales.
+    pub fn validate(&self) -> Result<TimeScales, DemError> {
+        validate::validate(self)
+    }
+}
+
+/// The contact laws of the two kinds of pair, after mixing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLaws {
+    /// Tablet-tablet.
+    pub tablet_tablet: PairLaw,
+    /// Tablet-pan.
+    pub tablet_pan: PairLaw,
+}
+
+/// Per-interval figures of the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    /// Simulated time since the start of the run (filling), s.
+    pub run_time_s: f64,
+    /// Time since the start of rotation (`None` before), s.
+    pub rotation_time_s: Option<f64>,
+    /// The stage.
+    pub stage: Stage,
+    /// Tablets in the pan.
+    pub tablets: usize,
+    /// Translational plus rotational kinetic energy, J.
+    pub kinetic_energy_j: f64,
+    /// Sphere-sphere plus sphere-wall contacts.
+    pub contacts: usize,
+    /// Largest overlap over the smaller radius of the pair.
+    pub max_overlap_ratio: f64,
+    /// Time steps taken so far.
+    pub steps: u64,
+}
+
+/// The whole engine state; serialisable for checkpoints (scratch buffers
+/// are rebuilt on the next step).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Simulation {
+    /// Shape templates.
+    pub shapes: Vec<ShapeTemplate>,
+    /// The tablets.
+    pub tablets: Tablets,
+    /// Their spheres.
+    pub spheres: Spheres,
+    /// Pair list and sphere-sphere contact history.
+    pub neighbours: NeighbourList,
+    /// Sphere-wall contact history, one per sphere.
+    pub wall_history: Vec<WallHistory>,
+    /// The pan.
+    pub pan: Pan,
+    /// Contact laws.
+    pub laws: ContactLaws,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Gravity, m/s^2.
+    pub gravity_m_s2: DVec3,
+    /// Simulated time since the start of the run, s.
+    pub time_s: f64,
+    /// Run time at which rotation started, s.
+    pub rotation_start_s: Option<f64>,
+    /// Step count at which rotation started.
+    pub rotation_start_step: Option<u64>,
+    /// Steps taken.
+    pub step_count: u64,
+    /// The stage.
+    pub stage: Stage,
+    /// Shapes of the tablets still to insert.
+    pub pending: Vec<u32>,
+    /// The filling's random generator.
+    pub rng: ChaCha8Rng,
+    /// The run's DEM settings.
+    pub dem: DemConfig,
+    /// The time scales of the set-up.
+    pub time_scales: TimeScales,
+    #[serde(skip)]
+    pair_buffer: Vec<PairOutput>,
+    #[serde(skip)]
+    wall_buffer: Vec<WallOutput>,
+}
+
+impl Simulation {
+    /// Validates `setup` and makes an empty pan (tablets come with
+    /// [`Simulation::fill`] or [`Simulation::add_tablet`]).
+    pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
+        let time_scales = setup.validate()?;
+        let (tablet, pan_material) = setup.scaled_materials();
+        let laws = ContactLaws {
+            tablet_tablet: mix(&tablet, &tablet, &setup.materials.tablet_tablet),
+            tablet_pan: mix(&tablet, &pan_material, &setup.materials.tablet_pan),
+        };
+        let max_radius = setup
+            .shapes
+            .iter()
+            .map(ShapeTemplate::max_radius_m)
+            .fold(0.0, f64::max);
+        Ok(Simulation {
+            shapes: setup.shapes.clone(),
+            tablets: Tablets::default(),
+            spheres: Spheres::default(),
+            neighbours: NeighbourList::new(setup.dem.skin_fraction * max_radius),
+            wall_history: Vec::new(),
+            pan: Pan::from_config(&setup.pan),
+            laws,
+            dt_s: setup.dem.time_step(),
+            gravity_m_s2: setup.gravity_m_s2,
+            time_s: 0.0,
+            rotation_start_s: None,
+            rotation_start_step: None,
+            step_count: 0,
+            stage: Stage::Fill,
+            pending: setup.tablet_shapes.clone(),
+            rng: ChaCha8Rng::seed_from_u64(setup.seed),
+            dem: setup.dem,
+            time_scales,
+            pair_buffer: Vec::new(),
+            wall_buffer: Vec::new(),
+        })
+    }
+
+    /// Adds a tablet of shape `shape` whose MESH frame has pose `pose`, with
+    /// centre-of-mass velocity and world angular velocity.
+    pub fn add_tablet(&mut self, shape: u32, pose: Pose, velocity: DVec3, angular_velocity: DVec3) {
+        let template = &self.shapes[shape as usize];
+        let principal = Pose {
+            position: pose.transform_point(template.centroid_mesh_m),
+            orientation: (pose.orientation * template.principal_to_mesh).normalize(),
+        };
+        push_tablet(
+            &mut self.tablets,
+            &mut self.spheres,
+            template,
+            shape,
+            principal,
+            velocity,
+            angular_velocity,
+        );
+        let added = template.sphere_radii.len();
+        self.wall_history
+            .extend(std::iter::repeat_n(WallHistory::default(), added));
+    }
+
+    /// The pose of tablet `t`'s MESH frame (what the coating uses).
+    pub fn pose(&self, t: usize) -> Pose {
+        let template = &self.shapes[self.tablets.shape[t] as usize];
+        let orientation =
+            (self.tablets.orientation[t] * template.principal_to_mesh.inverse()).normalize();
+        Pose {
+            position: self.tablets.position[t] - orientation * template.centroid_mesh_m,
+            orientation,
+        }
+    }
+
+    /// Poses of all tablets (mesh frames).
+    pub fn poses(&self) -> Vec<Pose> {
+        (0..self.tablets.len()).map(|t| self.pose(t)).collect()
+    }
+
+    /// Time since the start of rotation, s (`None` before it starts):
+    /// steps since then times the time step, so frame times carry no
+    /// accumulated rounding.
+    pub fn rotation_time_s(&self) -> Option<f64> {
+        self.rotation_start_step
+            .map(|start| (self.step_count - start) as f64 * self.dt_s)
+    }
+
+    /// One velocity-Verlet step of `dt_s`, as its stages.
+    pub fn step(&mut self) {
+        self.kick_and_drift();
+        self.place_spheres();
+        self.refresh_neighbours();
+        self.contact_forces();
+        self.sum_loads_and_kick(Some(0.5 * self.dt_s));
+        self.time_s += self.dt_s;
+        self.step_count += 1;
+    }
+
+    /// First half kick (`v += F/m dt/2`, `L += T dt/2`), then the drift:
+    /// centres of mass move, tablets turn (free-rotor splitting,
+    /// [`crate::rigid`]), angular velocities follow.
+    fn kick_and_drift(&mut self) {
+        let (h, dt_s) = (0.5 * self.dt_s, self.dt_s);
+        let t = &mut self.tablets;
+        let state = t
+            .position
+            .par_iter_mut()
+            .zip(t.velocity.par_iter_mut())
+            .zip(t.orientation.par_iter_mut())
+            .zip(t.angular_momentum.par_iter_mut())
+            .zip(t.angular_velocity.par_iter_mut());
+        let loads = t
+            .force
+            .par_iter()
+            .zip(&t.torque)
+            .zip(&t.mass)
+            .zip(&t.principal_moments);
+        state.zip(loads).with_min_len(128).for_each(
+            |(((((x, v), q), l), w), (((f, tq), m), moments))| {
+                *v += *f * (h / m);
+                *l += *tq * h;
+                *x += *v * dt_s;
+                let mut body = q.inverse() * *l;
+                rigid::free_rotor_step(q, &mut body, *moments, dt_s);
+                *w = rigid::angular_velocity(*q, *l, *moments);
+            },
+        );
+    }
+
+    fn update_angular_velocities(&mut self) {
+        let t = &mut self.tablets;
+        t.angular_velocity
+            .par_iter_mut()
+            .zip(
+                t.orientation
+                    .par_iter()
+                    .zip(&t.angular_momentum)
+                    .zip(&t.principal_moments),
+            )
+            .with_min_len(256)
+            .for_each(|(w, ((q, l), moments))| *w = rigid::angular_velocity(*q, *l, *moments));
+    }
+
+    /// Sphere centres and velocities from their tablets' poses.
+    fn place_spheres(&mut self) {
+        let t = &self.tablets;
+        let s = &mut self.spheres;
+        s.position
+            .par_iter_mut()
+            .zip(s.velocity.par_iter_mut())
+            .zip(s.owner.par_iter().zip(&s.body_offset))
+            .with_min_len(512)
+            .for_each(|((x, v), (owner, offset))| {
+                let k = *owner as usize;
+                let arm = t.orientation[k] * *offset;
+                *x = t.position[k] + arm;
+                *v = t.velocity[k] + t.angular_velocity[k].cross(arm);
+            });
+    }
+
+    /// Rebuilds the pair list when a sphere moved more than half the skin.
+    fn refresh_neighbours(&mut self) {
+        if self.neighbours.needs_rebuild(&self.spheres) {
+            self.neighbours.rebuild(&self.spheres, self.tablets.len());
+        }
+    }
+
+    /// Forces and torques on every tablet: pairs, walls, gravity.
+    fn compute_forces(&mut self) {
+        self.contact_forces();
+        self.sum_loads_and_kick(None);
+    }
+
+    /// Pair and wall contact forces, side by side (one fork-join).
+    fn contact_forces(&mut self) {
+        let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
+        let (laws, dt_s) = (&self.laws, self.dt_s);
+        let (list, pair_buffer) = (&mut self.neighbours, &mut self.pair_buffer);
+        let (wall_history, wall_buffer) = (&mut self.wall_history, &mut self.wall_buffer);
+        rayon::join(
+            || {
+                pair_forces(
+                    list,
+                    pair_buffer,
+                    spheres,
+                    tablets,
+                    &laws.tablet_tablet,
+                    dt_s,
+                )
+            },
+            || {
+                let law = &laws.tablet_pan;
+                wall_forces(wall_history, wall_buffer, spheres, tablets, pan, law, dt_s);
+            },
+        );
+    }
+
+    /// Sums pair and wall contributions and gravity per tablet in a fixed
+    /// order (pair order, then sphere order), so the result is independent
+    /// of threads; then, with `kick = Some(h)`, the second half kick
+    /// `v += F/m h`, `L += T h` and the new angular velocity.
+    fn sum_loads_and_kick(&mut self, kick: Option<f64>) {
+        let t = &mut self.tablets;
+        let sums = LoadSums {
+            pairs: &self.pair_buffer,
+            walls: &self.wall_buffer,
+            list: &self.neighbours,
+            first_sphere: &t.first_sphere,
+            gravity: self.gravity_m_s2,
+        };
+        let state = t
+            .force
+            .par_iter_mut()
+            .zip(t.torque.par_iter_mut())
+            .zip(t.velocity.par_iter_mut())
+            .zip(t.angular_momentum.par_iter_mut())
+            .zip(t.angular_velocity.par_iter_mut());
+        let fixed = t
+            .mass
+            .par_iter()
+            .zip(&t.orientation)
+            .zip(&t.principal_moments);
+        state.zip(fixed).enumerate().with_min_len(128).for_each(
+            |(k, (((((force, torque), v), l), w), ((m, q), moments)))| {
+                let (f, tq) = sums.of_tablet(k, *m);
+                *force = f;
+                *torque = tq;
+                if let Some(h) = kick {
+                    *v += f * (h / m);
+                    *l += tq * h;
+                    *w = rigid::angular_velocity(*q, *l, *moments);
+                }
+            },
+        );
+    }
+
+    /// Brings the scratch buffers and forces up to date after tablets were
+    /// added or the state was read back.
+    pub fn prepare(&mut self) {
+        self.update_angular_velocities();
+        self.place_spheres();
+        self.neighbours.rebuild(&self.spheres, self.tablets.len());
+        self.compute_forces();
+    }
+
+    /// Runs `steps` steps.
+    pub fn run_steps(&mut self, steps: u64) {
+        for _ in 0..steps {
+            self.step();
+        }
+    }
+
+    /// Starts the pan turning; the trajectory's time 0.
+    pub fn start_rotation(&mut self) {
+        self.pan.omega_rad_s = self.pan.target_omega_rad_s;
+        self.rotation_start_s = Some(self.time_s);
+        self.rotation_start_step = Some(self.step_count);
+        self.stage = Stage::Rotate;
+    }
+
+    /// Steps per output interval (at least 1).
+    pub fn steps_per_output(&self) -> u64 {
+        ((self.dem.output_interval_s / self.dt_s).round() as u64).max(1)
+    }
+
+    /// Total kinetic energy, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.tablets.len())
+            .map(|t| self.tablets.kinetic_energy(t))
+            .sum()
+    }
+
+    /// Potential energy in gravity, `-sum m g . x`, J.
+    pub fn potential_energy(&self) -> f64 {
+        (0..self.tablets.len())
+            .map(|t| -self.tablets.mass[t] * self.gravity_m_s2.dot(self.tablets.position[t]))
+            .sum()
+    }
+
+    /// Elastic energy stored in the normal Hertz springs,
+    /// `sum 8/15 E* sqrt(R*) delta^(5/2)` over sphere-sphere and
+    /// sphere-wall contacts, J (the tangential springs are not counted).
+    pub fn elastic_energy(&self) -> f64 {
+        let s = &self.spheres;
+        let hertz = |law: &PairLaw, r_eff: f64, overlap: f64| {
+            8.0 / 15.0 * law.youngs_eff_pa * r_eff.sqrt() * overlap.powf(2.5)
+        };
+        let mut energy = 0.0;
+        for &[i, j] in &self.neighbours.pairs {
+            let (i, j) = (i as usize, j as usize);
+            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
+            if overlap > 0.0 {
+                let r_eff = crate::contact::effective_radius(s.radius[i], s.radius[j]);
+                energy += hertz(&self.laws.tablet_tablet, r_eff, overlap);
+            }
+        }
+        for k in 0..s.len() {
+            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
+                let overlap = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m;
+                if overlap > 0.0 {
+                    energy += hertz(&self.laws.tablet_pan, s.radius[k], overlap);
+                }
+            }
+        }
+        energy
+    }
+
+    /// The figures of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        let (contacts, max_overlap_ratio) = self.contact_statistics();
+        Diagnostics {
+            run_time_s: self.time_s,
+            rotation_time_s: self.rotation_time_s(),
+            stage: self.stage,
+            tablets: self.tablets.len(),
+            kinetic_energy_j: self.kinetic_energy(),
+            contacts,
+            max_overlap_ratio,
+            steps: self.step_count,
+        }
+    }
+
+    fn contact_statistics(&self) -> (usize, f64) {
+        let s = &self.spheres;
+        let mut contacts = 0;
+        let mut max_ratio: f64 = 0.0;
+        for &[i, j] in &self.neighbours.pairs {
+            let (i, j) = (i as usize, j as usize);
+            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
+            if overlap > 0.0 {
+                contacts += 1;
+                max_ratio = max_ratio.max(overlap / s.radius[i].min(s.radius[j]));
+            }
+        }
+        for k in 0..s.len() {
+            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
+                let overlap = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m;
+                if overlap > 0.0 {
+                    contacts += 1;
+                    max_ratio = max_ratio.max(overlap / s.radius[k]);
+                }
+            }
+        }
+        (contacts, max_ratio)
+    }
+
+    /// Whether every sphere is inside the pan (up to `tolerance_m`).
+    pub fn all_inside(&self, tolerance_m: f64) -> bool {
+        (0..self.spheres.len()).all(|k| {
+            self.pan
+                .contains(self.spheres.position[k], 0.0, -tolerance_m)
+        })
+    }
+
+    /// Unit quaternion check helper for tests: largest `| |q| - 1 |`.
+    pub fn max_quaternion_error(&self) -> f64 {
+        self.tablets
+            .orientation
+            .iter()
+            .map(|q: &DQuat| (q.length() - 1.0).abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// What the per-tablet sum of loads reads.
+struct LoadSums<'a> {
+    pairs: &'a [PairOutput],
+    walls: &'a [WallOutput],
+    list: &'a NeighbourList,
+    first_sphere: &'a [u32],
+    gravity: DVec3,
+}
+
+impl LoadSums<'_> {
+    /// Force and torque on tablet `k` of mass `mass_kg`: gravity, its pairs
+    /// in pair order, its spheres' wall contacts in sphere order.
+    fn of_tablet(&self, k: usize, mass_kg: f64) -> (DVec3, DVec3) {
+        let mut force = self.gravity * mass_kg;
+        let mut torque = DVec3::ZERO;
+        let entries = self.list.tablet_start[k] as usize..self.list.tablet_start[k + 1] as usize;
+        for &entry in &self.list.tablet_entries[entries] {
+            let out = &self.pairs[(entry >> 1) as usize];
+            if entry & 1 == 0 {
+                force += out.force;
+                torque += out.torque_i;
+            } else {
+                force -= out.force;
+                torque += out.torque_j;
+            }
+        }
+        let spheres = self.first_sphere[k] as usize..self.first_sphere[k + 1] as usize;
+        for wall in &self.walls[spheres] {
+            force += wall.force;
+            torque += wall.torque;
+        }
+        (force, torque)
+    }
+}
+
+/// Every listed pair's force and torques into `buffer`, updating histories.
+fn pair_forces(
+    list: &mut NeighbourList,
+    buffer: &mut Vec<PairOutput>,
+    spheres: &Spheres,
+    tablets: &Tablets,
+    law: &PairLaw,
+    dt_s: f64,
+) {
+    buffer.resize(list.pairs.len(), PairOutput::default());
+    list.pairs
+        .par_iter()
+        .zip(list.history.par_iter_mut())
+        .zip(buffer.par_iter_mut())
+        .with_min_len(512)
+        .for_each(|((pair, history), out)| {
+            *out = pair_contact(*pair, history, spheres, tablets, law, dt_s);
+        });
+}
+
+/// Every sphere's wall force and torque into `buffer`, updating histories.
+fn wall_forces(
+    history: &mut [WallHistory],
+    buffer: &mut Vec<WallOutput>,
+    spheres: &Spheres,
+    tablets: &Tablets,
+    pan: &Pan,
+    law: &PairLaw,
+    dt_s: f64,
+) {
+    buffer.resize(spheres.len(), WallOutput::default());
+    history
+        .par_iter_mut()
+        .zip(buffer.par_iter_mut())
+        .enumerate()
+        .with_min_len(512)
+        .for_each(|(s, (history, out))| {
+            *out = wall_contact(s, history, spheres, tablets, pan, law, dt_s);
+        });
+}

@@ -1,0 +1,309 @@
+//! The engine as a whole: tablets in the pan.
+
+mod common;
+
+use glam::DVec3;
+use pancoat_dem::contact::effective_radius;
+use pancoat_dem::material::mix;
+use pancoat_dem::{
+    DemConfig, DemError, MaterialsConfig, PairCoefficients, PanConfig, Preset, ShapeTemplate,
+    Simulation, SimulationSetup,
+};
+use pancoat_geometry::builtin_tablet;
+
+fn flat_tablet() -> ShapeTemplate {
+    let tablet = builtin_tablet("flat")
+        .expect("flat")
+        .build()
+        .expect("builds");
+    ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template")
+}
+
+fn quick_setup(count: usize, dem: DemConfig) -> SimulationSetup {
+    SimulationSetup::single_shape(
+        flat_tablet(),
+        count,
+        PanConfig::default(),
+        MaterialsConfig::default(),
+        dem,
+        11,
+    )
+}
+
+/// A single sphere resting on the pan floor: Hertz static overlap
+/// `(m g / (4/3 E* sqrt(R)))^(2/3)`, and it stays at rest.
+#[test]
+fn sphere_at_rest_on_the_floor_stays_at_rest_at_the_hertz_overlap() {
+    let radius = 0.0015;
+    let shape = ShapeTemplate::sphere(radius, 1300.0).expect("sphere");
+    let mass = shape.mass_kg;
+    let mut setup = SimulationSetup::single_shape(
+        shape,
+        0,
+        PanConfig::default(),
+        MaterialsConfig::default(),
+        DemConfig {
+            preset: Preset::Quick,
+            ..DemConfig::default()
+        },
+        1,
+    );
+    setup.dem.time_step_s = Some(1e-5);
+    let (tablet, pan) = setup.scaled_materials();
+    let law = mix(&tablet, &pan, &setup.materials.tablet_pan);
+    let mut sim = Simulation::new(&setup).expect("valid");
+    let floor = -PanConfig::default().radius_m();
+    let expected = (mass * 9.81
+        / (4.0 / 3.0 * law.youngs_eff_pa * effective_radius(radius, f64::INFINITY).sqrt()))
+    .powf(2.0 / 3.0);
+    let start = DVec3::new(0.0, floor + radius - expected, 0.0);
+    common::add(&mut sim, start, DVec3::ZERO, DVec3::ZERO);
+    sim.prepare();
+    sim.run_steps(100_000);
+    let position = sim.tablets.position[0];
+    let overlap = floor + radius - position.y;
+    assert!(
+        (overlap / expected - 1.0).abs() < 0.01,
+        "overlap {overlap:e} vs {expected:e}"
+    );
+    assert!(
+        (position - start).length() < 0.01 * expected,
+        "moved to {position}"
+    );
+    assert!(sim.tablets.velocity[0].length() < 1e-6);
+}
+
+/// A flat tablet laid on the floor comes to rest and stays there.
+#[test]
+fn tablet_on_the_floor_stays_at_rest() {
+    let mut sim = Simulation::new(&quick_setup(0, DemConfig::default())).expect("valid");
+    let floor = -PanConfig::default().radius_m();
+    let lying = glam::DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2);
+    let pose = pancoat_geometry::Pose {
+        position: DVec3::new(0.0, floor + 0.0025, 0.0),
+        orientation: lying,
+    };
+    sim.add_tablet(0, pose, DVec3::ZERO, DVec3::ZERO);
+    sim.prepare();
+    sim.run_steps(20_000);
+    let rested = sim.tablets.position[0];
+    sim.run_steps(20_000);
+    let drift = (sim.tablets.position[0] - rested).length();
+    assert!(drift < 1e-6, "drifted {drift:e} m");
+    assert!(
+        sim.tablets.velocity[0].length() < 1e-4,
+        "{}",
+        sim.tablets.velocity[0]
+    );
+    assert!(sim.all_inside(1e-4));
+}
+
+/// With e = 1 and mu = 0 the contacts are conservative: kinetic plus
+/// potential energy (gravity, from the pan floor, plus the Hertz springs'
+/// `8/15 E* sqrt(R*) delta^(5/2)`) stays within 1e-3 of the start.
+#[test]
+fn elastic_frictionless_bed_conserves_energy() {
+    let elastic = PairCoefficients {
+        friction: 0.0,
+        restitution: 1.0,
+    };
+    let mut setup = quick_setup(60, DemConfig::default());
+    setup.materials.tablet_tablet = elastic;
+    setup.materials.tablet_pan = elastic;
+    setup.dem.time_step_s = Some(2e-6);
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    let floor_energy: f64 =
+        sim.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
+    let total = |s: &Simulation| {
+        s.kinetic_energy() + s.potential_energy() + s.elastic_energy() + floor_energy
+    };
+    let start = total(&sim);
+    let mut max_kinetic: f64 = 0.0;
+    for _ in 0..100 {
+        sim.run_steps(1000);
+        max_kinetic = max_kinetic.max(sim.kinetic_energy());
+        let error = (total(&sim) - start).abs() / start;
+        assert!(
+            error < 1e-3,
+            "relative energy error {error:e} at t = {}",
+            sim.time_s
+        );
+    }
+    assert!(
+        max_kinetic > 0.1 * start,
+        "the tablets fell and bounced: {max_kinetic:e} of {start:e}"
+    );
+    assert!(sim.diagnostics().contacts > 0 || max_kinetic > 0.0);
+}
+
+fn short_run() -> Simulation {
+    let mut setup = quick_setup(120, DemConfig::default());
+    setup.dem.settle.max_time_s = 0.3;
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.settle(&mut |_| {});
+    sim.start_rotation();
+    sim.run_steps(2000);
+    sim
+}
+
+#[test]
+fn one_and_two_threads_give_identical_states() {
+    let run_with = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(short_run)
+    };
+    let (one, two) = (run_with(1), run_with(2));
+    assert!(one.diagnostics().contacts > 20, "{:?}", one.diagnostics());
+    assert!(one.tablets == two.tablets, "tablet states differ");
+    assert!(one.neighbours == two.neighbours, "contact histories differ");
+    assert!(
+        one.wall_history == two.wall_history,
+        "wall histories differ"
+    );
+}
+
+#[test]
+fn serialised_state_resumes_bit_identically() {
+    let mut sim = short_run();
+    let text = serde_json::to_string(&sim).expect("serialises");
+    let mut resumed: Simulation = serde_json::from_str(&text).expect("reads back");
+    sim.run_steps(300);
+    resumed.run_steps(300);
+    assert!(sim.tablets == resumed.tablets, "tablet states differ");
+    assert!(
+        sim.neighbours == resumed.neighbours,
+        "contact histories differ"
+    );
+}
+
+#[test]
+fn invalid_parameters_are_refused_with_the_key() {
+    let mut setup = quick_setup(10, DemConfig::default());
+    setup.materials.tablet_tablet.restitution = 1.5;
+    let error = Simulation::new(&setup).expect_err("restitution 1.5");
+    assert!(
+        error
+            .to_string()
+            .contains("materials.tablet_tablet.restitution"),
+        "{error}"
+    );
+
+    let mut setup = quick_setup(10, DemConfig::default());
+    setup.materials.tablet_pan.friction = -0.1;
+    assert!(Simulation::new(&setup)
+        .expect_err("negative friction")
+        .to_string()
+        .contains("tablet_pan.friction"));
+
+    let mut setup = quick_setup(10, DemConfig::default());
+    setup.pan.radius_mm = 0.0;
+    assert!(Simulation::new(&setup)
+        .expect_err("radius 0")
+        .to_string()
+        .contains("pan.radius_mm"));
+
+    let setup = quick_setup(5000, DemConfig::default());
+    assert!(matches!(
+        Simulation::new(&setup),
+        Err(DemError::TooManyTablets { .. })
+    ));
+
+    let mut setup = quick_setup(10, DemConfig::default());
+    setup.dem.time_step_s = Some(1e-3);
+    let error = Simulation::new(&setup).expect_err("dt too large");
+    assert!(
+        matches!(error, DemError::TimeStepTooLarge { .. }),
+        "{error}"
+    );
+    assert!(error.to_string().contains("largest allowed"), "{error}");
+}
+
+/// The study's time step 1e-6 s at E = 5 GPa is accepted for every
+/// built-in tablet, and 1e-5 s is refused.
+#[test]
+fn paper_preset_time_step_is_accepted() {
+    for name in ["biconvex", "flat", "ellipse", "star"] {
+        let tablet = builtin_tablet(name)
+            .expect("builtin")
+            .build()
+            .expect("builds");
+        let shape = ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template");
+        let dem = DemConfig {
+            preset: Preset::Paper,
+            ..DemConfig::default()
+        };
+        let setup = SimulationSetup::single_shape(
+            shape,
+            1000,
+            PanConfig::default(),
+            MaterialsConfig::default(),
+            dem,
+            1,
+        );
+        let scales = setup.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            scales.max_time_step_s >= 1e-6 && scales.max_time_step_s < 1e-5,
+            "{name}: {scales:?}"
+        );
+    }
+}
+
+/// 1000 study tablets, quick preset, 10 s of rotation: no tablet leaves.
+#[test]
+#[ignore = "heavy: run with --ignored (about 7-8 minutes in release on 2 cores)"]
+fn no_tablet_leaves_the_rotating_pan() {
+    let mut sim = Simulation::new(&quick_setup(1000, DemConfig::default())).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.settle(&mut |_| {});
+    sim.start_rotation();
+    let per_second = (1.0 / sim.dt_s).round() as u64;
+    for second in 0..10 {
+        for _ in 0..20 {
+            sim.run_steps(per_second / 20);
+            assert!(
+                sim.all_inside(1e-4),
+                "a sphere left the pan in second {second}"
+            );
+        }
+        assert!(sim.diagnostics().max_overlap_ratio < 0.2);
+    }
+}
+
+/// Poses map the tablet MESH frame to the world: the clump's spheres, given
+/// in the mesh frame by the geometry library, land on the engine's spheres.
+#[test]
+fn poses_map_the_mesh_frame_to_the_world() {
+    let tablet = builtin_tablet("ellipse")
+        .expect("ellipse")
+        .build()
+        .expect("builds");
+    let shape = ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template");
+    let setup = SimulationSetup::single_shape(
+        shape,
+        20,
+        PanConfig::default(),
+        MaterialsConfig::default(),
+        DemConfig::default(),
+        5,
+    );
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.run_steps(500);
+    for t in 0..sim.tablets.len() {
+        let pose = sim.pose(t);
+        let first = sim.tablets.sphere_range(t).start;
+        for (k, sphere) in tablet.clump.spheres.iter().enumerate() {
+            let world = pose.transform_point(sphere.centre);
+            let engine = sim.spheres.position[first + k];
+            assert!(
+                (world - engine).length() < 1e-12,
+                "tablet {t} sphere {k}: {world} vs {engine}"
+            );
+        }
+    }
+}

@@ -1,0 +1,111 @@
+//! Torque-free rigid clumps: conservation laws and the intermediate-axis
+//! (tennis-racket) instability.
+
+mod common;
+
+use common::{add, empty_simulation, materials};
+use glam::{DQuat, DVec3};
+use pancoat_dem::{Material, MaterialsConfig, PairCoefficients, ShapeTemplate};
+use pancoat_geometry::ClumpSphere;
+
+/// An asymmetric clump: three spheres, moments 1 : 2 : 3 (principal frame
+/// turned against the mesh frame, so the mesh/principal mapping is used).
+fn asymmetric_clump() -> ShapeTemplate {
+    let spheres = [
+        ClumpSphere {
+            centre: DVec3::new(0.002, 0.0, 0.0),
+            radius: 0.001,
+        },
+        ClumpSphere {
+            centre: DVec3::new(-0.002, 0.0, 0.0),
+            radius: 0.001,
+        },
+        ClumpSphere {
+            centre: DVec3::new(0.0, 0.001, 0.0),
+            radius: 0.001,
+        },
+    ];
+    let axes = DQuat::from_euler(glam::EulerRot::XYZ, 0.3, -0.7, 1.1);
+    ShapeTemplate::new(
+        "asymmetric",
+        2e-4,
+        DVec3::new(1e-9, 2e-9, 3e-9),
+        axes,
+        DVec3::ZERO,
+        &spheres,
+    )
+    .expect("valid clump")
+}
+
+/// Soft materials, so that the time-step check allows long steps (no
+/// contact happens in these tests).
+fn any_materials() -> MaterialsConfig {
+    let soft = Material {
+        youngs_modulus_pa: 1e5,
+        ..Material::study_tablet()
+    };
+    materials(soft, soft, PairCoefficients::study())
+}
+
+fn world_momentum_and_energy(sim: &pancoat_dem::Simulation) -> (DVec3, f64) {
+    (sim.tablets.angular_momentum[0], sim.kinetic_energy())
+}
+
+#[test]
+fn torque_free_clump_conserves_energy_and_angular_momentum() {
+    let mut sim = empty_simulation(asymmetric_clump(), any_materials(), 1e-5);
+    add(
+        &mut sim,
+        DVec3::ZERO,
+        DVec3::ZERO,
+        DVec3::new(3.0, -1.0, 2.0),
+    );
+    sim.prepare();
+    let (momentum_0, energy_0) = world_momentum_and_energy(&sim);
+    for _ in 0..100 {
+        sim.run_steps(1000);
+        let (momentum, energy) = world_momentum_and_energy(&sim);
+        assert!(
+            (energy / energy_0 - 1.0).abs() < 1e-6,
+            "energy {energy} vs {energy_0}"
+        );
+        let drift = (momentum - momentum_0).length() / momentum_0.length();
+        assert!(drift < 1e-6, "angular momentum drift {drift}");
+        assert!(sim.max_quaternion_error() < 1e-12);
+    }
+    // The body really tumbled: the world angular velocity is not constant.
+    let omega = sim.tablets.angular_velocity[0];
+    assert!(
+        (omega - DVec3::new(3.0, -1.0, 2.0)).length() > 0.1,
+        "omega {omega}"
+    );
+}
+
+/// Spins about principal axis `axis` at 10 rad/s with a 1e-4 perturbation
+/// and returns the smallest body-frame spin component along that axis seen
+/// over 4 s, relative to the start.
+fn min_spin_fraction(axis: usize) -> f64 {
+    let clump = asymmetric_clump();
+    let principal_to_mesh = clump.principal_to_mesh;
+    let mut sim = empty_simulation(clump, any_materials(), 1e-4);
+    let mut body = DVec3::splat(1e-3);
+    body[axis] = 10.0;
+    // World omega for a mesh frame aligned with the world.
+    add(&mut sim, DVec3::ZERO, DVec3::ZERO, principal_to_mesh * body);
+    sim.prepare();
+    let mut smallest: f64 = 1.0;
+    for _ in 0..400 {
+        sim.run_steps(100);
+        let q = sim.tablets.orientation[0];
+        let body_omega = q.inverse() * sim.tablets.angular_velocity[0];
+        smallest = smallest.min(body_omega[axis] / 10.0);
+    }
+    smallest
+}
+
+#[test]
+fn rotation_about_the_intermediate_axis_is_unstable() {
+    assert!(min_spin_fraction(1) < -0.5, "intermediate axis should flip");
+    assert!(min_spin_fraction(0) > 0.99, "minor axis is stable");
+    assert!(min_spin_fraction(2) > 0.99, "major axis is stable");
+}
