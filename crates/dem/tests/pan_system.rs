@@ -255,7 +255,7 @@ fn paper_preset_time_step_is_accepted() {
 
 /// 1000 study tablets, quick preset, 10 s of rotation: no tablet leaves.
 #[test]
-#[ignore = "heavy: run with --ignored (about 7-8 minutes in release on 2 cores)"]
+#[ignore = "heavy: run with --ignored (about 5 minutes in release on 2 cores)"]
 fn no_tablet_leaves_the_rotating_pan() {
     let mut sim = Simulation::new(&quick_setup(1000, DemConfig::default())).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");

@@ -28,6 +28,8 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// The main job: simulate, coat, analyse and report, in one command.
     Run(commands::run::RunArgs),
+    /// Run the study's four shapes and compare with its values and claims.
+    Reproduce(commands::reproduce::ReproduceArgs),
     /// The built-in tablets: table, JSON, mesh and clump export.
     Shapes(commands::shapes::ShapesArgs),
     /// Trajectories: info, and conversion between .pctraj, CSV and LIGGGHTS/LAMMPS dumps.
@@ -36,6 +38,8 @@ enum Command {
     Export(commands::export::ExportArgs),
     /// Spray a trajectory (image method, ray sampler) and analyse the cap-to-band coating.
     Coat(commands::coat::CoatArgs),
+    /// Coat one trajectory at many spray angles; find where cap and band coat equally.
+    Sweep(commands::sweep::SweepArgs),
     /// Print the default study config, or check a config file.
     Config(commands::config_cmd::ConfigArgs),
 }
@@ -46,10 +50,12 @@ fn main() -> ExitCode {
         // commands: dispatch
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Run(args) => commands::run::run(args),
+        Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Shapes(args) => commands::shapes::run(args),
         Command::Trajectory(args) => commands::trajectory::run(args),
         Command::Export(args) => commands::export::run(args),
         Command::Coat(args) => commands::coat::run(args),
+        Command::Sweep(args) => commands::sweep::run(args),
         Command::Config(args) => commands::config_cmd::run(args),
     };
     match result {

@@ -92,7 +92,7 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
-    let mut source = FrameSource::open(&args)?;
+    let mut source = FrameSource::open(&args.trajectory, &args.import)?;
     let header = source.header().clone();
     let scene = scene_of(&header)?;
     let frame_interval_s = args.frame_interval.unwrap_or(header.frame_interval_s);
@@ -197,18 +197,22 @@ fn numbers(text: &str, count: usize) -> anyhow::Result<Vec<f64>> {
 }
 
 /// Frames streamed from a `.pctraj`, or held after importing another format.
-enum FrameSource {
+/// Frames from a native trajectory (read on demand) or an imported one.
+pub enum FrameSource {
+    /// A `.pctraj` file, read frame by frame.
     Native(Box<TrajectoryReader>, TrajectoryHeader),
+    /// An imported file, held in memory.
     Loaded(TrajectoryHeader, Vec<Frame>),
 }
 
 impl FrameSource {
-    fn open(args: &CoatArgs) -> anyhow::Result<Self> {
-        let options = args.import.options()?;
+    /// Opens `trajectory` in any format the trajectory crate reads.
+    pub fn open(trajectory: &Path, import: &ImportArgs) -> anyhow::Result<Self> {
+        let options = import.options()?;
         let native = options.format.is_none_or(|f| f == InputFormat::Native)
-            && TrajectoryReader::open(&args.trajectory).is_ok();
+            && TrajectoryReader::open(trajectory).is_ok();
         if native {
-            let reader = TrajectoryReader::open(&args.trajectory)?;
+            let reader = TrajectoryReader::open(trajectory)?;
             let mut header = reader.header().clone();
             if let Some(choice) = &options.shape {
                 let record = shape_record(choice)?;
@@ -218,7 +222,7 @@ impl FrameSource {
             }
             return Ok(FrameSource::Native(Box::new(reader), header));
         }
-        let (header, frames, report) = load_trajectory_with_report(&args.trajectory, &options)?;
+        let (header, frames, report) = load_trajectory_with_report(trajectory, &options)?;
         eprintln!(
             "read {} frames ({:?}); {}",
             frames.len(),
@@ -228,20 +232,23 @@ impl FrameSource {
         Ok(FrameSource::Loaded(header, frames))
     }
 
-    fn header(&self) -> &TrajectoryHeader {
+    /// The trajectory's header.
+    pub fn header(&self) -> &TrajectoryHeader {
         match self {
             FrameSource::Native(_, header) | FrameSource::Loaded(header, _) => header,
         }
     }
 
-    fn frame_count(&self) -> usize {
+    /// Number of frames.
+    pub fn frame_count(&self) -> usize {
         match self {
             FrameSource::Native(reader, _) => reader.frame_count(),
             FrameSource::Loaded(_, frames) => frames.len(),
         }
     }
 
-    fn frame(&mut self, index: usize) -> anyhow::Result<Frame> {
+    /// Frame `index`.
+    pub fn frame(&mut self, index: usize) -> anyhow::Result<Frame> {
         match self {
             FrameSource::Native(reader, _) => Ok(reader.read_frame(index)?),
             FrameSource::Loaded(_, frames) => Ok(frames[index].clone()),

@@ -4,7 +4,9 @@
 pub mod coat;
 pub mod config_cmd;
 pub mod export;
+pub mod reproduce;
 pub mod run;
 pub mod shapes;
 pub mod simulate;
+pub mod sweep;
 pub mod trajectory;

@@ -56,35 +56,48 @@ const RAY_STUDY_PIXELS: u32 = 40;
 
 /// Runs `pancoat run`.
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let started = Instant::now();
     let config = load_config(&args)?;
+    run_study(&config, &args.out, args.reuse_trajectory, args.quiet)?;
+    Ok(())
+}
+
+/// The whole pipeline for `config` into `out`: DEM (unless `reuse` finds a
+/// trajectory there), coating, `coating.json`, `results.json`, `report.html`.
+/// Returns the coating results of the configured set-ups.
+pub fn run_study(
+    config: &StudyConfig,
+    out: &Path,
+    reuse: bool,
+    quiet: bool,
+) -> anyhow::Result<CoatingResults> {
+    let started = Instant::now();
     let setups = config.spray_setups()?;
     for setup in &setups {
         setup
             .validate(Some(&config.pan_record()))
             .context("in the config's [[spray]] set-ups")?;
     }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let mut stage_wall_s = Vec::new();
-    let existing = args.out.join("trajectory.pctraj");
-    let outcome = if args.reuse_trajectory && existing.exists() {
+    let existing = out.join("trajectory.pctraj");
+    let outcome = if reuse && existing.exists() {
         eprintln!("reusing {}", existing.display());
         None
     } else {
         let t = Instant::now();
-        let outcome = simulate_study(&config, &args.out, args.quiet)?;
+        let outcome = simulate_study(config, out, quiet)?;
         stage_wall_s.push(("DEM".to_string(), t.elapsed().as_secs_f64()));
         Some(outcome)
     };
     let trajectory = outcome.as_ref().map_or(existing, |o| o.trajectory.clone());
     let t = Instant::now();
-    let coated = coat(&trajectory, &setups, args.quiet)?;
+    let coated = coat(&trajectory, &setups, quiet)?;
     stage_wall_s.push(("coating".to_string(), t.elapsed().as_secs_f64()));
-    write_coating_files(&args.out, &trajectory.display().to_string(), &coated.main)?;
+    write_coating_files(out, &trajectory.display().to_string(), &coated.main)?;
     let tablet = config.build_tablet()?;
     let t = Instant::now();
-    let provenance = provenance(&config, outcome.as_ref(), &coated, stage_wall_s.clone());
+    let provenance = provenance(config, outcome.as_ref(), &coated, stage_wall_s);
     let input = ReportInput {
         provenance,
         tablet: &tablet,
@@ -93,12 +106,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         snapshots: coated.snapshots,
         ray_study: coated.ray_study,
     };
-    write_report(&args.out, &input)?;
-    if !args.quiet {
+    write_report(out, &input)?;
+    if !quiet {
         eprintln!("report written in {:.1} s", t.elapsed().as_secs_f64());
     }
-    print_summary(&args.out, &coated.main, started.elapsed().as_secs_f64());
-    Ok(())
+    print_summary(out, &coated.main, started.elapsed().as_secs_f64());
+    Ok(coated.main)
 }
 
 fn load_config(args: &RunArgs) -> anyhow::Result<StudyConfig> {
