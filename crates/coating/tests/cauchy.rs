@@ -10,6 +10,7 @@ use glam::DVec3;
 use pancoat_coating::analysis::relative_standard_deviation;
 use pancoat_coating::rng::SplitMix64;
 use pancoat_coating::{ShapeModel, SpraySetup};
+use pancoat_geometry::reference::icosphere;
 use pancoat_geometry::Pose;
 
 const FRAMES: usize = 30;

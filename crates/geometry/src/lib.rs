@@ -20,6 +20,7 @@ pub mod mass;
 pub mod mesh;
 pub mod outline;
 pub mod pose;
+pub mod reference;
 pub mod shapes;
 pub mod tablet;
 

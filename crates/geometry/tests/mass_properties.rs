@@ -3,7 +3,8 @@
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use pancoat_geometry::{mass_properties, Resolution, Surface, TabletMesh, TabletShape};
+use pancoat_geometry::reference::icosphere;
+use pancoat_geometry::{mass_properties, Resolution, TabletShape};
 
 #[test]
 fn cylinder_inertia_matches_closed_form() {
@@ -36,75 +37,6 @@ fn cylinder_inertia_matches_closed_form() {
     // The axial moment is the largest, and its principal axis is z.
     let axes = glam::DMat3::from_quat(props.principal_axes);
     assert!(axes.z_axis.z.abs() > 1.0 - 1e-9);
-}
-
-/// An icosphere of radius `r`, subdivided `levels` times, vertices on the sphere.
-fn icosphere(r: f64, levels: u32) -> TabletMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut vertices: Vec<DVec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
-    .collect();
-    let mut triangles: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..levels {
-        let mut midpoints = std::collections::HashMap::new();
-        let mut mid = |a: u32, b: u32, vertices: &mut Vec<DVec3>| {
-            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                vertices.push(((vertices[a as usize] + vertices[b as usize]) / 2.0).normalize());
-                vertices.len() as u32 - 1
-            })
-        };
-        let mut next = Vec::new();
-        for [a, b, c] in triangles {
-            let (ab, bc, ca) = (
-                mid(a, b, &mut vertices),
-                mid(b, c, &mut vertices),
-                mid(c, a, &mut vertices),
-            );
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        triangles = next;
-    }
-    let tags = vec![Surface::Cap; triangles.len()];
-    TabletMesh {
-        vertices: vertices.into_iter().map(|v| v * r).collect(),
-        triangles,
-        tags,
-    }
 }
 
 #[test]

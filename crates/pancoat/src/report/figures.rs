@@ -342,9 +342,8 @@ fn rsd_surface(input: &ReportInput<'_>) -> Result<Figure> {
                 above.push((a, beta));
             }
         }
-        below.reverse();
-        below.extend(above);
         series.push(Series::line(format!("RSD {level}"), below));
+        series.push(Series::line("", above));
     }
     series.push(Series::reference(
         "alpha = beta (RSD 0)",

@@ -31,7 +31,7 @@ pub enum Mark {
 /// One named series of (x, y) points.
 #[derive(Debug, Clone)]
 pub struct Series {
-    /// Legend label.
+    /// Legend label (empty: no legend entry, e.g. a second branch of a curve).
     pub label: String,
     /// The points.
     pub points: Vec<(f64, f64)>,
@@ -169,8 +169,13 @@ impl Chart {
         X: Ranged<ValueType = f64>,
         Y: Ranged<ValueType = f64>,
     {
-        for (k, series) in self.series.iter().enumerate() {
-            let colour = PALETTE[k % PALETTE.len()];
+        let mut colour_index = 0usize;
+        for series in &self.series {
+            // A series without a label continues the previous one's colour.
+            if !series.label.is_empty() {
+                colour_index += 1;
+            }
+            let colour = PALETTE[colour_index.saturating_sub(1) % PALETTE.len()];
             let points: Vec<(f64, f64)> = series
                 .points
                 .iter()
@@ -189,9 +194,11 @@ impl Chart {
                 ),
             }
             .map_err(|e| anyhow!("{e:?}"))?;
-            anno.label(series.label.clone()).legend(move |(x, y)| {
-                Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
-            });
+            if !series.label.is_empty() {
+                anno.label(series.label.clone()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 4), (x + 14, y + 4)], colour.filled())
+                });
+            }
         }
         chart
             .configure_series_labels()
