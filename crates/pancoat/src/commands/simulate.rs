@@ -87,6 +87,7 @@ pub fn simulate_study(
     let note = summary(config, &setup, &sim);
     if !quiet {
         eprintln!("{note}");
+        eprintln!("{}", estimate(config, &setup, &sim));
     }
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
@@ -186,6 +187,35 @@ fn summary(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> S
         scales.rayleigh_s,
         scales.hertz_s,
         config.dem.duration(),
+    )
+}
+
+/// Throughput of the engine measured on the 2-core reference machine with
+/// `crates/dem/examples/bench_pan.rs` (2 threads), sphere-steps per second.
+const REFERENCE_SPHERE_STEPS_PER_S: f64 = 1.3e7;
+
+/// The estimated wall time of the DEM, from the step count and the
+/// reference throughput (scaled by the threads available, up to 2).
+fn estimate(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> String {
+    let spheres: usize = setup
+        .tablet_shapes
+        .iter()
+        .map(|&s| setup.shapes[s as usize].sphere_radii.len())
+        .sum();
+    let simulated_s = config.dem.duration() + 0.5;
+    let steps = simulated_s / sim.dt_s;
+    let threads = rayon::current_num_threads().clamp(1, 2) as f64;
+    let seconds = steps * spheres as f64 / (REFERENCE_SPHERE_STEPS_PER_S * threads / 2.0);
+    let (value, unit) = if seconds > 7200.0 {
+        (seconds / 3600.0, "hours")
+    } else if seconds > 120.0 {
+        (seconds / 60.0, "minutes")
+    } else {
+        (seconds, "seconds")
+    };
+    format!(
+        "estimated DEM time: about {value:.1} {unit} ({steps:.2e} steps x {spheres} spheres at ~{:.1e} sphere-steps/s)",
+        REFERENCE_SPHERE_STEPS_PER_S * threads / 2.0
     )
 }
 
