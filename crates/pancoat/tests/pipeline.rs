@@ -1,0 +1,134 @@
+//! The whole pipeline through the binary on a small case: `run` writes the
+//! trajectory, coating.json, results.json and a report with every figure;
+//! `sweep` and `coat` read the trajectory it wrote.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn pancoat(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pancoat"))
+        .args(args)
+        .output()
+        .expect("pancoat runs")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pancoat-pipeline-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn run_writes_every_output_and_the_report_holds_every_figure() {
+    let out = temp("run");
+    let out_str = out.to_str().expect("utf-8 path");
+    let output = pancoat(&[
+        "run",
+        "--tablets",
+        "80",
+        "--duration",
+        "0.4",
+        "--out",
+        out_str,
+        "--quiet",
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    for file in [
+        "trajectory.pctraj",
+        "diagnostics.csv",
+        "coating.json",
+        "results.json",
+        "report.html",
+    ] {
+        assert!(out.join(file).exists(), "{file} missing");
+    }
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("parses");
+    let setups = results["coating"]["setups"].as_array().expect("setups");
+    assert_eq!(setups.len(), 2);
+    for (setup, angle) in setups.iter().zip([30.0, 60.0]) {
+        assert_eq!(setup["spray_angle_deg"].as_f64(), Some(angle));
+        let sprayed = setup["sprayed_volume_m3"].as_f64().expect("sprayed");
+        let deposited = setup["deposited_volume_m3"].as_f64().expect("deposited");
+        let missed = setup["missed_volume_m3"].as_f64().expect("missed");
+        assert!(sprayed > 0.0 && ((deposited + missed) - sprayed).abs() <= 1e-9 * sprayed);
+    }
+    assert!(results["provenance"]["config_hash"]
+        .as_str()
+        .is_some_and(|h| h.len() == 16));
+    let html = std::fs::read_to_string(out.join("report.html")).expect("html");
+    let figures = html.matches("<figure class=\"fig\"").count();
+    assert!(figures >= 12, "{figures} figures");
+    assert!(html.contains("data:image/png;base64,") && html.contains("<svg"));
+    assert!(
+        !html.contains("http://") || html.contains("http://www.w3.org"),
+        "the report must open offline"
+    );
+
+    let trajectory = out.join("trajectory.pctraj");
+    let trajectory = trajectory.to_str().expect("utf-8");
+    let sweep = pancoat(&[
+        "sweep",
+        trajectory,
+        "--spray-angle",
+        "20:80:20",
+        "--pixels",
+        "100",
+    ]);
+    assert!(
+        sweep.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sweep.stderr)
+    );
+    let table = String::from_utf8_lossy(&sweep.stdout);
+    assert_eq!(
+        table
+            .lines()
+            .filter(|l| l.trim_start().starts_with(['2', '4', '6', '8']))
+            .count(),
+        4,
+        "{table}"
+    );
+
+    let coat_out = temp("coat");
+    let coat = pancoat(&[
+        "coat",
+        trajectory,
+        "--spray-angle",
+        "45",
+        "--out",
+        coat_out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        coat.status.success(),
+        "{}",
+        String::from_utf8_lossy(&coat.stderr)
+    );
+    assert!(coat_out.join("coating.json").exists());
+}
+
+#[test]
+fn a_nozzle_outside_the_pan_is_refused_before_any_work() {
+    let dir = temp("bad");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let config = dir.join("bad.toml");
+    std::fs::write(
+        &config,
+        "[[spray]]\nspray_angle_deg = 30.0\nnozzle_mm = [0.0, 50.0, 0.0]\n",
+    )
+    .expect("write");
+    let out = dir.join("out");
+    let output = pancoat(&[
+        "run",
+        config.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--quiet",
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("nozzle_mm"), "{stderr}");
+    assert!(!out.exists(), "no work may start: {}", out.display());
+}
