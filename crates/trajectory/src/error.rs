@@ -7,7 +7,7 @@ use pancoat_geometry::GeometryError;
 #[derive(Debug, thiserror::Error)]
 pub enum TrajectoryError {
     /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
+    #[error("cannot read or write {path}")]
     Io {
         /// The file.
         path: String,
