@@ -14,8 +14,9 @@
 //!   partner to this body, `v_n` negative while approaching),
 //! - tangential force `F_t = -k_t s - gamma_t v_t`, where the history `s`
 //!   accumulates `v_t dt` and is projected onto the current tangent plane;
-//!   when `k_t |s| > mu |F_n|` the force is capped at `mu |F_n|` (no damping)
-//!   and `s` is rescaled to match it.
+//!   when `|F_t| > mu |F_n|` the total tangential force (spring and
+//!   damping) is capped at `mu |F_n|` and `s` is reset so that it gives
+//!   exactly that force (as LIGGGHTS does).
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -130,8 +131,11 @@ struct TangentialLaw {
     limit: f64,
 }
 
-/// Mindlin spring with history, capped at the Coulomb limit (history
-/// rescaled so that `k_t |s| = mu |F_n|`).
+/// Mindlin spring with history plus tangential damping, the total capped at
+/// the Coulomb limit as LIGGGHTS does: when `|F_t| > mu |F_n|` the force is
+/// scaled down to the limit and the history set so that spring and damping
+/// give exactly that force, `s' = (limit / |F_t|) (s + gamma_t v_t / k_t) -
+/// gamma_t v_t / k_t`.
 fn tangential_force(
     shear_m: &mut DVec3,
     v_t: DVec3,
@@ -141,14 +145,19 @@ fn tangential_force(
 ) -> DVec3 {
     let mut shear = *shear_m + v_t * dt_s;
     shear -= shear.dot(normal) * normal;
-    let spring = -law.stiffness * shear;
-    let spring_magnitude = spring.length();
-    let force = if spring_magnitude > law.limit {
-        let ratio = law.limit / spring_magnitude;
-        shear *= ratio;
-        spring * ratio
+    let damping_force = -law.damping * v_t;
+    let total = -law.stiffness * shear + damping_force;
+    let magnitude = total.length();
+    let force = if magnitude > law.limit {
+        let capped = total * (law.limit / magnitude);
+        shear = if law.stiffness > 0.0 {
+            -(capped - damping_force) / law.stiffness
+        } else {
+            DVec3::ZERO
+        };
+        capped
     } else {
-        spring - law.damping * v_t
+        total
     };
     *shear_m = shear;
     force

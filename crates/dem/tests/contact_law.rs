@@ -245,3 +245,97 @@ fn normal_tangential(speed: f64, angle_deg: f64) -> (f64, f64) {
     let angle = f64::to_radians(angle_deg);
     (speed * angle.cos(), speed * angle.sin())
 }
+
+/// The state of the reference solution of an oblique sphere-wall impact.
+#[derive(Clone, Copy)]
+struct Impact {
+    overlap: f64,
+    overlap_rate: f64,
+    tangential_velocity: f64,
+    spin: f64,
+    spring: f64,
+}
+
+/// An independent solution of Chung & Ooi test 4 in the sticking regime: the
+/// Hertz-Mindlin point-contact equations of a sphere on a flat wall (normal
+/// Hertz with restitution damping, tangential Mindlin spring with damping and
+/// the Coulomb cap), integrated on their own with a step 100 times finer than
+/// the engine's. This is how the theory curves of the sticking regime (Maw,
+/// Barber & Fawcett) are obtained: the regime has no closed form.
+fn reference_impact(v_n: f64, v_t: f64, mu: f64, e: f64, dt: f64) -> (f64, f64) {
+    use pancoat_dem::contact::damping_beta;
+    let (sphere, wall) = (alumina(), aluminium());
+    let radius: f64 = 0.0025;
+    let mass = sphere.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+    let inertia = 0.4 * mass * radius * radius;
+    let compliance = |m: &Material| (1.0 - m.poisson_ratio.powi(2)) / m.youngs_modulus_pa;
+    let shear = |m: &Material| {
+        2.0 * (2.0 - m.poisson_ratio) * (1.0 + m.poisson_ratio) / m.youngs_modulus_pa
+    };
+    let youngs = 1.0 / (compliance(&sphere) + compliance(&wall));
+    let shear_modulus = 1.0 / (shear(&sphere) + shear(&wall));
+    let damping = -2.0 * (5.0f64 / 6.0).sqrt() * damping_beta(e);
+    let mut s = Impact {
+        overlap: 0.0,
+        overlap_rate: v_n,
+        tangential_velocity: v_t,
+        spin: 0.0,
+        spring: 0.0,
+    };
+    for _ in 0..100_000_000u64 {
+        let root = (radius * s.overlap.max(0.0)).sqrt();
+        let normal_force = 4.0 / 3.0 * youngs * root * s.overlap
+            + damping * (2.0 * youngs * root * mass).sqrt() * s.overlap_rate;
+        let contact_velocity = s.tangential_velocity - radius * s.spin;
+        let stiffness_t = 8.0 * shear_modulus * root;
+        s.spring += contact_velocity * dt;
+        let mut force_t =
+            -stiffness_t * s.spring - damping * (stiffness_t * mass).sqrt() * contact_velocity;
+        let limit = mu * normal_force.abs();
+        if force_t.abs() > limit {
+            let damping_force = -damping * (stiffness_t * mass).sqrt() * contact_velocity;
+            force_t *= limit / force_t.abs();
+            s.spring = -(force_t - damping_force) / stiffness_t;
+        }
+        s.overlap_rate -= normal_force / mass * dt;
+        s.overlap += s.overlap_rate * dt;
+        s.tangential_velocity += force_t / mass * dt;
+        s.spin -= radius * force_t / inertia * dt;
+        if s.overlap <= 0.0 {
+            return (s.tangential_velocity, s.spin);
+        }
+    }
+    panic!("the reference contact did not end");
+}
+
+/// Chung & Ooi test 4 in the sticking regime (incidence 2 to 10 degrees from
+/// the normal): the engine's rebound tangential velocity matches the
+/// independent Hertz-Mindlin solution within 1 %, and its spin within 2 % of
+/// the rolling spin `5/7 v_t / R` (in this regime the spin is the small
+/// difference of opposing tangential impulses, so the rolling spin is its
+/// natural scale). The reference is converged: its step changed 1000-fold
+/// moves the spin by under 1 % of the rolling spin.
+#[test]
+fn oblique_impact_in_the_sticking_regime_matches_the_hertz_mindlin_solution() {
+    let (mu, e, speed, radius) = (0.092, 0.98, 3.9, 0.0025);
+    let pair = PairCoefficients {
+        friction: mu,
+        restitution: e,
+    };
+    for angle_deg in [2.0, 5.0, 10.0] {
+        let (v_n, v_t) = normal_tangential(speed, angle_deg);
+        let (after, omega) = wall_impact(aluminium(), pair, DVec3::new(v_t, 0.0, v_n));
+        let (reference_vt, reference_spin) = reference_impact(v_n, v_t, mu, e, 2e-11);
+        let rolling_spin = 5.0 / 7.0 * v_t / radius;
+        let spin = -omega.y;
+        assert!(
+            (after.x / reference_vt - 1.0).abs() < 0.01,
+            "{angle_deg} deg: v_t' {} vs reference {reference_vt}",
+            after.x
+        );
+        assert!(
+            (spin - reference_spin).abs() < 0.02 * rolling_spin,
+            "{angle_deg} deg: spin {spin} vs reference {reference_spin} (rolling {rolling_spin})"
+        );
+    }
+}
