@@ -23,15 +23,7 @@ const PAN: PanRecord = PanRecord {
 
 fn random_rotation(rng: &mut SplitMix64) -> DQuat {
     let (u1, u2, u3) = (rng.next_f64(), rng.next_f64(), rng.next_f64());
-    let tau = std::f64::consts::TAU;
-    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    DQuat::from_xyzw(
-        a * (tau * u2).sin(),
-        a * (tau * u2).cos(),
-        b * (tau * u3).sin(),
-        b * (tau * u3).cos(),
-    )
-    .normalize()
+    pancoat_geometry::uniform_rotation(u1, u2, u3)
 }
 
 /// 1000 tablets from the bottom of the pan upwards, 6 mm apart, jittered

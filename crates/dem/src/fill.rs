@@ -5,7 +5,7 @@
 //! until its mean kinetic energy per tablet is below `1/2 m v^2` at
 //! `dem.settle.speed_m_s` (or `dem.settle.max_time_s` has passed).
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 use pancoat_geometry::Pose;
 use rand::Rng;
 
@@ -116,15 +116,7 @@ impl Simulation {
             rng.gen_range(low.z..high.z),
         );
         let (u1, u2, u3): (f64, f64, f64) = (rng.gen(), rng.gen(), rng.gen());
-        let tau = std::f64::consts::TAU;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        let orientation = DQuat::from_xyzw(
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-            b * (tau * u3).cos(),
-        )
-        .normalize();
+        let orientation = pancoat_geometry::uniform_rotation(u1, u2, u3);
         Pose {
             position,
             orientation,

@@ -28,7 +28,7 @@ pub use clump::{fit_clump, Clump, ClumpOptions, ClumpSphere};
 pub use io::{export_mesh, import_mesh, ImportOptions, MeshFormat};
 pub use mass::{mass_properties, MassProperties};
 pub use mesh::{Surface, TabletMesh, TaggedAreas};
-pub use pose::Pose;
+pub use pose::{uniform_rotation, Pose};
 pub use shapes::{Resolution, TabletShape};
 pub use tablet::{
     builtin_tablet, builtin_tablets, BuiltinTablet, Tablet, STUDY_DENSITY_KG_M3, STUDY_VOLUME_M3,

@@ -53,15 +53,7 @@ pub fn tilted(gamma: f64) -> DQuat {
 /// A uniformly random rotation (Shoemake's method).
 pub fn random_rotation(rng: &mut SplitMix64) -> DQuat {
     let (u1, u2, u3) = (rng.next_f64(), rng.next_f64(), rng.next_f64());
-    let tau = std::f64::consts::TAU;
-    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-    DQuat::from_xyzw(
-        a * (tau * u2).sin(),
-        a * (tau * u2).cos(),
-        b * (tau * u3).sin(),
-        b * (tau * u3).cos(),
-    )
-    .normalize()
+    pancoat_geometry::uniform_rotation(u1, u2, u3)
 }
 
 /// A random bed: tablets on a jittered lattice in a slab below the nozzle

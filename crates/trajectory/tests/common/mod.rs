@@ -36,14 +36,7 @@ impl Rng {
     /// A uniformly random unit quaternion (Shoemake).
     pub fn rotation(&mut self) -> DQuat {
         let (u1, u2, u3) = (self.unit(), self.unit(), self.unit());
-        let tau = std::f64::consts::TAU;
-        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
-        DQuat::from_xyzw(
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-            b * (tau * u3).cos(),
-        )
+        pancoat_geometry::uniform_rotation(u1, u2, u3)
     }
     pub fn pose(&mut self, scale: f64) -> Pose {
         Pose {
