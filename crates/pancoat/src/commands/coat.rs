@@ -93,37 +93,58 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     let mut source = FrameSource::open(&args.trajectory, &args.import)?;
-    let header = source.header().clone();
-    let scene = scene_of(&header)?;
-    let frame_interval_s = args.frame_interval.unwrap_or(header.frame_interval_s);
-    let options = CoatingOptions {
-        frame_interval_s,
-        pan: header.pan,
-    };
-    let mut coater = Coater::new(scene, setups, options)?;
-    let count = source.frame_count();
-    if count == 0 {
-        bail!(
-            "{}: the trajectory holds no frames",
-            args.trajectory.display()
-        );
-    }
-    for index in 0..count {
-        let frame = source.frame(index)?;
-        if args.png_frame == Some(index) {
-            write_pngs(&coater, &frame, index, &args.out)?;
-        }
-        coater
-            .add_frame(frame.time_s, &frame.poses)
-            .with_context(|| format!("{}", args.trajectory.display()))?;
-        if index % 100 == 99 || index + 1 == count {
-            eprintln!("coated {}/{count} frames", index + 1);
-        }
-    }
+    let coater = coat_frames(
+        &mut source,
+        &args.trajectory,
+        setups,
+        args.frame_interval,
+        |index, frame, coater| {
+            if args.png_frame == Some(index) {
+                write_pngs(coater, frame, index, &args.out)?;
+            }
+            let count = coater.frames();
+            if index % 100 == 99 {
+                eprintln!("coated {count} frames");
+            }
+            Ok(())
+        },
+    )?;
+    eprintln!("coated {} frames", coater.frames());
     let results = coater.results();
     write_outputs(&args, &results)?;
     print_summary(&results);
     Ok(())
+}
+
+/// Sprays every frame of `source` (named `trajectory` in errors) with
+/// `setups`, one pass for all of them; `frame_interval_s` overrides the
+/// trajectory's Delta t of Eq. 18. `after_frame(index, frame, coater)` runs
+/// after each frame is sprayed (progress, snapshots, pictures).
+pub fn coat_frames(
+    source: &mut FrameSource,
+    trajectory: &Path,
+    setups: Vec<SpraySetup>,
+    frame_interval_s: Option<f64>,
+    mut after_frame: impl FnMut(usize, &Frame, &Coater) -> anyhow::Result<()>,
+) -> anyhow::Result<Coater> {
+    let header = source.header().clone();
+    let options = CoatingOptions {
+        frame_interval_s: frame_interval_s.unwrap_or(header.frame_interval_s),
+        pan: header.pan,
+    };
+    let mut coater = Coater::new(scene_of(&header)?, setups, options)?;
+    let count = source.frame_count();
+    if count == 0 {
+        bail!("{}: the trajectory holds no frames", trajectory.display());
+    }
+    for index in 0..count {
+        let frame = source.frame(index)?;
+        coater
+            .add_frame(frame.time_s, &frame.poses)
+            .with_context(|| format!("{}", trajectory.display()))?;
+        after_frame(index, &frame, &coater)?;
+    }
+    Ok(coater)
 }
 
 /// The set-ups from `--setups FILE` or from the flags.
@@ -206,6 +227,13 @@ pub enum FrameSource {
 }
 
 impl FrameSource {
+    /// Opens a native `.pctraj` file, to be read frame by frame.
+    pub fn native(trajectory: &Path) -> anyhow::Result<Self> {
+        let reader = TrajectoryReader::open(trajectory)?;
+        let header = reader.header().clone();
+        Ok(FrameSource::Native(Box::new(reader), header))
+    }
+
     /// Opens `trajectory` in any format the trajectory crate reads.
     pub fn open(trajectory: &Path, import: &ImportArgs) -> anyhow::Result<Self> {
         let options = import.options()?;

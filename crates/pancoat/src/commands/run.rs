@@ -9,11 +9,10 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use pancoat_coating::{Coater, CoatingOptions, CoatingResults, SpraySetup};
+use pancoat_coating::{CoatingResults, SpraySetup};
 use pancoat_dem::Preset;
-use pancoat_trajectory::TrajectoryReader;
 
-use super::coat::{scene_of, write_coating_files};
+use super::coat::{coat_frames, write_coating_files, FrameSource};
 use super::simulate::{simulate_study, SimulationOutcome};
 use crate::config::StudyConfig;
 use crate::report::{write_report, BedSnapshot, Provenance, RayCountPoint, ReportInput};
@@ -164,6 +163,9 @@ fn ray_study_setups(setups: &[SpraySetup]) -> Vec<SpraySetup> {
 /// Frames at which the bed is pictured (Fig. 5): a quarter, half, three
 /// quarters of the way and the last.
 fn snapshot_frames(count: usize) -> Vec<usize> {
+    if count == 0 {
+        return Vec::new();
+    }
     let mut frames: Vec<usize> = [0.25, 0.5, 0.75, 1.0]
         .iter()
         .map(|f| ((count as f64 * f).ceil() as usize).clamp(1, count) - 1)
@@ -173,42 +175,34 @@ fn snapshot_frames(count: usize) -> Vec<usize> {
 }
 
 fn coat(trajectory: &Path, setups: &[SpraySetup], quiet: bool) -> anyhow::Result<Coated> {
-    let mut reader = TrajectoryReader::open(trajectory)?;
-    let header = reader.header().clone();
+    let mut source = FrameSource::native(trajectory)?;
+    let count = source.frame_count();
     let main_count = setups.len();
     let mut all = setups.to_vec();
     all.extend(ray_study_setups(setups));
-    let options = CoatingOptions {
-        frame_interval_s: header.frame_interval_s,
-        pan: header.pan,
-    };
-    let mut coater = Coater::new(scene_of(&header)?, all, options)?;
-    let count = reader.frame_count();
-    anyhow::ensure!(
-        count > 0,
-        "{}: the trajectory holds no frames",
-        trajectory.display()
-    );
     let pictured = snapshot_frames(count);
     let bar = stage_bar("coating", count as u64, quiet);
     let mut snapshots = Vec::new();
-    for index in 0..count {
-        let frame = reader.read_frame(index)?;
-        coater
-            .add_frame(frame.time_s, &frame.poses)
-            .with_context(|| trajectory.display().to_string())?;
-        if pictured.contains(&index) {
-            let thickness_m = (0..main_count)
-                .map(|k| coater.thickness(k).to_vec())
-                .collect();
-            snapshots.push(BedSnapshot {
-                time_s: frame.time_s,
-                poses: frame.poses,
-                thickness_m,
-            });
-        }
-        bar.inc(1);
-    }
+    let coater = coat_frames(
+        &mut source,
+        trajectory,
+        all,
+        None,
+        |index, frame, coater| {
+            if pictured.contains(&index) {
+                let thickness_m = (0..main_count)
+                    .map(|k| coater.thickness(k).to_vec())
+                    .collect();
+                snapshots.push(BedSnapshot {
+                    time_s: frame.time_s,
+                    poses: frame.poses.clone(),
+                    thickness_m,
+                });
+            }
+            bar.inc(1);
+            Ok(())
+        },
+    )?;
     bar.finish_and_clear();
     let mut results = coater.results();
     let extra = results.setups.split_off(main_count);

@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use clap::Args;
-use pancoat_coating::{Coater, CoatingOptions, SetupResult, SpraySetup};
+use pancoat_coating::{SetupResult, SpraySetup};
 use pancoat_geometry::io::write_atomically;
 use serde::Serialize;
 
-use super::coat::{scene_of, FrameSource};
+use super::coat::{coat_frames, FrameSource};
 use super::trajectory::ImportArgs;
 
 /// Arguments of `pancoat sweep`.
@@ -196,23 +196,14 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         })
         .collect();
     let mut source = FrameSource::open(&args.trajectory, &args.import)?;
-    let header = source.header().clone();
-    let options = CoatingOptions {
-        frame_interval_s: header.frame_interval_s,
-        pan: header.pan,
-    };
-    let mut coater = Coater::new(scene_of(&header)?, setups, options)?;
-    let count = source.frame_count();
-    if count == 0 {
-        bail!(
-            "{}: the trajectory holds no frames",
-            args.trajectory.display()
-        );
-    }
-    for index in 0..count {
-        let frame = source.frame(index)?;
-        coater.add_frame(frame.time_s, &frame.poses)?;
-    }
+    let coater = coat_frames(
+        &mut source,
+        &args.trajectory,
+        setups,
+        None,
+        |_, _, _| Ok(()),
+    )?;
+    let count = coater.frames();
     let results = coater.results();
     let points: Vec<SweepPoint> = results
         .setups
