@@ -61,9 +61,10 @@ struct ExportArgs {
     spheres: Option<usize>,
 }
 
-/// One row of the table; also the JSON object.
+/// A tablet's summary: one row of the table, the JSON object of
+/// `--json`, and the `tablet` entry of a run's `results.json`.
 #[derive(Debug, Serialize)]
-struct ShapeRow {
+pub struct ShapeRow {
     name: String,
     dimensions_mm: String,
     triangles: usize,
@@ -78,7 +79,8 @@ struct ShapeRow {
 }
 
 impl ShapeRow {
-    fn of(tablet: &Tablet) -> Self {
+    /// The summary of `tablet`, in mm, mg and mm^2.
+    pub fn of(tablet: &Tablet) -> Self {
         let areas = tablet.areas();
         ShapeRow {
             name: tablet.name.clone(),

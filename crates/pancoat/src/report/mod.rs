@@ -13,6 +13,8 @@ use pancoat_geometry::{Pose, Tablet};
 use pancoat_trajectory::PanRecord;
 use serde::Serialize;
 
+use crate::commands::shapes::ShapeRow;
+
 /// Where the numbers came from.
 #[derive(Debug, Clone, Serialize)]
 pub struct Provenance {
@@ -114,45 +116,11 @@ pub fn fit_power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
 #[derive(Debug, Serialize)]
 struct ResultsJson<'a> {
     provenance: &'a Provenance,
-    tablet: TabletJson,
+    tablet: ShapeRow,
     pan: PanRecord,
     coating: &'a CoatingResults,
     ray_study: &'a [RayCountPoint],
     inter_tablet_cov_fit: Vec<Option<PowerLaw>>,
-}
-
-#[derive(Debug, Serialize)]
-struct TabletJson {
-    name: String,
-    dimensions_mm: String,
-    volume_mm3: f64,
-    mass_mg: f64,
-    cap_area_mm2: f64,
-    band_area_mm2: f64,
-    cap_band_area_ratio: f64,
-    triangles: usize,
-    spheres: usize,
-    clump_volume_error: f64,
-}
-
-fn tablet_json(tablet: &Tablet) -> TabletJson {
-    let areas = tablet.areas();
-    TabletJson {
-        name: tablet.name.clone(),
-        dimensions_mm: tablet
-            .shape
-            .as_ref()
-            .map(|s| s.dimensions())
-            .unwrap_or_else(|| "imported".into()),
-        volume_mm3: tablet.mass.volume_m3 * 1e9,
-        mass_mg: tablet.mass.mass_kg * 1e6,
-        cap_area_mm2: areas.cap_m2 * 1e6,
-        band_area_mm2: areas.band_m2 * 1e6,
-        cap_band_area_ratio: areas.cap_band_ratio(),
-        triangles: tablet.mesh.triangle_count(),
-        spheres: tablet.clump.spheres.len(),
-        clump_volume_error: tablet.clump.volume_error,
-    }
 }
 
 /// The inter-tablet CoV fit of each set-up (over t >= 1 s).
@@ -179,7 +147,7 @@ pub fn write_report(dir: &Path, input: &ReportInput<'_>) -> Result<()> {
     let fits = cov_fits(input.coating);
     let json = ResultsJson {
         provenance: &input.provenance,
-        tablet: tablet_json(input.tablet),
+        tablet: ShapeRow::of(input.tablet),
         pan: input.pan,
         coating: input.coating,
         ray_study: &input.ray_study,
