@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::TangentialCap;
 use crate::material::{Material, PairCoefficients};
 
 /// The pan: a horizontal cylinder along z with flat end walls.
@@ -165,6 +166,10 @@ pub struct DemConfig {
     /// Verlet skin of the neighbour list, as a fraction of the largest
     /// sphere radius.
     pub skin_fraction: f64,
+    /// Which part of the tangential force the Coulomb limit caps:
+    /// `spring` (default, LIGGGHTS 3.x as in the study) or `total` (LAMMPS
+    /// `gran/hertz/history`); see [`crate::contact`].
+    pub tangential_cap: TangentialCap,
     /// Settling criteria.
     pub settle: SettleConfig,
 }
@@ -179,6 +184,7 @@ impl Default for DemConfig {
             output_interval_s: 0.05,
             max_rayleigh_fraction: crate::timestep::DEFAULT_RAYLEIGH_FRACTION,
             skin_fraction: 0.3,
+            tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),
         }
     }

@@ -1,7 +1,8 @@
 //! The contact law: Hertz normal force, Mindlin tangential force with
 //! history, Coulomb limit with history rescaling and viscous damping set from
-//! the coefficient of restitution, as LIGGGHTS `gran model hertz tangential
-//! history` (the model of the study, Section 3.1 and Table 2).
+//! the coefficient of restitution: LIGGGHTS 3.x `gran model hertz tangential
+//! history` (the model of the study, Section 3.1 and Table 2), with the LAMMPS
+//! `gran/hertz/history` cap as an option.
 //!
 //! With overlap `delta`, effective radius `R*`, mass `m*`, Young's modulus
 //! `E*` and shear modulus `G*` of the pair:
@@ -12,11 +13,19 @@
 //!   `gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*)`,
 //! - normal force `F_n = k_n delta - gamma_n v_n` (along the normal from the
 //!   partner to this body, `v_n` negative while approaching),
-//! - tangential force `F_t = -k_t s - gamma_t v_t`, where the history `s`
-//!   accumulates `v_t dt` and is projected onto the current tangent plane;
-//!   when `|F_t| > mu |F_n|` the total tangential force (spring and
-//!   damping) is capped at `mu |F_n|` and `s` is reset so that it gives
-//!   exactly that force (as LIGGGHTS does).
+//! - the history `s` accumulates `v_t dt` and is projected onto the current
+//!   tangent plane; the tangential force is `F_t = -k_t s - gamma_t v_t`,
+//!   limited by Coulomb's `mu |F_n|` in one of two ways ([`TangentialCap`]):
+//!   - [`TangentialCap::Spring`] (default; LIGGGHTS 3.x,
+//!     `src/tangential_model_history.h`): the spring alone, `k_t |s|`, is
+//!     compared with `mu |F_n|`. When it is larger the contact slides: the
+//!     force is the spring scaled to `mu |F_n|`, the history is rescaled to
+//!     give it, and the damping term is dropped. Otherwise the damping is
+//!     added, and the total may then exceed `mu |F_n|`.
+//!   - [`TangentialCap::Total`] (LAMMPS `gran/hertz/history`,
+//!     `src/GRANULAR/pair_gran_hooke_history.cpp`): the total, spring plus
+//!     damping, is compared with `mu |F_n|` and scaled down to it, and the
+//!     history is set so that spring and damping give exactly that force.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -35,6 +44,35 @@ pub struct PairLaw {
     /// `beta = ln e / sqrt(ln^2 e + pi^2)` from the restitution coefficient
     /// `e` (0 for `e = 1`).
     pub damping_beta: f64,
+    /// How the Coulomb limit is applied (see the module's documentation).
+    #[serde(default)]
+    pub tangential_cap: TangentialCap,
+}
+
+/// Which part of the tangential force the Coulomb limit `mu |F_n|` caps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TangentialCap {
+    /// LIGGGHTS 3.x (`src/tangential_model_history.h`), the study's code:
+    /// the spring `k_t |s|` is compared with the limit; sliding rescales
+    /// the spring and the history and drops the damping, sticking adds the
+    /// damping on top (the total may exceed the limit).
+    #[default]
+    Spring,
+    /// LAMMPS `gran/hertz/history` (`pair_gran_hooke_history.cpp`): spring
+    /// plus damping is capped at the limit, and the history is set so that
+    /// both together give the capped force.
+    Total,
+}
+
+impl TangentialCap {
+    /// Its name in configs: `spring` or `total`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TangentialCap::Spring => "spring",
+            TangentialCap::Total => "total",
+        }
+    }
 }
 
 /// `beta = ln e / sqrt(ln^2 e + pi^2)` for a restitution coefficient `e` in
@@ -117,25 +155,24 @@ pub fn contact_force(
             stiffness: stiffness_t,
             damping: gamma_t,
             limit: law.friction * force_n.abs(),
+            cap: law.tangential_cap,
         },
         dt_s,
     );
     force_n * n + tangential
 }
 
-/// Stiffness, damping and Coulomb limit of the tangential spring.
+/// Stiffness, damping, Coulomb limit and cap form of the tangential spring.
 #[derive(Debug, Clone, Copy)]
 struct TangentialLaw {
     stiffness: f64,
     damping: f64,
     limit: f64,
+    cap: TangentialCap,
 }
 
-/// Mindlin spring with history plus tangential damping, the total capped at
-/// the Coulomb limit as LIGGGHTS does: when `|F_t| > mu |F_n|` the force is
-/// scaled down to the limit and the history set so that spring and damping
-/// give exactly that force, `s' = (limit / |F_t|) (s + gamma_t v_t / k_t) -
-/// gamma_t v_t / k_t`.
+/// Mindlin spring with history plus tangential damping under the Coulomb
+/// limit (see [`TangentialCap`]); updates the history and returns the force.
 fn tangential_force(
     shear_m: &mut DVec3,
     v_t: DVec3,
@@ -145,19 +182,35 @@ fn tangential_force(
 ) -> DVec3 {
     let mut shear = *shear_m + v_t * dt_s;
     shear -= shear.dot(normal) * normal;
+    let spring = -law.stiffness * shear;
     let damping_force = -law.damping * v_t;
-    let total = -law.stiffness * shear + damping_force;
-    let magnitude = total.length();
-    let force = if magnitude > law.limit {
-        let capped = total * (law.limit / magnitude);
-        shear = if law.stiffness > 0.0 {
-            -(capped - damping_force) / law.stiffness
-        } else {
-            DVec3::ZERO
-        };
-        capped
-    } else {
-        total
+    let force = match law.cap {
+        TangentialCap::Spring => {
+            let spring_magnitude = spring.length();
+            if spring_magnitude > law.limit {
+                // Sliding: the spring is scaled to the limit, no damping.
+                let sliding = spring * (law.limit / spring_magnitude);
+                shear = -sliding / law.stiffness;
+                sliding
+            } else {
+                spring + damping_force
+            }
+        }
+        TangentialCap::Total => {
+            let total = spring + damping_force;
+            let magnitude = total.length();
+            if magnitude > law.limit {
+                let capped = total * (law.limit / magnitude);
+                shear = if law.stiffness > 0.0 {
+                    -(capped - damping_force) / law.stiffness
+                } else {
+                    DVec3::ZERO
+                };
+                capped
+            } else {
+                total
+            }
+        }
     };
     *shear_m = shear;
     force

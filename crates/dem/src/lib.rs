@@ -27,6 +27,7 @@ pub mod timestep;
 pub mod validate;
 
 pub use config::{DemConfig, MaterialsConfig, PanConfig, Preset, SettleConfig};
+pub use contact::TangentialCap;
 pub use error::DemError;
 pub use material::{Material, PairCoefficients};
 pub use simulation::{Diagnostics, Simulation, SimulationSetup, Stage, GRAVITY_M_S2};

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{damping_beta, PairLaw};
+use crate::contact::{damping_beta, PairLaw, TangentialCap};
 
 /// An elastic material.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -64,7 +64,8 @@ impl PairCoefficients {
 /// Mixes two materials and the pair's coefficients into the contact law's
 /// parameters: `1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2`,
 /// `1/G* = 2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2` (as LIGGGHTS), and
-/// `beta` from `e`.
+/// `beta` from `e`; the Coulomb cap is the default
+/// ([`TangentialCap::Spring`], LIGGGHTS 3.x).
 pub fn mix(a: &Material, b: &Material, pair: &PairCoefficients) -> PairLaw {
     let compliance = |m: &Material| (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus_pa;
     let shear_compliance = |m: &Material| {
@@ -75,5 +76,6 @@ pub fn mix(a: &Material, b: &Material, pair: &PairCoefficients) -> PairLaw {
         shear_eff_pa: 1.0 / (shear_compliance(a) + shear_compliance(b)),
         friction: pair.friction,
         damping_beta: damping_beta(pair.restitution),
+        tangential_cap: TangentialCap::default(),
     }
 }

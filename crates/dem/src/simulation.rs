@@ -186,9 +186,16 @@ impl Simulation {
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
         let (tablet, pan_material) = setup.scaled_materials();
+        let cap = setup.dem.tangential_cap;
         let laws = ContactLaws {
-            tablet_tablet: mix(&tablet, &tablet, &setup.materials.tablet_tablet),
-            tablet_pan: mix(&tablet, &pan_material, &setup.materials.tablet_pan),
+            tablet_tablet: PairLaw {
+                tangential_cap: cap,
+                ..mix(&tablet, &tablet, &setup.materials.tablet_tablet)
+            },
+            tablet_pan: PairLaw {
+                tangential_cap: cap,
+                ..mix(&tablet, &pan_material, &setup.materials.tablet_pan)
+            },
         };
         let max_radius = setup
             .shapes

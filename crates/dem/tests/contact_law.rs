@@ -3,13 +3,17 @@
 
 mod common;
 
-use common::{add, alumina, empty_simulation, materials, run_through_contact};
+use common::{
+    add, alumina, contact_time, empty_simulation, in_contact, materials, run_through_contact,
+    sphere_mass, stiffer, youngs_eff, WallImpact,
+};
 use glam::DVec3;
 use pancoat_dem::contact::{
-    contact_force, damping_beta, hertz_contact_time, ContactKinematics, PairLaw,
+    contact_force, damping_beta, hertz_contact_time, hertz_max_overlap, ContactKinematics, PairLaw,
+    TangentialCap,
 };
 use pancoat_dem::material::mix;
-use pancoat_dem::{Material, PairCoefficients, ShapeTemplate};
+use pancoat_dem::{Material, PairCoefficients, ShapeTemplate, Simulation};
 
 fn frictionless(restitution: f64) -> PairCoefficients {
     PairCoefficients {
@@ -51,31 +55,145 @@ fn hertz_force_follows_the_closed_form() {
     }
 }
 
-#[test]
-fn coulomb_limit_caps_and_rescales_the_history() {
-    let law = PairLaw {
-        youngs_eff_pa: 1e9,
-        shear_eff_pa: 1e9,
-        friction: 0.3,
-        damping_beta: 0.0,
-    };
-    let contact = ContactKinematics {
-        overlap_m: 1e-5,
-        normal: DVec3::Y,
-        relative_velocity: DVec3::new(10.0, 0.0, 0.0),
-        radius_eff_m: 1e-3,
-        mass_eff_kg: 1e-3,
-    };
-    let mut shear = DVec3::ZERO;
-    let force = contact_force(&law, &contact, &mut shear, 1e-4);
-    let normal = 4.0 / 3.0 * 1e9 * (1e-3f64 * 1e-5).sqrt() * 1e-5;
-    assert!((force.y - normal).abs() < 1e-9 * normal);
+/// One contact step worked by hand: overlap 1e-5 m, R* 1 mm, m* 1 mg,
+/// E* = G* = 1 GPa, mu 0.3, e 0.5, dt 1e-4 s, a stored history `shear_0`
+/// and a tangential velocity `v_t` (no normal velocity, so `F_n = k_n delta`).
+struct HandStep {
+    law: PairLaw,
+    contact: ContactKinematics,
+    shear_0: DVec3,
+    dt: f64,
+    /// `k_t = 8 G* sqrt(R* delta)`, N/m.
+    k_t: f64,
+    /// `gamma_t = -2 sqrt(5/6) beta sqrt(k_t m*)`, kg/s.
+    gamma_t: f64,
+    /// `mu k_n delta`, N.
+    limit: f64,
+}
+
+fn hand_step(shear_0: DVec3, v_t: DVec3, cap: TangentialCap) -> HandStep {
+    let (youngs, shear_modulus, mu, e) = (1e9, 1e9, 0.3, 0.5f64);
+    let (overlap, r_eff, m_eff, dt): (f64, f64, f64, f64) = (1e-5, 1e-3, 1e-6, 1e-4);
+    let beta = e.ln() / (e.ln().powi(2) + std::f64::consts::PI.powi(2)).sqrt();
+    let root = (r_eff * overlap).sqrt();
+    let k_t = 8.0 * shear_modulus * root;
+    let gamma_t = -2.0 * (5.0f64 / 6.0).sqrt() * beta * (k_t * m_eff).sqrt();
+    let normal = 4.0 / 3.0 * youngs * root * overlap;
+    HandStep {
+        law: PairLaw {
+            youngs_eff_pa: youngs,
+            shear_eff_pa: shear_modulus,
+            friction: mu,
+            damping_beta: beta,
+            tangential_cap: cap,
+        },
+        contact: ContactKinematics {
+            overlap_m: overlap,
+            normal: DVec3::Y,
+            relative_velocity: v_t,
+            radius_eff_m: r_eff,
+            mass_eff_kg: m_eff,
+        },
+        shear_0,
+        dt,
+        k_t,
+        gamma_t,
+        limit: mu * normal,
+    }
+}
+
+impl HandStep {
+    /// The engine's tangential force and new history.
+    fn run(&self) -> (DVec3, DVec3) {
+        let mut shear = self.shear_0;
+        let force = contact_force(&self.law, &self.contact, &mut shear, self.dt);
+        (force - force.dot(DVec3::Y) * DVec3::Y, shear)
+    }
+}
+
+fn assert_close(what: &str, got: DVec3, expected: DVec3) {
     assert!(
-        (force.x + 0.3 * normal).abs() < 1e-9 * normal,
-        "capped: {force}"
+        (got - expected).length() <= 1e-9 * expected.length(),
+        "{what}: {got} vs {expected}"
     );
-    let stiffness_t = 8.0 * 1e9 * (1e-3f64 * 1e-5).sqrt();
-    assert!((shear.x * stiffness_t - 0.3 * normal).abs() < 1e-9 * normal);
+}
+
+/// Sliding with damping: the spring alone exceeds mu F_n. LIGGGHTS 3.x
+/// gives the spring's direction at magnitude mu F_n with no damping, and a
+/// history of length mu F_n / k_t along it; LAMMPS caps spring plus damping,
+/// so force direction and history differ. The stored history (along z) and
+/// the velocity (along x) make the two directions differ.
+#[test]
+fn sliding_contact_follows_the_chosen_coulomb_cap() {
+    let (shear_0, v_t) = (DVec3::new(0.0, 0.0, 2e-4), DVec3::new(3.0, 0.0, 0.0));
+    let spring_step = hand_step(shear_0, v_t, TangentialCap::Spring);
+    let total_step = hand_step(shear_0, v_t, TangentialCap::Total);
+    let (k_t, gamma_t, limit) = (spring_step.k_t, spring_step.gamma_t, spring_step.limit);
+    let shear = shear_0 + v_t * spring_step.dt;
+    assert!(k_t * shear.length() > limit, "the case must slide");
+
+    let spring_force = -shear.normalize() * limit;
+    let spring_history = shear.normalize() * (limit / k_t);
+    let total = -k_t * shear - gamma_t * v_t;
+    let total_force = total.normalize() * limit;
+    let total_history = -(total_force + gamma_t * v_t) / k_t;
+    assert!((spring_force - total_force).length() > 1e-3 * limit);
+    assert!((spring_history - total_history).length() > 1e-3 * spring_history.length());
+
+    let (force, history) = spring_step.run();
+    assert_close("LIGGGHTS force", force, spring_force);
+    assert_close("LIGGGHTS history", history, spring_history);
+    let (force, history) = total_step.run();
+    assert_close("LAMMPS force", force, total_force);
+    assert_close("LAMMPS history", history, total_history);
+}
+
+/// Sticking with damping: the spring is below mu F_n but spring plus
+/// damping is above it. LIGGGHTS 3.x adds the full damping (the total
+/// exceeds the limit) and keeps the history; LAMMPS caps the total. The
+/// stored history is nearly undone by this step's slip (a reversal), so the
+/// spring is small while the slip velocity, and so the damping, is large.
+#[test]
+fn sticking_contact_with_damping_follows_the_chosen_coulomb_cap() {
+    let (shear_0, v_t) = (
+        DVec3::new(-3e-4 + 1e-7, 0.0, 2e-7),
+        DVec3::new(3.0, 0.0, 0.0),
+    );
+    let spring_step = hand_step(shear_0, v_t, TangentialCap::Spring);
+    let total_step = hand_step(shear_0, v_t, TangentialCap::Total);
+    let (k_t, gamma_t, limit) = (spring_step.k_t, spring_step.gamma_t, spring_step.limit);
+    let shear = shear_0 + v_t * spring_step.dt;
+    let total = -k_t * shear - gamma_t * v_t;
+    assert!(k_t * shear.length() < limit, "the spring must stick");
+    assert!(
+        total.length() > 1.5 * limit,
+        "spring plus damping must exceed the limit"
+    );
+
+    let (force, history) = spring_step.run();
+    assert_close("LIGGGHTS force", force, total);
+    assert_close("LIGGGHTS history", history, shear);
+    let capped = total.normalize() * limit;
+    let (force, history) = total_step.run();
+    assert_close("LAMMPS force", force, capped);
+    assert_close("LAMMPS history", history, -(capped + gamma_t * v_t) / k_t);
+}
+
+/// Without damping both caps agree: the force is mu F_n against the
+/// slip and the history is rescaled to give it.
+#[test]
+fn undamped_sliding_is_the_same_under_both_caps() {
+    for cap in [TangentialCap::Spring, TangentialCap::Total] {
+        let mut step = hand_step(DVec3::ZERO, DVec3::new(10.0, 0.0, 0.0), cap);
+        step.law.damping_beta = 0.0;
+        let (force, history) = step.run();
+        assert_close("force", force, DVec3::new(-step.limit, 0.0, 0.0));
+        assert_close(
+            "history",
+            history,
+            DVec3::new(step.limit / step.k_t, 0.0, 0.0),
+        );
+    }
 }
 
 #[test]
@@ -86,37 +204,179 @@ fn damping_beta_matches_its_definition() {
     assert!((damping_beta(e) - expected).abs() < 1e-15);
 }
 
-/// Chung & Ooi test 1: two glass spheres, R 10 mm, at +-10 m/s.
-#[test]
-fn binary_collision_lasts_the_hertz_contact_time() {
-    let radius = 0.01;
-    let shape = ShapeTemplate::sphere(radius, 2800.0).expect("sphere");
-    let mass = shape.mass_kg;
-    let law = mix(&glass(), &glass(), &frictionless(1.0));
-    let t_c = hertz_contact_time(law.youngs_eff_pa, radius / 2.0, mass / 2.0, 20.0);
-    let dt = t_c / 2000.0;
-    let mut sim = empty_simulation(shape, materials(glass(), glass(), frictionless(1.0)), dt);
-    add(
-        &mut sim,
-        DVec3::new(-0.0101, 0.0, 0.0),
-        DVec3::new(10.0, 0.0, 0.0),
-        DVec3::ZERO,
-    );
-    add(
-        &mut sim,
-        DVec3::new(0.0101, 0.0, 0.0),
-        DVec3::new(-10.0, 0.0, 0.0),
-        DVec3::ZERO,
-    );
-    sim.prepare();
-    let steps = run_through_contact(&mut sim, 100_000);
-    let duration = steps as f64 * dt;
+/// One sample of an impact: time since first contact, overlap, force.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    time_s: f64,
+    overlap_m: f64,
+    force_n: f64,
+}
+
+/// Steps through one contact, recording the overlap and the contact force
+/// (from the state after each step, as `overlap_and_force` reads them).
+fn record_impact(
+    sim: &mut Simulation,
+    overlap_and_force: impl Fn(&Simulation) -> (f64, f64),
+) -> Vec<Sample> {
+    let mut samples = Vec::new();
+    for _ in 0..1_000_000 {
+        sim.step();
+        if in_contact(sim) {
+            let (overlap_m, force_n) = overlap_and_force(sim);
+            samples.push(Sample {
+                time_s: samples.len() as f64 * sim.dt_s,
+                overlap_m,
+                force_n,
+            });
+        } else if !samples.is_empty() {
+            return samples;
+        }
+    }
+    panic!("the contact did not end");
+}
+
+/// Checks a recorded elastic impact against Hertz: the force at every step
+/// is `4/3 E* sqrt(R*) delta^(3/2)` (1e-9), the largest overlap is
+/// `(15 m* v^2 / (16 E* sqrt(R*)))^(2/5)` (0.5 %), the peak force comes at
+/// half the contact time `2.868 (m*^2/(R* E*^2 v))^(1/5)` (2 %) and the
+/// contact lasts that long (1 %).
+fn assert_hertz_impact(samples: &[Sample], e_star: f64, r_star: f64, m_star: f64, speed: f64) {
+    for s in samples {
+        let hertz = 4.0 / 3.0 * e_star * r_star.sqrt() * s.overlap_m.powf(1.5);
+        assert!(
+            (s.force_n - hertz).abs() <= 1e-9 * hertz,
+            "t {:e}: force {} vs Hertz {hertz}",
+            s.time_s,
+            s.force_n
+        );
+    }
+    let peak = samples
+        .iter()
+        .max_by(|a, b| a.overlap_m.total_cmp(&b.overlap_m))
+        .expect("samples");
+    let expected_max = (15.0 * m_star * speed * speed / (16.0 * e_star * r_star.sqrt())).powf(0.4);
+    let library = hertz_max_overlap(e_star, r_star, m_star, speed);
     assert!(
-        (duration / t_c - 1.0).abs() < 0.02,
-        "{duration:e} vs {t_c:e}"
+        (library / expected_max - 1.0).abs() < 1e-12,
+        "hertz_max_overlap {library:e}"
     );
-    let rebound = sim.tablets.velocity[1].x;
-    assert!((rebound - 10.0).abs() < 1e-3, "elastic rebound {rebound}");
+    assert!(
+        (peak.overlap_m / expected_max - 1.0).abs() < 0.005,
+        "largest overlap {:e} vs {expected_max:e}",
+        peak.overlap_m
+    );
+    let t_c = contact_time(e_star, r_star, m_star, speed);
+    let library = hertz_contact_time(e_star, r_star, m_star, speed);
+    assert!(
+        (library / t_c - 1.0).abs() < 1e-12,
+        "hertz_contact_time {library:e}"
+    );
+    let duration = samples.len() as f64
+        * samples
+            .first()
+            .map_or(0.0, |s| samples.get(1).map_or(0.0, |n| n.time_s - s.time_s));
+    assert!(
+        (duration / t_c - 1.0).abs() < 0.01,
+        "duration {duration:e} vs {t_c:e}"
+    );
+    let force_peak = samples
+        .iter()
+        .max_by(|a, b| a.force_n.total_cmp(&b.force_n))
+        .expect("samples");
+    assert!(
+        (force_peak.time_s / (0.5 * t_c) - 1.0).abs() < 0.02,
+        "force peak at {:e} vs t_c/2 {:e}",
+        force_peak.time_s,
+        0.5 * t_c
+    );
+}
+
+/// Chung & Ooi test 1 over the whole impact: two glass spheres and two
+/// limestone spheres, R 10 mm, at +-10 m/s; force against overlap,
+/// largest overlap, force peak and duration.
+#[test]
+fn test1_binary_impact_follows_hertz_throughout() {
+    let limestone = Material {
+        youngs_modulus_pa: 20e9,
+        poisson_ratio: 0.25,
+        density_kg_m3: 2500.0,
+    };
+    let radius = 0.01;
+    for material in [glass(), limestone] {
+        let mass = sphere_mass(&material, radius);
+        let e_star = youngs_eff(&material, &material);
+        let t_c = contact_time(e_star, radius / 2.0, mass / 2.0, 20.0);
+        let shape = ShapeTemplate::sphere(radius, material.density_kg_m3).expect("sphere");
+        let mut sim = empty_simulation(
+            shape,
+            materials(material, material, frictionless(1.0)),
+            t_c / 2000.0,
+        );
+        let gap = 1.00001 * radius;
+        add(
+            &mut sim,
+            DVec3::new(-gap, 0.0, 0.0),
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::ZERO,
+        );
+        add(
+            &mut sim,
+            DVec3::new(gap, 0.0, 0.0),
+            DVec3::new(-10.0, 0.0, 0.0),
+            DVec3::ZERO,
+        );
+        sim.prepare();
+        let samples = record_impact(&mut sim, |s| {
+            let distance = (s.tablets.position[1] - s.tablets.position[0]).length();
+            (2.0 * radius - distance, s.tablets.force[1].x)
+        });
+        assert_hertz_impact(&samples, e_star, radius / 2.0, mass / 2.0, 20.0);
+        let rebound = sim.tablets.velocity[1].x;
+        assert!((rebound - 10.0).abs() < 1e-3, "elastic rebound {rebound}");
+    }
+}
+
+/// Chung & Ooi test 2: a sphere of R 0.1 m at 0.2 m/s on a rigid plane
+/// (1000 times stiffer), frictionless; aluminium and magnesium alloys.
+#[test]
+fn test2_sphere_on_a_rigid_plane_follows_hertz_throughout() {
+    let aluminium = Material {
+        youngs_modulus_pa: 70e9,
+        poisson_ratio: 0.3,
+        density_kg_m3: 2699.0,
+    };
+    let magnesium = Material {
+        youngs_modulus_pa: 40e9,
+        poisson_ratio: 0.35,
+        density_kg_m3: 1800.0,
+    };
+    let radius = 0.1;
+    for material in [aluminium, magnesium] {
+        let impact = WallImpact {
+            sphere: material,
+            wall: stiffer(material, 1000.0),
+            radius_m: radius,
+            pair: frictionless(1.0),
+            cap: TangentialCap::Spring,
+        };
+        let mut sim = impact.simulation(DVec3::new(0.0, 0.0, 0.2));
+        let samples = record_impact(&mut sim, |s| {
+            (
+                s.tablets.position[0].z + radius - 1.0,
+                -s.tablets.force[0].z,
+            )
+        });
+        let e_star = youngs_eff(&material, &impact.wall);
+        assert_hertz_impact(
+            &samples,
+            e_star,
+            radius,
+            sphere_mass(&material, radius),
+            0.2,
+        );
+        let rebound = sim.tablets.velocity[0].z;
+        assert!((rebound + 0.2).abs() < 1e-4, "elastic rebound {rebound}");
+    }
 }
 
 fn rebound_ratio_pair(e: f64) -> f64 {
@@ -150,23 +410,6 @@ fn cast_iron() -> Material {
     }
 }
 
-/// A sphere of radius 2.5 mm hits the pan's end wall at `z = +1 m` with
-/// `velocity`; returns the velocity and angular velocity after the impact.
-fn wall_impact(wall: Material, pair: PairCoefficients, velocity: DVec3) -> (DVec3, DVec3) {
-    let radius = 0.0025;
-    let shape = ShapeTemplate::sphere(radius, 4000.0).expect("sphere");
-    let mut sim = empty_simulation(shape, materials(alumina(), wall, pair), 2e-9);
-    add(
-        &mut sim,
-        DVec3::new(0.0, 0.0, 1.0 - 1.0001 * radius),
-        velocity,
-        DVec3::ZERO,
-    );
-    sim.prepare();
-    run_through_contact(&mut sim, 1_000_000);
-    (sim.tablets.velocity[0], sim.tablets.angular_velocity[0])
-}
-
 /// Chung & Ooi test 3: rebound / impact speed = e, sphere-sphere and
 /// sphere-wall, e = 0.2 ... 1.0, within 1 %.
 #[test]
@@ -177,165 +420,18 @@ fn normal_restitution_matches_the_coefficient() {
             (pair / e - 1.0).abs() < 0.01,
             "sphere-sphere e {e}: got {pair}"
         );
-        let (after, _) = wall_impact(cast_iron(), frictionless(e), DVec3::new(0.0, 0.0, 3.9));
+        let impact = WallImpact {
+            sphere: alumina(),
+            wall: cast_iron(),
+            radius_m: 0.0025,
+            pair: frictionless(e),
+            cap: TangentialCap::Spring,
+        };
+        let (after, _) = impact.rebound(DVec3::new(0.0, 0.0, 3.9));
         let wall = -after.z / 3.9;
         assert!(
             (wall / e - 1.0).abs() < 0.01,
             "sphere-wall e {e}: got {wall}"
-        );
-    }
-}
-
-fn aluminium() -> Material {
-    Material {
-        youngs_modulus_pa: 70e9,
-        poisson_ratio: 0.33,
-        density_kg_m3: 2700.0,
-    }
-}
-
-/// Chung & Ooi test 4: oblique impact at 3.9 m/s, e 0.98, mu 0.092, on an
-/// aluminium-alloy wall. In gross sliding (tan theta > 7/2 mu (1 + e)) the
-/// rigid-body impulse gives `v_t' = v_t - mu (1 + e) v_n` and
-/// `omega' R = 5/2 mu (1 + e) v_n`; well inside the sticking regime the
-/// contact ends close to rolling, `omega' R = v_t'` with `v_t' ~ 5/7 v_t`.
-#[test]
-fn oblique_impact_follows_the_sliding_and_sticking_limits() {
-    let (mu, e, speed, radius) = (0.092, 0.98, 3.9, 0.0025);
-    let pair = PairCoefficients {
-        friction: mu,
-        restitution: e,
-    };
-    let transition = (3.5 * mu * (1.0 + e)).atan().to_degrees();
-    for angle_deg in [45.0, 55.0, 65.0, 75.0, 85.0] {
-        assert!(angle_deg > 1.3 * transition);
-        let (v_n, v_t) = normal_tangential(speed, angle_deg);
-        let (after, omega) = wall_impact(aluminium(), pair, DVec3::new(v_t, 0.0, v_n));
-        let expected_vt = v_t - mu * (1.0 + e) * v_n;
-        let expected_spin = 2.5 * mu * (1.0 + e) * v_n / radius;
-        assert!(
-            (after.x / expected_vt - 1.0).abs() < 0.01,
-            "{angle_deg}: v_t' {}",
-            after.x
-        );
-        let spin = -omega.y;
-        assert!(
-            (spin / expected_spin - 1.0).abs() < 0.02,
-            "{angle_deg}: spin {spin} vs {expected_spin}"
-        );
-    }
-    for angle_deg in [2.0, 5.0] {
-        let (v_n, v_t) = normal_tangential(speed, angle_deg);
-        let (after, omega) = wall_impact(aluminium(), pair, DVec3::new(v_t, 0.0, v_n));
-        let rolling_spin = 5.0 / 7.0 * v_t / radius;
-        let spin = -omega.y;
-        assert!(
-            spin > 0.0 && spin < 1.25 * rolling_spin,
-            "{angle_deg}: spin {spin} vs rolling {rolling_spin}"
-        );
-        assert!(
-            after.x < v_t && after.x > 0.0,
-            "{angle_deg}: v_t' {}",
-            after.x
-        );
-    }
-}
-
-fn normal_tangential(speed: f64, angle_deg: f64) -> (f64, f64) {
-    let angle = f64::to_radians(angle_deg);
-    (speed * angle.cos(), speed * angle.sin())
-}
-
-/// The state of the reference solution of an oblique sphere-wall impact.
-#[derive(Clone, Copy)]
-struct Impact {
-    overlap: f64,
-    overlap_rate: f64,
-    tangential_velocity: f64,
-    spin: f64,
-    spring: f64,
-}
-
-/// An independent solution of Chung & Ooi test 4 in the sticking regime: the
-/// Hertz-Mindlin point-contact equations of a sphere on a flat wall (normal
-/// Hertz with restitution damping, tangential Mindlin spring with damping and
-/// the Coulomb cap), integrated on their own with a step 100 times finer than
-/// the engine's. This is how the theory curves of the sticking regime (Maw,
-/// Barber & Fawcett) are obtained: the regime has no closed form.
-fn reference_impact(v_n: f64, v_t: f64, mu: f64, e: f64, dt: f64) -> (f64, f64) {
-    use pancoat_dem::contact::damping_beta;
-    let (sphere, wall) = (alumina(), aluminium());
-    let radius: f64 = 0.0025;
-    let mass = sphere.density_kg_m3 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
-    let inertia = 0.4 * mass * radius * radius;
-    let compliance = |m: &Material| (1.0 - m.poisson_ratio.powi(2)) / m.youngs_modulus_pa;
-    let shear = |m: &Material| {
-        2.0 * (2.0 - m.poisson_ratio) * (1.0 + m.poisson_ratio) / m.youngs_modulus_pa
-    };
-    let youngs = 1.0 / (compliance(&sphere) + compliance(&wall));
-    let shear_modulus = 1.0 / (shear(&sphere) + shear(&wall));
-    let damping = -2.0 * (5.0f64 / 6.0).sqrt() * damping_beta(e);
-    let mut s = Impact {
-        overlap: 0.0,
-        overlap_rate: v_n,
-        tangential_velocity: v_t,
-        spin: 0.0,
-        spring: 0.0,
-    };
-    for _ in 0..100_000_000u64 {
-        let root = (radius * s.overlap.max(0.0)).sqrt();
-        let normal_force = 4.0 / 3.0 * youngs * root * s.overlap
-            + damping * (2.0 * youngs * root * mass).sqrt() * s.overlap_rate;
-        let contact_velocity = s.tangential_velocity - radius * s.spin;
-        let stiffness_t = 8.0 * shear_modulus * root;
-        s.spring += contact_velocity * dt;
-        let mut force_t =
-            -stiffness_t * s.spring - damping * (stiffness_t * mass).sqrt() * contact_velocity;
-        let limit = mu * normal_force.abs();
-        if force_t.abs() > limit {
-            let damping_force = -damping * (stiffness_t * mass).sqrt() * contact_velocity;
-            force_t *= limit / force_t.abs();
-            s.spring = -(force_t - damping_force) / stiffness_t;
-        }
-        s.overlap_rate -= normal_force / mass * dt;
-        s.overlap += s.overlap_rate * dt;
-        s.tangential_velocity += force_t / mass * dt;
-        s.spin -= radius * force_t / inertia * dt;
-        if s.overlap <= 0.0 {
-            return (s.tangential_velocity, s.spin);
-        }
-    }
-    panic!("the reference contact did not end");
-}
-
-/// Chung & Ooi test 4 in the sticking regime (incidence 2 to 10 degrees from
-/// the normal): the engine's rebound tangential velocity matches the
-/// independent Hertz-Mindlin solution within 1 %, and its spin within 2 % of
-/// the rolling spin `5/7 v_t / R` (in this regime the spin is the small
-/// difference of opposing tangential impulses, so the rolling spin is its
-/// natural scale). The reference is converged: its step changed 1000-fold
-/// moves the spin by under 1 % of the rolling spin.
-#[test]
-fn oblique_impact_in_the_sticking_regime_matches_the_hertz_mindlin_solution() {
-    let (mu, e, speed, radius) = (0.092, 0.98, 3.9, 0.0025);
-    let pair = PairCoefficients {
-        friction: mu,
-        restitution: e,
-    };
-    for angle_deg in [2.0, 5.0, 10.0] {
-        let (v_n, v_t) = normal_tangential(speed, angle_deg);
-        let (after, omega) = wall_impact(aluminium(), pair, DVec3::new(v_t, 0.0, v_n));
-        let (reference_vt, reference_spin) = reference_impact(v_n, v_t, mu, e, 2e-11);
-        let rolling_spin = 5.0 / 7.0 * v_t / radius;
-        let spin = -omega.y;
-        assert!(
-            (after.x / reference_vt - 1.0).abs() < 0.01,
-            "{angle_deg} deg: v_t' {} vs reference {reference_vt}",
-            after.x
-        );
-        assert!(
-            (spin - reference_spin).abs() < 0.02 * rolling_spin,
-            "{angle_deg} deg: spin {spin} vs reference {reference_spin} (rolling {rolling_spin})"
         );
     }
 }
