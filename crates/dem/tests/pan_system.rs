@@ -137,6 +137,50 @@ fn elastic_frictionless_bed_conserves_energy() {
     assert!(sim.diagnostics().contacts > 0 || max_kinetic > 0.0);
 }
 
+/// With friction (mu 0.74) the contacts only dissipate: with elastic
+/// normal contacts (e = 1) and with the study's e = 0.74, kinetic plus
+/// potential plus Hertz elastic energy never rises between samples by more
+/// than 1e-4 of the start (the tangential springs' small stored energy is
+/// not counted; the largest rise seen is 4e-6), and the bed loses energy
+/// overall.
+#[test]
+fn frictional_bed_only_dissipates_energy() {
+    for restitution in [1.0, 0.74] {
+        let pair = PairCoefficients {
+            friction: 0.74,
+            restitution,
+        };
+        let mut setup = quick_setup(60, DemConfig::default());
+        setup.materials.tablet_tablet = pair;
+        setup.materials.tablet_pan = pair;
+        setup.dem.time_step_s = Some(2e-6);
+        let mut sim = Simulation::new(&setup).expect("valid");
+        sim.fill(&mut |_| {}).expect("fills");
+        let floor_energy: f64 =
+            sim.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
+        let total = |s: &Simulation| {
+            s.kinetic_energy() + s.potential_energy() + s.elastic_energy() + floor_energy
+        };
+        let start = total(&sim);
+        let mut previous = start;
+        let mut largest_rise: f64 = 0.0;
+        for _ in 0..100 {
+            sim.run_steps(1000);
+            let now = total(&sim);
+            largest_rise = largest_rise.max((now - previous) / start);
+            previous = now;
+        }
+        assert!(
+            largest_rise < 1e-4,
+            "e {restitution}: energy rose by {largest_rise:e} of the start"
+        );
+        assert!(
+            previous < 0.9 * start,
+            "e {restitution}: friction dissipated too little: {previous:e} of {start:e}"
+        );
+    }
+}
+
 fn short_run() -> Simulation {
     let mut setup = quick_setup(120, DemConfig::default());
     setup.dem.settle.max_time_s = 0.3;

@@ -109,3 +109,85 @@ fn rotation_about_the_intermediate_axis_is_unstable() {
     assert!(min_spin_fraction(0) > 0.99, "minor axis is stable");
     assert!(min_spin_fraction(2) > 0.99, "major axis is stable");
 }
+
+/// An eccentric clump (a dumbbell: two spheres of 1 mm at +-2 mm, tilted
+/// 30 degrees) hits the end wall with one sphere, elastic and frictionless.
+/// The impulse `J n` at the contact point `rho` from the centre of mass,
+/// worked by hand from the rigid-body impact law
+/// `J = -(1 + e) v_c.n / (1/m + n . (I^-1 (rho x n)) x rho)`,
+/// gives the momentum `m v + J n` and angular momentum `L + rho x J n`
+/// after the impact; the engine matches both within 1e-3 of the change,
+/// and conserves the kinetic energy.
+#[test]
+fn eccentric_clump_impact_matches_the_impulse_law() {
+    use glam::DMat3;
+    let (radius, half_length) = (1e-3, 2e-3);
+    let spheres = [
+        ClumpSphere {
+            centre: DVec3::new(half_length, 0.0, 0.0),
+            radius,
+        },
+        ClumpSphere {
+            centre: DVec3::new(-half_length, 0.0, 0.0),
+            radius,
+        },
+    ];
+    let (mass, moments) = (1.7e-5, DVec3::new(7e-12, 7.5e-11, 7.5e-11));
+    let dumbbell = ShapeTemplate::new(
+        "dumbbell",
+        mass,
+        moments,
+        DQuat::IDENTITY,
+        DVec3::ZERO,
+        &spheres,
+    )
+    .expect("valid clump");
+    let stiff = Material {
+        youngs_modulus_pa: 100e9,
+        poisson_ratio: 0.25,
+        density_kg_m3: 7000.0,
+    };
+    let elastic = PairCoefficients {
+        friction: 0.0,
+        restitution: 1.0,
+    };
+    let mut sim = empty_simulation(dumbbell, materials(stiff, stiff, elastic), 2e-10);
+    let tilt = DQuat::from_rotation_y(-30f64.to_radians());
+    let near_sphere = tilt * spheres[0].centre;
+    let centre = DVec3::new(0.0, 0.0, 1.0 - radius - near_sphere.z - 1e-8);
+    let (velocity, omega) = (DVec3::new(0.2, 0.0, 1.0), DVec3::new(0.0, 4.0, 0.0));
+    let pose = pancoat_geometry::Pose {
+        position: centre,
+        orientation: tilt,
+    };
+    sim.add_tablet(0, pose, velocity, omega);
+    sim.prepare();
+    let energy_before = sim.kinetic_energy();
+    common::run_through_contact(&mut sim, 1_000_000);
+
+    let normal = DVec3::NEG_Z;
+    let rho = near_sphere + radius * DVec3::Z;
+    let rotation = DMat3::from_quat(tilt);
+    let inertia = rotation * DMat3::from_diagonal(moments) * rotation.transpose();
+    let inverse = inertia.inverse();
+    let approach = (velocity + omega.cross(rho)).dot(normal);
+    let compliance = 1.0 / mass + normal.dot((inverse * rho.cross(normal)).cross(rho));
+    let impulse = -2.0 * approach / compliance * normal;
+    let expected_velocity = velocity + impulse / mass;
+    let expected_momentum = inertia * omega + rho.cross(impulse);
+
+    let got_velocity = sim.tablets.velocity[0];
+    let got_momentum = sim.tablets.angular_momentum[0];
+    let dv = (expected_velocity - velocity).length();
+    let dl = (expected_momentum - inertia * omega).length();
+    assert!(
+        (got_velocity - expected_velocity).length() < 1e-3 * dv,
+        "velocity {got_velocity} vs {expected_velocity}"
+    );
+    assert!(
+        (got_momentum - expected_momentum).length() < 1e-3 * dl,
+        "angular momentum {got_momentum} vs {expected_momentum}"
+    );
+    let energy_after = sim.kinetic_energy();
+    assert!((energy_after / energy_before - 1.0).abs() < 1e-4);
+}
