@@ -12,6 +12,7 @@
 //! ([`Simulation::pose`]) map the tablet MESH frame to the world frame.
 #![warn(missing_docs)]
 
+mod carry_over;
 pub mod config;
 pub mod contact;
 pub mod error;

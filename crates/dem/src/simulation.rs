@@ -89,7 +89,11 @@ impl SimulationSetup {
     /// The materials with both Young's moduli times the stiffness factor
     /// (shear moduli scale alike, Poisson's ratios unchanged).
     pub fn scaled_materials(&self) -> (Material, Material) {
-        let scale = self.dem.stiffness();
+        self.materials_at(self.dem.stiffness())
+    }
+
+    /// The materials with both Young's moduli times `scale`.
+    pub fn materials_at(&self, scale: f64) -> (Material, Material) {
         let scaled = |m: &Material| Material {
             youngs_modulus_pa: m.youngs_modulus_pa * scale,
             ..*m
@@ -111,6 +115,24 @@ pub struct ContactLaws {
     pub tablet_tablet: PairLaw,
     /// Tablet-pan.
     pub tablet_pan: PairLaw,
+}
+
+impl ContactLaws {
+    /// The laws of `setup` with both Young's moduli times `stiffness_scale`.
+    pub fn of(setup: &SimulationSetup, stiffness_scale: f64) -> Self {
+        let (tablet, pan) = setup.materials_at(stiffness_scale);
+        let cap = setup.dem.tangential_cap;
+        ContactLaws {
+            tablet_tablet: PairLaw {
+                tangential_cap: cap,
+                ..mix(&tablet, &tablet, &setup.materials.tablet_tablet)
+            },
+            tablet_pan: PairLaw {
+                tangential_cap: cap,
+                ..mix(&tablet, &pan, &setup.materials.tablet_pan)
+            },
+        }
+    }
 }
 
 /// Per-interval figures of the run.
@@ -185,18 +207,7 @@ impl Simulation {
     /// [`Simulation::fill`] or [`Simulation::add_tablet`]).
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
-        let (tablet, pan_material) = setup.scaled_materials();
-        let cap = setup.dem.tangential_cap;
-        let laws = ContactLaws {
-            tablet_tablet: PairLaw {
-                tangential_cap: cap,
-                ..mix(&tablet, &tablet, &setup.materials.tablet_tablet)
-            },
-            tablet_pan: PairLaw {
-                tangential_cap: cap,
-                ..mix(&tablet, &pan_material, &setup.materials.tablet_pan)
-            },
-        };
+        let laws = ContactLaws::of(setup, setup.dem.stiffness());
         let max_radius = setup
             .shapes
             .iter()

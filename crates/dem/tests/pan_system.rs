@@ -351,3 +351,38 @@ fn poses_map_the_mesh_frame_to_the_world() {
         }
     }
 }
+
+/// A bed settled at the quick stiffness, carried over to 100 times that
+/// stiffness: the deepest overlap shrinks as `E^(-2/3)` (by about 21x; the
+/// test asks 10x), no tablet leaves the pan, the bed is settled and has
+/// hardly moved (every tablet within 0.3 mm).
+#[test]
+fn settled_bed_carries_over_to_a_stiffer_contact() {
+    let setup = quick_setup(100, DemConfig::default());
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    assert!(sim.settle(&mut |_| {}), "the soft bed settles");
+    let soft = sim.diagnostics().max_overlap_ratio;
+    let before = sim.tablets.position.clone();
+
+    let mut stiff = setup.clone();
+    stiff.dem.stiffness_scale = Some(0.1);
+    stiff.dem.time_step_s = Some(2.5e-6);
+    sim.carry_over(&stiff, &mut |_| {}).expect("carries over");
+    assert_eq!(sim.dt_s, 2.5e-6);
+    let hard = sim.diagnostics().max_overlap_ratio;
+    assert!(hard < soft / 10.0, "overlap {soft} -> {hard}");
+    assert!(sim.all_inside(1e-4));
+    assert!(sim.is_settled(), "{:?}", sim.diagnostics());
+    let moved = before
+        .iter()
+        .zip(&sim.tablets.position)
+        .map(|(a, b)| (*a - *b).length())
+        .fold(0.0, f64::max);
+    assert!(moved < 3e-4, "a tablet moved {moved:e} m");
+
+    let mut other = stiff.clone();
+    other.tablet_shapes.pop();
+    let error = sim.carry_over(&other, &mut |_| {}).expect_err("99 tablets");
+    assert!(error.to_string().contains("tablets.count"), "{error}");
+}

@@ -40,6 +40,15 @@ pub struct SimulateArgs {
     /// `quick` (reduced stiffness, minutes) or `paper` (E 5 GPa, dt 1e-6 s, 60 s).
     #[arg(long, value_parser = ["quick", "paper"])]
     pub preset: Option<String>,
+    /// Write the settled bed (the whole engine state before rotation, JSON)
+    /// to this file, to start other runs from the same bed with `--bed`.
+    #[arg(long, value_name = "FILE")]
+    pub save_bed: Option<PathBuf>,
+    /// Start from a settled bed written by `--save-bed` instead of filling:
+    /// same tablets and pan; the config's stiffness (ramped up in steps of
+    /// 10 when stiffer), time step, speed, friction and tangential law.
+    #[arg(long, value_name = "FILE")]
+    pub bed: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -48,8 +57,21 @@ pub struct SimulateArgs {
 /// Runs `pancoat simulate`.
 pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
     let config = load_config(&args)?;
-    simulate_study(&config, &args.out, args.quiet)?;
+    let bed = BedFiles {
+        load: args.bed.clone(),
+        save: args.save_bed.clone(),
+    };
+    simulate_study_with(&config, &args.out, args.quiet, &bed)?;
     Ok(())
+}
+
+/// Where a run takes its settled bed from and where it saves it.
+#[derive(Debug, Clone, Default)]
+pub struct BedFiles {
+    /// A bed written by `--save-bed`, carried over instead of filling.
+    pub load: Option<PathBuf>,
+    /// Where to write the settled bed.
+    pub save: Option<PathBuf>,
 }
 
 /// What a DEM run reports to the rest of the pipeline.
@@ -67,6 +89,16 @@ pub fn simulate_study(
     config: &StudyConfig,
     out: &Path,
     quiet: bool,
+) -> anyhow::Result<SimulationOutcome> {
+    simulate_study_with(config, out, quiet, &BedFiles::default())
+}
+
+/// [`simulate_study`], with the settled bed loaded from or saved to `bed`.
+pub fn simulate_study_with(
+    config: &StudyConfig,
+    out: &Path,
+    quiet: bool,
+    bed: &BedFiles,
 ) -> anyhow::Result<SimulationOutcome> {
     let tablet = config.build_tablet()?;
     let template = config.clump_template()?;
@@ -107,7 +139,14 @@ pub fn simulate_study(
     };
     let mut log = DiagnosticsLog::new();
     let progress = progress_bar(quiet);
-    prepare_bed(&mut sim, &mut log, &progress)?;
+    match &bed.load {
+        Some(path) => sim = carry_over_bed(path, &setup, &mut log, &progress)?,
+        None => prepare_bed(&mut sim, &mut log, &progress)?,
+    }
+    if let Some(path) = &bed.save {
+        let state = serde_json::to_vec(&sim).context("cannot serialise the settled bed")?;
+        write_atomically(path, &state)?;
+    }
     rotate(
         &mut sim,
         out,
@@ -302,6 +341,32 @@ fn prepare_bed(
     Ok(())
 }
 
+/// Reads a settled bed written by `--save-bed` and carries it over to
+/// `setup` (see `pancoat_dem::Simulation::carry_over`).
+fn carry_over_bed(
+    path: &Path,
+    setup: &SimulationSetup,
+    log: &mut DiagnosticsLog,
+    bar: &ProgressBar,
+) -> anyhow::Result<Simulation> {
+    let text = std::fs::read(path)
+        .with_context(|| format!("cannot read the bed file {}", path.display()))?;
+    let mut sim: Simulation = serde_json::from_slice(&text).with_context(|| {
+        format!(
+            "{} is not a bed written by `pancoat simulate --save-bed`",
+            path.display()
+        )
+    })?;
+    bar.set_prefix("carry over");
+    sim.carry_over(setup, &mut |s: &Simulation| {
+        log.record(s);
+        bar.set_message(format!("t = {:.3} s, dt {:e} s", s.time_s, s.dt_s));
+        bar.tick();
+    })
+    .with_context(|| format!("cannot start from the bed {}", path.display()))?;
+    Ok(sim)
+}
+
 /// Rotates the pan for `duration_s`, writing a frame every output interval.
 fn rotate(
     sim: &mut Simulation,
@@ -364,6 +429,8 @@ mod tests {
             shape: Some("flat".into()),
             seed: Some(4),
             preset: None,
+            save_bed: None,
+            bed: None,
             quiet: true,
         };
         run(args).expect("simulate runs");
@@ -398,6 +465,8 @@ mod tests {
             shape: None,
             seed: None,
             preset: None,
+            save_bed: None,
+            bed: None,
             quiet: true,
         };
         let error = run(args).expect_err("too many tablets");

@@ -1,0 +1,116 @@
+//! A settled bed carried over to another set-up: the same tablets, in the
+//! same places, run at another stiffness, time step, speed, friction or
+//! tangential law. This is how runs that differ in one parameter start from
+//! the same bed (e.g. the quick preset against the study's stiffness).
+//!
+//! A bed settled at a low stiffness holds overlaps that are far too deep for
+//! a stiffer contact (the static Hertz overlap scales as `E^(-2/3)`), so the
+//! stiffness is raised in steps of at most [`STIFFNESS_STEP`], the time step
+//! shrinking as `E^(-1/2)` to keep the same share of the Rayleigh time, with
+//! the pan at rest and the bed allowed to settle after each step (the
+//! settling criterion of `dem.settle`, at least [`RELAX_TIME_S`] and at most
+//! `dem.settle.max_time_s` per step).
+
+use crate::error::DemError;
+use crate::simulation::{ContactLaws, Simulation, SimulationSetup, Stage};
+
+/// The largest factor on the moduli in one step of the stiffness ramp.
+pub const STIFFNESS_STEP: f64 = 10.0;
+
+/// The shortest relaxation after each step of the ramp, s.
+pub const RELAX_TIME_S: f64 = 0.02;
+
+impl Simulation {
+    /// Takes this settled bed over to `setup`: checks that the tablets and the
+    /// pan are the same, ramps the stiffness to `setup`'s (see the module
+    /// doc), then adopts `setup`'s laws, time step, DEM settings and pan
+    /// speed. The pan is left at rest; call [`Simulation::start_rotation`].
+    /// `on_interval` is called every output interval of the ramp.
+    pub fn carry_over(
+        &mut self,
+        setup: &SimulationSetup,
+        on_interval: &mut dyn FnMut(&Simulation),
+    ) -> Result<(), DemError> {
+        let time_scales = setup.validate()?;
+        self.check_same_bed(setup)?;
+        let (from, to) = (self.dem.stiffness(), setup.dem.stiffness());
+        let mut stiffness = from;
+        self.pan.omega_rad_s = 0.0;
+        self.dem.settle = setup.dem.settle;
+        while stiffness < to {
+            stiffness = (stiffness * STIFFNESS_STEP).min(to);
+            self.laws = ContactLaws::of(setup, stiffness);
+            self.dt_s = setup.dem.time_step() * (to / stiffness).sqrt();
+            self.relax(on_interval);
+        }
+        self.laws = ContactLaws::of(setup, to);
+        self.dt_s = setup.dem.time_step();
+        self.dem = setup.dem;
+        self.time_scales = time_scales;
+        self.pan.target_omega_rad_s = setup.pan.omega_rad_s();
+        if to < from {
+            self.relax(on_interval);
+        }
+        self.prepare();
+        Ok(())
+    }
+
+    /// Settles at the current laws and time step: at least
+    /// [`RELAX_TIME_S`], then until the settling criterion holds or
+    /// `dem.settle.max_time_s` has passed.
+    fn relax(&mut self, on_interval: &mut dyn FnMut(&Simulation)) {
+        self.stage = Stage::Settle;
+        self.prepare();
+        let interval_steps = (0.01 / self.dt_s).ceil().max(1.0) as u64;
+        let min_steps = (RELAX_TIME_S / self.dt_s).ceil() as u64;
+        let max_steps = ((self.dem.settle.max_time_s / self.dt_s).ceil() as u64).max(min_steps);
+        let mut steps = 0;
+        while steps < max_steps {
+            self.run_observed(interval_steps, on_interval);
+            steps += interval_steps;
+            if steps >= min_steps && self.is_settled() {
+                break;
+            }
+        }
+    }
+
+    /// Refuses a set-up whose tablets or pan differ from this bed's.
+    fn check_same_bed(&self, setup: &SimulationSetup) -> Result<(), DemError> {
+        if !self.pending.is_empty() {
+            return Err(DemError::Setup(format!(
+                "the bed is not filled yet ({} tablets still to insert); save it after settling",
+                self.pending.len()
+            )));
+        }
+        if setup.tablet_shapes.len() != self.tablets.len() {
+            return Err(DemError::Setup(format!(
+                "the bed holds {} tablets but the config asks for `tablets.count` = {}; use the bed's count",
+                self.tablets.len(),
+                setup.tablet_shapes.len()
+            )));
+        }
+        let same_shapes = setup.shapes.len() == self.shapes.len()
+            && setup.shapes.iter().zip(&self.shapes).all(|(a, b)| {
+                a.sphere_radii == b.sphere_radii
+                    && a.sphere_offsets == b.sphere_offsets
+                    && a.mass_kg == b.mass_kg
+                    && a.principal_moments == b.principal_moments
+            });
+        if !same_shapes {
+            return Err(DemError::Setup(
+                "the bed's tablets differ from the config's (shape, clump or density); use the `[tablets]` and `materials.tablet.density_kg_m3` the bed was made with".into(),
+            ));
+        }
+        let pan = crate::pan::Pan::from_config(&setup.pan);
+        if pan.radius_m != self.pan.radius_m || pan.length_m != self.pan.length_m {
+            return Err(DemError::Setup(format!(
+                "the bed was made in a pan of {} x {} mm but the config's is {} x {} mm; use the bed's `pan.radius_mm` and `pan.length_mm`",
+                self.pan.radius_m * 1e3,
+                self.pan.length_m * 1e3,
+                setup.pan.radius_mm,
+                setup.pan.length_mm
+            )));
+        }
+        Ok(())
+    }
+}
