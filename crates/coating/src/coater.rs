@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use crate::analysis;
 use crate::bed::bed_distance;
+use crate::clearance::{frame_clearance, FrameClearance, NozzleClearance};
 use crate::image::{count_zone_pixels, render_frame, PixelCounts};
 use crate::raster::IdBuffer;
 use crate::rays::{random_zone_points, trace_zone_rays, RayKind, TabletHit};
@@ -53,6 +54,8 @@ struct FrameTally {
     band_pixels: u64,
     tablets_in_zone: usize,
     bed_distance_m: Option<f64>,
+    clearance: FrameClearance,
+    pixels_behind_nozzle_plane: u64,
 }
 
 /// The running state of one spray set-up.
@@ -78,6 +81,7 @@ struct SetupState {
     missed_m3: f64,
     last_bed_distance_m: Option<f64>,
     series: TimeSeries,
+    clearances: Vec<FrameClearance>,
 }
 
 /// Coats tablets frame by frame for any number of spray set-ups.
@@ -193,6 +197,19 @@ impl Coater {
         Ok((buffer, state.grid.clone()))
     }
 
+    /// For every set-up in which the bed reached the nozzle so far, a
+    /// warning naming it ([`NozzleClearance::warning`]).
+    pub fn nozzle_warnings(&self) -> Vec<String> {
+        self.states
+            .iter()
+            .filter_map(|state| {
+                state
+                    .nozzle_clearance()
+                    .warning(self.frames, &state.setup.label())
+            })
+            .collect()
+    }
+
     /// The results so far.
     pub fn results(&self) -> CoatingResults {
         CoatingResults {
@@ -237,6 +254,7 @@ impl SetupState {
             missed_m3: 0.0,
             last_bed_distance_m: None,
             series: TimeSeries::default(),
+            clearances: Vec::new(),
         }
     }
 
@@ -278,6 +296,7 @@ impl SetupState {
             None => PixelCounts {
                 per_triangle: Vec::new(),
                 missed: self.grid.pixels_in_zone,
+                behind_nozzle_plane: 0,
             },
         };
         let (cap_pixels, band_pixels, in_zone) = self.deposit(
@@ -288,12 +307,21 @@ impl SetupState {
         );
         self.update_visits(&in_zone);
         self.sample_rays(scene, poses, context.frame, bed);
+        let clearance = frame_clearance(
+            &self.geometry,
+            scene,
+            poses,
+            self.setup.nozzle_clearance_mm * 1e-3,
+        );
         let tally = FrameTally {
             cap_pixels,
             band_pixels,
             tablets_in_zone: in_zone.len(),
             bed_distance_m: bed,
+            clearance,
+            pixels_behind_nozzle_plane: counts.behind_nozzle_plane,
         };
+        self.clearances.push(clearance);
         self.record(context, tally);
     }
 
@@ -405,6 +433,12 @@ impl SetupState {
         s.frame_band_pixels.push(tally.band_pixels);
         s.frame_tablets_in_zone.push(tally.tablets_in_zone as u32);
         s.bed_distance_m.push(tally.bed_distance_m);
+        s.frame_tablets_at_nozzle_plane
+            .push(tally.clearance.tablets_at_nozzle_plane);
+        s.frame_pixels_behind_nozzle_plane
+            .push(tally.pixels_behind_nozzle_plane);
+        s.frame_bed_clearance_m
+            .push(tally.clearance.bed_clearance_m);
     }
 
     /// The tablets of shape `shape`, as indices.
@@ -494,6 +528,15 @@ impl SetupState {
         analysis::relative_standard_deviation(thickness, &model.triangle_areas_m2)
     }
 
+    fn nozzle_clearance(&self) -> NozzleClearance {
+        NozzleClearance::summarise(
+            &self.clearances,
+            (self.setup.image_projection == Projection::Orthographic)
+                .then_some(&self.series.frame_pixels_behind_nozzle_plane[..]),
+            self.grid.pixels_in_zone,
+        )
+    }
+
     fn result(&self, coater: &Coater) -> SetupResult {
         let scene = &coater.scene;
         let dt = coater.options.frame_interval_s;
@@ -521,6 +564,7 @@ impl SetupState {
             pixel_area_m2: self.grid.pixel_area_m2(),
             mean_bed_distance_m: (!known.is_empty())
                 .then(|| known.iter().sum::<f64>() / known.len() as f64),
+            nozzle_clearance: self.nozzle_clearance(),
             series: self.series.clone(),
             average_tablet: AverageTablet {
                 shape: main_model.name.clone(),

@@ -22,6 +22,9 @@ pub struct PixelCounts {
     pub per_triangle: Vec<(u32, u32)>,
     /// Pixels of the zone that hit no tablet.
     pub missed: u64,
+    /// Pixels of the zone where a tablet reaching past the nozzle plane was
+    /// clipped (the pixel shows what lies behind it).
+    pub behind_nozzle_plane: u64,
 }
 
 /// Renders the tablets of one frame into `buffer` (cleared first). Tablets
@@ -167,10 +170,12 @@ pub fn count_zone_pixels(
 ) -> PixelCounts {
     scratch.resize(total_ids, 0);
     let mut touched = Vec::new();
-    let mut missed = 0u64;
+    let (mut missed, mut behind_nozzle_plane) = (0u64, 0u64);
     for row in 0..grid.height {
         let (first, end) = grid.row_span(row);
+        let row_start = row as usize * buffer.width as usize;
         for column in first..end {
+            behind_nozzle_plane += buffer.clipped[row_start + column as usize] as u64;
             let id = buffer.id_at(column, row);
             if id == NO_ID {
                 missed += 1;
@@ -194,6 +199,7 @@ pub fn count_zone_pixels(
     PixelCounts {
         per_triangle,
         missed,
+        behind_nozzle_plane,
     }
 }
 

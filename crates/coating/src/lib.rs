@@ -30,6 +30,7 @@
 pub mod analysis;
 pub mod bed;
 pub mod bvh;
+pub mod clearance;
 pub mod coater;
 pub mod colour;
 mod error;
@@ -45,6 +46,7 @@ pub mod setup;
 pub mod view;
 pub mod zone;
 
+pub use clearance::NozzleClearance;
 pub use coater::{Coater, CoatingOptions};
 pub use error::CoatingError;
 pub use model::ShapeModel;

@@ -29,6 +29,10 @@ pub struct IdBuffer {
     pub ids: Vec<u32>,
     /// The nearness key of each pixel's triangle.
     pub nearness: Vec<f64>,
+    /// Whether a front face covering the pixel was clipped by the near plane
+    /// (a tablet reaching past the nozzle plane: the pixel then shows what
+    /// lies behind that tablet's clipped part).
+    pub clipped: Vec<bool>,
 }
 
 /// The edge function of the directed edge `a -> b` at `p`: twice the signed
@@ -62,6 +66,7 @@ impl IdBuffer {
             height,
             ids: vec![NO_ID; count],
             nearness: vec![f64::NEG_INFINITY; count],
+            clipped: vec![false; count],
         }
     }
 
@@ -69,6 +74,7 @@ impl IdBuffer {
     pub fn clear(&mut self) {
         self.ids.fill(NO_ID);
         self.nearness.fill(f64::NEG_INFINITY);
+        self.clipped.fill(false);
     }
 
     /// The ID at pixel (`column`, `row`).
@@ -79,7 +85,8 @@ impl IdBuffer {
     /// Draws triangle `id` if it is counter-clockwise on screen (back faces
     /// and edge-on triangles are skipped), keeping at each covered pixel
     /// centre the nearest triangle. With `max_nearness`, pixels whose
-    /// interpolated key exceeds it are clipped (the near plane).
+    /// interpolated key exceeds it are clipped (the near plane) and marked in
+    /// [`IdBuffer::clipped`].
     pub fn fill_triangle(&mut self, vertices: [RasterVertex; 3], id: u32, max_nearness: f64) {
         let [p0, p1, p2] = vertices.map(|v| v.fixed);
         if [p0, p1, p2]
@@ -114,7 +121,9 @@ impl IdBuffer {
                         + weights[2] as f64 * keys[2])
                         * inverse_area;
                     let index = row_start + column as usize;
-                    if key <= max_nearness && key > self.nearness[index] {
+                    if key > max_nearness {
+                        self.clipped[index] = true;
+                    } else if key > self.nearness[index] {
                         self.nearness[index] = key;
                         self.ids[index] = id;
                     }

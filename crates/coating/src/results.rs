@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::clearance::NozzleClearance;
 use crate::setup::SpraySetup;
 
 /// The headline quantities of one shape under one spray set-up.
@@ -79,6 +80,14 @@ pub struct TimeSeries {
     pub frame_tablets_in_zone: Vec<u32>,
     /// Bed distance used for the cone in the frame, m (`None` when unknown).
     pub bed_distance_m: Vec<Option<f64>>,
+    /// Tablets over the zone reaching the nozzle plane in the frame
+    /// ([`crate::clearance`]).
+    pub frame_tablets_at_nozzle_plane: Vec<u32>,
+    /// Zone pixels where the orthographic image clipped a tablet at the
+    /// nozzle plane in the frame (0 for the perspective image).
+    pub frame_pixels_behind_nozzle_plane: Vec<u64>,
+    /// The bed's clearance below the nozzle plane in the frame, m.
+    pub frame_bed_clearance_m: Vec<Option<f64>>,
 }
 
 /// The coating of one tablet.
@@ -135,6 +144,8 @@ pub struct SetupResult {
     pub pixel_area_m2: f64,
     /// Mean bed distance used for the cone over the frames where it was known, m.
     pub mean_bed_distance_m: Option<f64>,
+    /// Whether the bed reached the nozzle ([`crate::clearance`]).
+    pub nozzle_clearance: NozzleClearance,
     /// The time series.
     pub series: TimeSeries,
     /// The average tablet of the main shape.

@@ -77,6 +77,10 @@ pub struct SpraySetup {
     /// cone's ellipse is placed. Default none: found per frame as the first
     /// tablet hit by the spray axis (see [`crate::bed`]).
     pub bed_distance_mm: Option<f64>,
+    /// Tablets whose bounding sphere comes this close to the nozzle, mm, are
+    /// counted as burying it (see [`crate::clearance`]). Default 0: only
+    /// tablets that contain the nozzle.
+    pub nozzle_clearance_mm: f64,
 }
 
 impl Default for SpraySetup {
@@ -94,6 +98,7 @@ impl Default for SpraySetup {
             seed: 0,
             image_projection: Projection::Orthographic,
             bed_distance_mm: None,
+            nozzle_clearance_mm: 0.0,
         }
     }
 }
@@ -245,6 +250,13 @@ impl SpraySetup {
         }
         if let Some(distance) = self.bed_distance_mm {
             finite_positive("bed_distance_mm", distance, "the bed distance")?;
+        }
+        if !(self.nozzle_clearance_mm.is_finite() && self.nozzle_clearance_mm >= 0.0) {
+            return Err(self.invalid(
+                "nozzle_clearance_mm",
+                self.nozzle_clearance_mm.to_string(),
+                "the clearance must be finite and 0 or more".into(),
+            ));
         }
         Ok(())
     }

@@ -144,6 +144,9 @@ pub fn coat_frames(
             .with_context(|| format!("{}", trajectory.display()))?;
         after_frame(index, &frame, &coater)?;
     }
+    for warning in coater.nozzle_warnings() {
+        eprintln!("{warning}");
+    }
     Ok(coater)
 }
 
@@ -370,13 +373,14 @@ pub fn write_coating_files(
 fn series_csv(result: &SetupResult) -> String {
     let s = &result.series;
     let mut text = String::from(
-        "time_s,thickness_ratio,projected_area_ratio,sample_ratio_cylinder,sample_ratio_cone,rsd_average_tablet,rsd_cap_band,inter_tablet_cov,deposited_volume_m3,sprayed_volume_m3,missed_volume_m3,frame_cap_pixels,frame_band_pixels,frame_tablets_in_zone,bed_distance_m\n",
+        "time_s,thickness_ratio,projected_area_ratio,sample_ratio_cylinder,sample_ratio_cone,rsd_average_tablet,rsd_cap_band,inter_tablet_cov,deposited_volume_m3,sprayed_volume_m3,missed_volume_m3,frame_cap_pixels,frame_band_pixels,frame_tablets_in_zone,bed_distance_m,frame_tablets_at_nozzle_plane,frame_pixels_behind_nozzle_plane,frame_bed_clearance_m\n",
     );
     for i in 0..s.time_s.len() {
         let bed = s.bed_distance_m[i].map_or(String::new(), |d| d.to_string());
+        let clearance = s.frame_bed_clearance_m[i].map_or(String::new(), |d| d.to_string());
         let _ = writeln!(
             text,
-            "{},{},{},{},{},{},{},{},{:e},{:e},{:e},{},{},{},{bed}",
+            "{},{},{},{},{},{},{},{},{:e},{:e},{:e},{},{},{},{bed},{},{},{clearance}",
             s.time_s[i],
             s.thickness_ratio[i],
             s.projected_area_ratio[i],
@@ -391,6 +395,8 @@ fn series_csv(result: &SetupResult) -> String {
             s.frame_cap_pixels[i],
             s.frame_band_pixels[i],
             s.frame_tablets_in_zone[i],
+            s.frame_tablets_at_nozzle_plane[i],
+            s.frame_pixels_behind_nozzle_plane[i],
         );
     }
     text

@@ -568,8 +568,62 @@ fn summary_table(input: &ReportInput<'_>) -> String {
     out
 }
 
+/// `text` with the HTML special characters escaped.
+fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// Per set-up, whether the bed reached the nozzle (coating.json's
+/// `nozzle_clearance`).
+fn clearance_table(input: &ReportInput<'_>) -> String {
+    let mm = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.1} mm"));
+    let mut out = String::from(
+        "<table><tr><th>spray angle</th><th>frames with the bed at the nozzle</th>\
+         <th>tablets at the nozzle plane (mean / max)</th><th>zone seen through them</th>\
+         <th>bed clearance below the nozzle (min / median)</th></tr>",
+    );
+    for s in &input.coating.setups {
+        let c = &s.nozzle_clearance;
+        let seen = c
+            .fraction_of_zone_behind_nozzle_plane
+            .map_or("-".to_string(), |f| format!("{:.2} %", 100.0 * f));
+        let _ = write!(
+            out,
+            "<tr><td>{:.1} deg</td><td>{} of {}</td><td>{:.2} / {}</td><td>{seen}</td><td>{} / {}</td></tr>",
+            s.spray_angle_deg,
+            c.frames_with_buried_nozzle,
+            input.coating.frames,
+            c.mean_tablets_at_nozzle_plane,
+            c.max_tablets_at_nozzle_plane,
+            mm(c.min_bed_clearance_mm),
+            mm(c.median_bed_clearance_mm),
+        );
+    }
+    out.push_str("</table>");
+    out
+}
+
 fn verdict(input: &ReportInput<'_>) -> String {
     let mut lines = Vec::new();
+    for s in &input.coating.setups {
+        if let Some(warning) = s
+            .nozzle_clearance
+            .warning(input.coating.frames, &s.setup.label())
+        {
+            lines.push(format!("<li class=\"warning\">{}</li>", escape(&warning)));
+        }
+    }
     for s in &input.coating.setups {
         let r = s.main.thickness_ratio;
         let side = if r > 1.0 {
@@ -670,10 +724,13 @@ pub fn html(input: &ReportInput<'_>, fits: &[Option<PowerLaw>]) -> Result<String
     let _ = write!(
         page,
         "<h1>pancoat coating report: {} tablets</h1><h2>What it means</h2>{}<h2>Results</h2>{}\
-         <h2>Set-up and provenance</h2>{}{}",
+         <h2>Nozzle clearance</h2><p>Tablets whose bounding sphere reaches the plane of the nozzle \
+         (perpendicular to the spray) are clipped by the image method, which then sees through them \
+         (docs/coating.md, \"Nozzle clearance\").</p>{}<h2>Set-up and provenance</h2>{}{}",
         input.tablet.name,
         verdict(input),
         summary_table(input),
+        clearance_table(input),
         provenance_table(input),
         spray_table(&setups)
     );
@@ -705,4 +762,4 @@ body{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}\
 figure.fig{margin:1.5em 0;border-top:1px solid #ddd;padding-top:0.5em}figure svg{max-width:100%;height:auto}\
 .row{display:flex;flex-wrap:wrap;gap:10px}.pic{text-align:center;font-size:0.9em}.pic img{max-width:100%;border:1px solid #eee}\
-figcaption{font-size:0.9em;color:#555}</style></head><body>";
+figcaption{font-size:0.9em;color:#555}.warning{color:#a40000}</style></head><body>";
