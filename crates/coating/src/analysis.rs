@@ -129,3 +129,143 @@ pub fn thickness_increment(
 ) -> f64 {
     pixels as f64 * volume_rate_per_pixel_m3_s * dt_s / area_m2
 }
+
+/// The within-region spread of a tablet's coat: the area-weighted RSD of
+/// the thickness about the mean of its own region (cap or band),
+/// w = (1/mu) sqrt(sum_j A_j (h_j - mu_r(j))^2 / S), with mu from Eq. 8 and
+/// mu_c, mu_b from Eqs. 20-21. Eq. 9 splits exactly into the cap-to-band
+/// part (Eq. 12) and this: Eq. 9^2 = Eq. 12^2 + w^2.
+pub fn within_region_rsd(thickness_m: &[f64], areas_m2: &[f64], is_cap: &[bool]) -> f64 {
+    within_region_covariance(thickness_m, thickness_m, areas_m2, is_cap, None).sqrt()
+}
+
+/// The within-region covariance of two coats `a` and `b` of one tablet
+/// shape, relative to the squared Eq. 8 mean of `mean_of` (default the
+/// mean of `(a + b) / 2`): sum_j A_j (a_j - a_r(j)) (b_j - b_r(j)) / (S mu^2),
+/// with a_r and b_r the region means (Eqs. 20-21). For `a = b` it is w^2 of
+/// [`within_region_rsd`].
+pub fn within_region_covariance(
+    a: &[f64],
+    b: &[f64],
+    areas_m2: &[f64],
+    is_cap: &[bool],
+    mean_of: Option<&[f64]>,
+) -> f64 {
+    let (a_cap, a_band) = cap_band_means(a, areas_m2, is_cap);
+    let (b_cap, b_band) = cap_band_means(b, areas_m2, is_cap);
+    let mean = match mean_of {
+        Some(m) => mean_thickness(m, areas_m2),
+        None => 0.5 * (mean_thickness(a, areas_m2) + mean_thickness(b, areas_m2)),
+    };
+    let total: f64 = areas_m2.iter().sum();
+    let sum: f64 = (0..a.len())
+        .map(|j| {
+            let (ra, rb) = if is_cap[j] {
+                (a_cap, b_cap)
+            } else {
+                (a_band, b_band)
+            };
+            areas_m2[j] * (a[j] - ra) * (b[j] - rb)
+        })
+        .sum();
+    sum / total / (mean * mean)
+}
+
+/// The within-region spread of the average tablet split into sampling
+/// noise and a real pattern, from the average tablets of two disjoint
+/// halves of the tablets (e.g. even and odd ids), `even` and `odd`, whose
+/// mean is the whole average tablet. With `h = (even + odd)/2` and
+/// `d = (even - odd)/2`, noise that is independent between the halves gives
+/// `w^2(h) = pattern + noise` and `w^2(d) = noise` in expectation, so the
+/// pattern is their difference, the within-region covariance of the halves.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct WithinRegionSplit {
+    /// w of the whole average tablet.
+    pub within: f64,
+    /// The noise part, sqrt(w^2(d)).
+    pub noise: f64,
+    /// The pattern part, w^2(h) - w^2(d) (a variance; may come out below 0
+    /// when the pattern is weaker than the noise's own scatter).
+    pub pattern_variance: f64,
+}
+
+impl WithinRegionSplit {
+    /// Splits the within-region spread of `(even + odd) / 2`.
+    pub fn of_halves(even: &[f64], odd: &[f64], areas_m2: &[f64], is_cap: &[bool]) -> Self {
+        let whole: Vec<f64> = even.iter().zip(odd).map(|(e, o)| 0.5 * (e + o)).collect();
+        let half_difference: Vec<f64> = even.iter().zip(odd).map(|(e, o)| 0.5 * (e - o)).collect();
+        let within_variance =
+            within_region_covariance(&whole, &whole, areas_m2, is_cap, Some(&whole));
+        let noise_variance = within_region_covariance(
+            &half_difference,
+            &half_difference,
+            areas_m2,
+            is_cap,
+            Some(&whole),
+        );
+        WithinRegionSplit {
+            within: within_variance.sqrt(),
+            noise: noise_variance.sqrt(),
+            pattern_variance: within_variance - noise_variance,
+        }
+    }
+
+    /// Eq. 9 with the noise taken out: sqrt(Eq. 12^2 + pattern), the value
+    /// the average tablet's RSD tends to as the run grows (the noise falls
+    /// as one over the square root of the run time).
+    pub fn noise_free_rsd(&self, rsd_cap_band: f64) -> f64 {
+        (rsd_cap_band * rsd_cap_band + self.pattern_variance.max(0.0)).sqrt()
+    }
+}
+
+/// The standard error of a mean by batch means: the sample standard
+/// deviation of the per-block estimates over sqrt(number of blocks).
+/// `NaN` for fewer than two finite estimates.
+pub fn batch_means_stderr(estimates: &[f64]) -> f64 {
+    let finite: Vec<f64> = estimates
+        .iter()
+        .copied()
+        .filter(|e| e.is_finite())
+        .collect();
+    if finite.len() < 2 {
+        return f64::NAN;
+    }
+    let k = finite.len() as f64;
+    let mean = finite.iter().sum::<f64>() / k;
+    let variance = finite.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (k - 1.0);
+    (variance / k).sqrt()
+}
+
+/// The standard error of a ratio of counts, `(sum top / sum bottom) /
+/// scale`, by batch means over `blocks` consecutive blocks of frames (the
+/// thickness ratio from cap and band pixels with `scale = beta`, Eqs. 2-4;
+/// a normalised sample ratio from cap and band ray hits, Eq. 7). `NaN` with
+/// fewer frames than blocks or fewer than two blocks.
+pub fn block_ratio_stderr(top: &[u64], bottom: &[u64], scale: f64, blocks: usize) -> f64 {
+    let n = top.len().min(bottom.len());
+    if blocks < 2 || n < blocks {
+        return f64::NAN;
+    }
+    let ratios: Vec<f64> = (0..blocks)
+        .map(|b| {
+            let (lo, hi) = (b * n / blocks, (b + 1) * n / blocks);
+            let t: u64 = top[lo..hi].iter().sum();
+            let d: u64 = bottom[lo..hi].iter().sum();
+            if d > 0 {
+                t as f64 / d as f64 / scale
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    batch_means_stderr(&ratios)
+}
+
+/// The standard error of Eq. 12 propagated from that of alpha:
+/// |d sigma / d alpha| times `alpha_stderr` (central difference).
+pub fn rsd_cap_band_stderr(alpha: f64, beta: f64, alpha_stderr: f64) -> f64 {
+    let step = 1e-6 * alpha.abs().max(1e-3);
+    let slope =
+        (rsd_cap_band(alpha + step, beta) - rsd_cap_band(alpha - step, beta)) / (2.0 * step);
+    slope.abs() * alpha_stderr
+}

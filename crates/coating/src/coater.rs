@@ -12,7 +12,8 @@ use crate::image::{count_zone_pixels, render_frame, PixelCounts};
 use crate::raster::IdBuffer;
 use crate::rays::{random_zone_points, trace_zone_rays, RayKind, TabletHit};
 use crate::results::{
-    AverageTablet, CoatingResults, SetupResult, ShapeSummary, TabletCoating, TimeSeries,
+    AverageTablet, AverageTabletSpread, CoatingResults, SetupResult, ShapeSummary, TabletCoating,
+    TimeSeries, Uncertainty, BLOCKS,
 };
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
@@ -56,6 +57,8 @@ struct FrameTally {
     bed_distance_m: Option<f64>,
     clearance: FrameClearance,
     pixels_behind_nozzle_plane: u64,
+    /// [cylinder, cone] rays of the frame on [cap, band] of the main shape.
+    ray_hits: [[u64; 2]; 2],
 }
 
 /// The running state of one spray set-up.
@@ -306,7 +309,12 @@ impl SetupState {
             context.main,
         );
         self.update_visits(&in_zone);
+        let hits_before = [self.hits[0][context.main], self.hits[1][context.main]];
         self.sample_rays(scene, poses, context.frame, bed);
+        let ray_hits = [0, 1].map(|k| {
+            let now = self.hits[k][context.main];
+            [now[0] - hits_before[k][0], now[1] - hits_before[k][1]]
+        });
         let clearance = frame_clearance(
             &self.geometry,
             scene,
@@ -320,6 +328,7 @@ impl SetupState {
             bed_distance_m: bed,
             clearance,
             pixels_behind_nozzle_plane: counts.behind_nozzle_plane,
+            ray_hits,
         };
         self.clearances.push(clearance);
         self.record(context, tally);
@@ -439,6 +448,8 @@ impl SetupState {
             .push(tally.pixels_behind_nozzle_plane);
         s.frame_bed_clearance_m
             .push(tally.clearance.bed_clearance_m);
+        s.frame_cylinder_hits_cap_band.push(tally.ray_hits[0]);
+        s.frame_cone_hits_cap_band.push(tally.ray_hits[1]);
     }
 
     /// The tablets of shape `shape`, as indices.
@@ -537,12 +548,99 @@ impl SetupState {
         )
     }
 
+    /// Batch-means standard errors of the main shape's ratios.
+    fn uncertainty(&self, main: &ShapeSummary) -> Uncertainty {
+        let s = &self.series;
+        let beta = main.cap_band_area_ratio;
+        let split = |hits: &[[u64; 2]]| -> (Vec<u64>, Vec<u64>) {
+            (
+                hits.iter().map(|h| h[0]).collect(),
+                hits.iter().map(|h| h[1]).collect(),
+            )
+        };
+        let (cyl_cap, cyl_band) = split(&s.frame_cylinder_hits_cap_band);
+        let (cone_cap, cone_band) = split(&s.frame_cone_hits_cap_band);
+        let ratio_stderr =
+            analysis::block_ratio_stderr(&s.frame_cap_pixels, &s.frame_band_pixels, beta, BLOCKS);
+        Uncertainty {
+            blocks: BLOCKS,
+            thickness_ratio_stderr: ratio_stderr,
+            normalised_sample_ratio_cylinder_stderr: analysis::block_ratio_stderr(
+                &cyl_cap, &cyl_band, beta, BLOCKS,
+            ),
+            normalised_sample_ratio_cone_stderr: analysis::block_ratio_stderr(
+                &cone_cap, &cone_band, beta, BLOCKS,
+            ),
+            rsd_cap_band_stderr: analysis::rsd_cap_band_stderr(
+                main.projected_area_ratio,
+                beta,
+                ratio_stderr * beta,
+            ),
+        }
+    }
+
+    /// The main shape's Eq. 9 taken apart, from the average tablets of its
+    /// even and odd tablet ids (counted within the shape). The pattern's
+    /// standard error comes from the three ways of pairing the four
+    /// quarters `k mod 4` into halves (even/odd among them): the spread of
+    /// the three estimates.
+    fn average_tablet_spread(
+        &self,
+        scene: &Scene,
+        shape: usize,
+        main: &ShapeSummary,
+    ) -> AverageTabletSpread {
+        let model = &scene.shapes[shape];
+        let triangles = model.triangle_count();
+        let mut quarters = vec![vec![0.0; triangles]; 4];
+        let mut counts = [0usize; 4];
+        for (k, tablet) in Self::tablets_of(scene, shape).enumerate() {
+            let first = scene.global_id(tablet, 0) as usize;
+            let thickness = &self.thickness_m[first..first + triangles];
+            for (sum, h) in quarters[k % 4].iter_mut().zip(thickness) {
+                *sum += h;
+            }
+            counts[k % 4] += 1;
+        }
+        let half = |a: usize, b: usize| -> Vec<f64> {
+            let n = (counts[a] + counts[b]).max(1) as f64;
+            (0..triangles)
+                .map(|j| (quarters[a][j] + quarters[b][j]) / n)
+                .collect()
+        };
+        let (areas, is_cap) = (&model.triangle_areas_m2, &model.is_cap);
+        let (even, odd) = (half(0, 2), half(1, 3));
+        let split = analysis::WithinRegionSplit::of_halves(&even, &odd, areas, is_cap);
+        let others = [
+            analysis::WithinRegionSplit::of_halves(&half(0, 1), &half(2, 3), areas, is_cap),
+            analysis::WithinRegionSplit::of_halves(&half(0, 3), &half(1, 2), areas, is_cap),
+        ];
+        let estimates = [
+            split.pattern_variance,
+            others[0].pattern_variance,
+            others[1].pattern_variance,
+        ];
+        let rsd = |h: &[f64]| analysis::relative_standard_deviation(h, areas);
+        AverageTabletSpread {
+            within_region_rsd: split.within,
+            within_region_noise_rsd: split.noise,
+            within_region_pattern_rsd: split.pattern_variance.max(0.0).sqrt(),
+            within_region_pattern_variance: split.pattern_variance,
+            within_region_pattern_variance_stderr: analysis::batch_means_stderr(&estimates)
+                * 3f64.sqrt(),
+            rsd_average_tablet_noise_free: split.noise_free_rsd(main.rsd_cap_band),
+            rsd_average_tablet_even: rsd(&even),
+            rsd_average_tablet_odd: rsd(&odd),
+        }
+    }
+
     fn result(&self, coater: &Coater) -> SetupResult {
         let scene = &coater.scene;
         let dt = coater.options.frame_interval_s;
         let per_shape: Vec<ShapeSummary> = (0..scene.shapes.len())
             .map(|s| self.summary(scene, s, coater.shape_tablet_counts[s], Some(dt)))
             .collect();
+        let main = per_shape[coater.main_shape].clone();
         let main_model = &scene.shapes[coater.main_shape];
         let tablets_of_main = coater.shape_tablet_counts[coater.main_shape].max(1) as f64;
         let known: Vec<f64> = self
@@ -555,7 +653,7 @@ impl SetupState {
         SetupResult {
             setup: self.setup.clone(),
             spray_angle_deg: self.setup.spray_angle_deg,
-            main: per_shape[coater.main_shape].clone(),
+            main: main.clone(),
             per_shape,
             deposited_volume_m3: self.deposited_m3,
             sprayed_volume_m3: self.sprayed_m3,
@@ -565,6 +663,8 @@ impl SetupState {
             mean_bed_distance_m: (!known.is_empty())
                 .then(|| known.iter().sum::<f64>() / known.len() as f64),
             nozzle_clearance: self.nozzle_clearance(),
+            uncertainty: self.uncertainty(&main),
+            average_tablet_spread: self.average_tablet_spread(scene, coater.main_shape, &main),
             series: self.series.clone(),
             average_tablet: AverageTablet {
                 shape: main_model.name.clone(),

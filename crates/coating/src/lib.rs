@@ -51,7 +51,8 @@ pub use coater::{Coater, CoatingOptions};
 pub use error::CoatingError;
 pub use model::ShapeModel;
 pub use results::{
-    AverageTablet, CoatingResults, SetupResult, ShapeSummary, TabletCoating, TimeSeries,
+    AverageTablet, AverageTabletSpread, CoatingResults, SetupResult, ShapeSummary, TabletCoating,
+    TimeSeries, Uncertainty,
 };
 pub use scene::Scene;
 pub use setup::{Projection, SprayGeometry, SpraySetup, SpraySide, ZoneAxis};

@@ -88,6 +88,57 @@ pub struct TimeSeries {
     pub frame_pixels_behind_nozzle_plane: Vec<u64>,
     /// The bed's clearance below the nozzle plane in the frame, m.
     pub frame_bed_clearance_m: Vec<Option<f64>>,
+    /// Cylinder rays of the frame that hit a cap / a band of the main shape.
+    pub frame_cylinder_hits_cap_band: Vec<[u64; 2]>,
+    /// Cone rays of the frame that hit a cap / a band of the main shape.
+    pub frame_cone_hits_cap_band: Vec<[u64; 2]>,
+}
+
+/// Standard errors of the main shape's ratios by batch means over
+/// [`BLOCKS`] consecutive blocks of frames
+/// ([`crate::analysis::block_ratio_stderr`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Uncertainty {
+    /// Blocks of frames.
+    pub blocks: usize,
+    /// Of mu_c / mu_b.
+    pub thickness_ratio_stderr: f64,
+    /// Of the cylinder rays' normalised sample ratio (Eq. 7).
+    pub normalised_sample_ratio_cylinder_stderr: f64,
+    /// Of the cone rays' normalised sample ratio (Eq. 7).
+    pub normalised_sample_ratio_cone_stderr: f64,
+    /// Of Eq. 12, propagated from the thickness ratio's.
+    pub rsd_cap_band_stderr: f64,
+}
+
+/// Blocks of frames for the batch-means standard errors (as `pancoat sweep`).
+pub const BLOCKS: usize = 8;
+
+/// The average tablet's Eq. 9 taken apart (Eq. 9^2 = Eq. 12^2 + w^2), with
+/// the within-region spread w split into noise and pattern by the average
+/// tablets of the even and the odd tablet ids
+/// ([`crate::analysis::WithinRegionSplit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AverageTabletSpread {
+    /// w, the within-region RSD of the average tablet.
+    pub within_region_rsd: f64,
+    /// The part of w that is sampling noise.
+    pub within_region_noise_rsd: f64,
+    /// The part of w that is a real pattern, sqrt(max(0, pattern variance)).
+    pub within_region_pattern_rsd: f64,
+    /// The pattern's variance as estimated (may be below 0 when the noise
+    /// dominates).
+    pub within_region_pattern_variance: f64,
+    /// Its standard error: the spread (sample standard deviation) of the
+    /// estimates from the three ways of pairing the quarters `k mod 4` of
+    /// the tablets into halves.
+    pub within_region_pattern_variance_stderr: f64,
+    /// Eq. 9 without the noise: sqrt(Eq. 12^2 + pattern variance).
+    pub rsd_average_tablet_noise_free: f64,
+    /// Eq. 9 of the even ids' average tablet.
+    pub rsd_average_tablet_even: f64,
+    /// Eq. 9 of the odd ids' average tablet.
+    pub rsd_average_tablet_odd: f64,
 }
 
 /// The coating of one tablet.
@@ -146,6 +197,10 @@ pub struct SetupResult {
     pub mean_bed_distance_m: Option<f64>,
     /// Whether the bed reached the nozzle ([`crate::clearance`]).
     pub nozzle_clearance: NozzleClearance,
+    /// Standard errors of the main shape's ratios.
+    pub uncertainty: Uncertainty,
+    /// The main shape's Eq. 9 taken apart into cap-to-band, pattern and noise.
+    pub average_tablet_spread: AverageTabletSpread,
     /// The time series.
     pub series: TimeSeries,
     /// The average tablet of the main shape.

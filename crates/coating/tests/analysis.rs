@@ -49,3 +49,114 @@ fn eq18_increment() {
     // 400 pixels at 1e-13 m^3/s for 0.05 s on 1 mm^2: 2e-12 m^3 over 1e-6 m^2.
     assert!((thickness_increment(400, 1e-13, 0.05, 1e-6) - 2e-6).abs() < 1e-18);
 }
+
+/// Two regions worked by hand: cap (area 2) at thickness 1 and 3, band
+/// (area 2) at 2 and 2. Overall mean 2; Eq. 12's part is zero (both region
+/// means are 2); the within-region spread is sqrt((1 + 1 + 0 + 0) / 4) / 2.
+#[test]
+fn within_region_spread_worked_by_hand() {
+    let thickness = [1.0, 3.0, 2.0, 2.0];
+    let areas = [1.0; 4];
+    let is_cap = [true, true, false, false];
+    let w = within_region_rsd(&thickness, &areas, &is_cap);
+    assert!((w - (2.0f64 / 4.0).sqrt() / 2.0).abs() < 1e-15, "{w}");
+}
+
+/// Eq. 9^2 = Eq. 12^2 + w^2 exactly, on random coats of random regions.
+#[test]
+fn eq9_splits_into_eq12_and_the_within_region_spread() {
+    let mut rng = pancoat_coating::rng::SplitMix64::new(5);
+    for _ in 0..50 {
+        let n = 40;
+        let thickness: Vec<f64> = (0..n).map(|_| 0.1 + rng.next_f64()).collect();
+        let areas: Vec<f64> = (0..n).map(|_| 0.5 + rng.next_f64()).collect();
+        let is_cap: Vec<bool> = (0..n).map(|j| j % 3 != 0).collect();
+        let (cap, band) = cap_band_means(&thickness, &areas, &is_cap);
+        let cap_area: f64 = areas
+            .iter()
+            .zip(&is_cap)
+            .filter(|(_, c)| **c)
+            .map(|(a, _)| a)
+            .sum();
+        let band_area: f64 = areas.iter().sum::<f64>() - cap_area;
+        let beta = cap_area / band_area;
+        let alpha = projected_area_ratio(thickness_ratio(cap, band), beta);
+        let eq9 = relative_standard_deviation(&thickness, &areas);
+        let eq12 = rsd_cap_band(alpha, beta);
+        let w = within_region_rsd(&thickness, &areas, &is_cap);
+        assert!(
+            (eq9 * eq9 - eq12 * eq12 - w * w).abs() < 1e-12,
+            "{eq9} {eq12} {w}"
+        );
+    }
+}
+
+fn gaussian(rng: &mut pancoat_coating::rng::SplitMix64) -> f64 {
+    let (u, v) = (rng.next_f64().max(1e-300), rng.next_f64());
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// Two half averages of a known pattern (a rim-to-centre ramp on the cap,
+/// uniform band) plus independent noise of standard deviation s in each
+/// half: the split recovers the pattern's within-region variance and the
+/// noise of the whole average, s^2 / 2, within 5 %.
+#[test]
+fn half_split_separates_pattern_from_noise() {
+    let n = 20_000;
+    let areas = vec![1.0; n];
+    let is_cap: Vec<bool> = (0..n).map(|j| j < n / 2).collect();
+    let pattern: Vec<f64> = (0..n)
+        .map(|j| {
+            if is_cap[j] {
+                0.8 + 0.4 * j as f64 / (n / 2) as f64
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    // Within-region variance of the pattern: the cap's ramp (0.4 wide,
+    // variance 0.4^2 / 12) on half the area, mean thickness 1.
+    let pattern_variance = 0.5 * 0.4f64.powi(2) / 12.0;
+    let s = 0.05;
+    let mut rng = pancoat_coating::rng::SplitMix64::new(8);
+    let even: Vec<f64> = pattern.iter().map(|p| p + s * gaussian(&mut rng)).collect();
+    let odd: Vec<f64> = pattern.iter().map(|p| p + s * gaussian(&mut rng)).collect();
+    let split = WithinRegionSplit::of_halves(&even, &odd, &areas, &is_cap);
+    assert!(
+        (split.pattern_variance / pattern_variance - 1.0).abs() < 0.05,
+        "pattern {} vs {pattern_variance}",
+        split.pattern_variance
+    );
+    assert!(
+        (split.noise.powi(2) / (s * s / 2.0) - 1.0).abs() < 0.05,
+        "noise {} vs {}",
+        split.noise.powi(2),
+        s * s / 2.0
+    );
+    let total = split.within.powi(2);
+    assert!((total - split.pattern_variance - split.noise.powi(2)).abs() < 1e-15);
+    // With the noise taken out, Eq. 9 is Eq. 12 (zero here: both region
+    // means are 1) and the pattern.
+    assert!((split.noise_free_rsd(0.0) - split.pattern_variance.sqrt()).abs() < 1e-15);
+}
+
+/// Batch means: a steady ratio has no error, alternating blocks give the
+/// textbook value, too few frames give NaN.
+#[test]
+fn batch_means_standard_errors() {
+    assert!(batch_means_stderr(&[2.0, 2.0, 2.0]).abs() < 1e-15);
+    // Estimates 1 and 3, four of each: sample variance 8/7, over 8 blocks.
+    let estimates = [1.0, 3.0, 1.0, 3.0, 1.0, 3.0, 1.0, 3.0];
+    assert!((batch_means_stderr(&estimates) - (8.0f64 / 7.0 / 8.0).sqrt()).abs() < 1e-15);
+    assert!(batch_means_stderr(&[1.0]).is_nan());
+    let cap = vec![200u64; 80];
+    let band = vec![100u64; 80];
+    assert!(block_ratio_stderr(&cap, &band, 2.0, 8).abs() < 1e-12);
+    // Blocks of 10 frames alternate between ratios 0.9 and 1.1 (over beta 2).
+    let noisy: Vec<u64> = (0..80)
+        .map(|k| if k % 20 < 10 { 180 } else { 220 })
+        .collect();
+    let expected = (4.0 * 2.0 * 0.1f64.powi(2) / 7.0 / 8.0).sqrt();
+    assert!((block_ratio_stderr(&noisy, &band, 2.0, 8) - expected).abs() < 1e-12);
+    assert!(block_ratio_stderr(&cap[..4], &band[..4], 2.0, 8).is_nan());
+}

@@ -54,6 +54,44 @@ pub struct ReproduceArgs {
     quiet: bool,
 }
 
+/// What pancoat's numbers say of a claim, given their uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Holds, beyond two standard errors.
+    Holds,
+    /// Fails, beyond two standard errors.
+    Fails,
+    /// The run is too short to tell: the two-standard-error interval
+    /// straddles the claim's limit.
+    Undecided,
+}
+
+impl Verdict {
+    /// From an interval `[low, high]` of a quantity that must stay at or
+    /// below `limit`.
+    fn at_most(low: f64, high: f64, limit: f64) -> Self {
+        if !(low.is_finite() && high.is_finite()) {
+            Verdict::Undecided
+        } else if high <= limit {
+            Verdict::Holds
+        } else if low > limit {
+            Verdict::Fails
+        } else {
+            Verdict::Undecided
+        }
+    }
+
+    /// Its word in the table.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Holds => "yes",
+            Verdict::Fails => "**no**",
+            Verdict::Undecided => "undecided",
+        }
+    }
+}
+
 /// One claim of the study, checked on pancoat's numbers.
 #[derive(Debug, Clone, Serialize)]
 pub struct Check {
@@ -63,8 +101,8 @@ pub struct Check {
     pub claim: String,
     /// pancoat's value(s), in words.
     pub pancoat: String,
-    /// Whether it holds.
-    pub holds: bool,
+    /// Whether it holds, fails or cannot be told at this run length.
+    pub verdict: Verdict,
 }
 
 /// One row of the table: one shape at one angle.
@@ -90,6 +128,23 @@ pub struct Row {
     pub rsd_average_tablet: f64,
     /// Cap-to-band RSD (Eq. 12).
     pub rsd_cap_band: f64,
+    /// Standard error of the thickness ratio (batch means).
+    pub thickness_ratio_stderr: f64,
+    /// Standard error of the cylinder rays' normalised sample ratio.
+    pub normalised_sample_ratio_cylinder_stderr: f64,
+    /// Standard error of the cone rays' normalised sample ratio.
+    pub normalised_sample_ratio_cone_stderr: f64,
+    /// Standard error of Eq. 12.
+    pub rsd_cap_band_stderr: f64,
+    /// The within-region pattern's variance (Eq. 9^2 = Eq. 12^2 + w^2, w^2 =
+    /// pattern + noise).
+    pub within_region_pattern_variance: f64,
+    /// The pattern variance's standard error.
+    pub within_region_pattern_variance_stderr: f64,
+    /// The within-region noise, as an RSD.
+    pub within_region_noise_rsd: f64,
+    /// Eq. 9 without the noise.
+    pub rsd_average_tablet_noise_free: f64,
 }
 
 fn rows(shape: &str, study_beta: f64, results: &CoatingResults) -> Vec<Row> {
@@ -107,20 +162,41 @@ fn rows(shape: &str, study_beta: f64, results: &CoatingResults) -> Vec<Row> {
             normalised_sample_ratio_cone: s.main.normalised_sample_ratio_cone,
             rsd_average_tablet: s.main.rsd_average_tablet,
             rsd_cap_band: s.main.rsd_cap_band,
+            thickness_ratio_stderr: s.uncertainty.thickness_ratio_stderr,
+            normalised_sample_ratio_cylinder_stderr: s
+                .uncertainty
+                .normalised_sample_ratio_cylinder_stderr,
+            normalised_sample_ratio_cone_stderr: s.uncertainty.normalised_sample_ratio_cone_stderr,
+            rsd_cap_band_stderr: s.uncertainty.rsd_cap_band_stderr,
+            within_region_pattern_variance: s.average_tablet_spread.within_region_pattern_variance,
+            within_region_pattern_variance_stderr: s
+                .average_tablet_spread
+                .within_region_pattern_variance_stderr,
+            within_region_noise_rsd: s.average_tablet_spread.within_region_noise_rsd,
+            rsd_average_tablet_noise_free: s.average_tablet_spread.rsd_average_tablet_noise_free,
         })
         .collect()
 }
 
 /// The study's claims (Sections 3.1, 4.2, 4.3, Appendix A) checked on the
-/// rows of one shape.
+/// rows of one shape, each with its uncertainty (two standard errors):
+/// - the thickness ratio below (above) 1: its interval below (above) 1;
+/// - a normalised sample ratio within 5 % of the thickness ratio: the
+///   interval of their relative difference (standard errors added in
+///   quadrature) inside +-5 %;
+/// - Eq. 12 within 0.02 of Eq. 9: holds when the measured difference is
+///   within 0.02; otherwise judged on Eq. 9 with the noise taken out,
+///   sqrt(Eq. 12^2 + P), over P +- 2 s_P (P the within-region pattern's
+///   variance from the even/odd split, s_P its standard error from the
+///   other pairings of quarters).
 pub fn checks(shape: &str, shape_rows: &[Row]) -> Vec<Check> {
     let mut out = Vec::new();
-    let mut add = |claim: String, pancoat: String, holds: bool| {
+    let mut add = |claim: String, pancoat: String, verdict: Verdict| {
         out.push(Check {
             shape: shape.to_string(),
             claim,
             pancoat,
-            holds,
+            verdict,
         });
     };
     if let Some(r) = shape_rows.first() {
@@ -128,72 +204,113 @@ pub fn checks(shape: &str, shape_rows: &[Row]) -> Vec<Check> {
         add(
             format!("beta = {} within 1 %", r.study_beta),
             format!("{:.4} ({:+.2} %)", r.beta, 100.0 * error),
-            error.abs() <= 0.01,
+            Verdict::at_most(error.abs(), error.abs(), 0.01),
         );
     }
     for r in shape_rows {
         let angle = r.spray_angle_deg;
+        let (ratio, sigma) = (r.thickness_ratio, r.thickness_ratio_stderr);
+        let shown = format!("{ratio:.3} +- {sigma:.3}");
         if (angle - 30.0).abs() < 1e-9 {
             add(
                 "thickness ratio below 1 at 30 deg".into(),
-                format!("{:.3}", r.thickness_ratio),
-                r.thickness_ratio < 1.0,
+                shown.clone(),
+                Verdict::at_most(ratio - 2.0 * sigma, ratio + 2.0 * sigma, 1.0),
             );
         }
         if (angle - 60.0).abs() < 1e-9 {
             add(
                 "thickness ratio above 1 at 60 deg".into(),
-                format!("{:.3}", r.thickness_ratio),
-                r.thickness_ratio > 1.0,
+                shown,
+                Verdict::at_most(-ratio - 2.0 * sigma, -ratio + 2.0 * sigma, -1.0),
             );
         }
-        for (kind, value) in [
-            ("cylinder", r.normalised_sample_ratio_cylinder),
-            ("cone", r.normalised_sample_ratio_cone),
+        for (kind, value, value_sigma) in [
+            (
+                "cylinder",
+                r.normalised_sample_ratio_cylinder,
+                r.normalised_sample_ratio_cylinder_stderr,
+            ),
+            (
+                "cone",
+                r.normalised_sample_ratio_cone,
+                r.normalised_sample_ratio_cone_stderr,
+            ),
         ] {
-            let error = (value - r.thickness_ratio) / r.thickness_ratio;
+            let error = (value - ratio) / ratio;
+            let error_sigma = value_sigma.hypot(sigma) / ratio;
             add(
                 format!("{angle:.0} deg: normalised sample ratio ({kind}) within 5 % of the thickness ratio"),
-                format!("{value:.3} vs {:.3} ({:+.1} %)", r.thickness_ratio, 100.0 * error),
-                error.abs() <= 0.05,
+                format!(
+                    "{value:.3} vs {ratio:.3} ({:+.1} +- {:.1} %)",
+                    100.0 * error,
+                    100.0 * error_sigma
+                ),
+                Verdict::at_most(
+                    error.abs() - 2.0 * error_sigma,
+                    error.abs() + 2.0 * error_sigma,
+                    0.05,
+                ),
             );
         }
-        let difference = r.rsd_cap_band - r.rsd_average_tablet;
         add(
             format!(
                 "{angle:.0} deg: RSD of Eq. 12 within 2 % (absolute) of the average tablet's Eq. 9"
             ),
             format!(
-                "{:.4} vs {:.4} ({:+.4})",
-                r.rsd_cap_band, r.rsd_average_tablet, difference
+                "{:.4} vs {:.4} ({:+.4}; without noise {:.4})",
+                r.rsd_cap_band,
+                r.rsd_average_tablet,
+                r.rsd_cap_band - r.rsd_average_tablet,
+                r.rsd_average_tablet_noise_free
             ),
-            difference.abs() <= 0.02,
+            eq12_verdict(r),
         );
     }
     out
+}
+
+/// Eq. 12 against Eq. 9 (see [`checks`]).
+fn eq12_verdict(r: &Row) -> Verdict {
+    if (r.rsd_average_tablet - r.rsd_cap_band).abs() <= 0.02 {
+        return Verdict::Holds;
+    }
+    let eq12 = r.rsd_cap_band;
+    let margin = 2.0 * r.within_region_pattern_variance_stderr;
+    let gap = |pattern: f64| (eq12 * eq12 + pattern.max(0.0)).sqrt() - eq12;
+    let pattern = r.within_region_pattern_variance;
+    Verdict::at_most(gap(pattern - margin), gap(pattern + margin), 0.02)
 }
 
 fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
     let mut text = format!(
         "# The study reproduced\n\nMade by `{command}`. The study's values: beta (Table 1 / Fig. 11 caption) and its claims \
          (Sections 4.2-4.3, Fig. 7-9, 11, Appendix A). An honest miss is a result.\n\n\
-         | shape | angle (deg) | beta (study) | beta | alpha | thickness ratio | norm. sample ratio cyl | cone | RSD Eq. 9 | RSD Eq. 12 |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+         Each ratio carries its standard error (batch means over 8 blocks of frames); Eq. 9 \
+         is also given without its sampling noise (even/odd tablet split, docs/coating.md). A claim \
+         is undecided when two standard errors straddle its limit.\n\n\
+         | shape | angle (deg) | beta (study) | beta | alpha | thickness ratio | norm. sample ratio cyl | cone | RSD Eq. 9 | Eq. 9 without noise | RSD Eq. 12 |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
     );
     for r in rows {
         let _ = writeln!(
             text,
-            "| {} | {:.0} | {} | {:.4} | {:.3} | {:.3} | {:.3} | {:.3} | {:.4} | {:.4} |",
+            "| {} | {:.0} | {} | {:.4} | {:.3} | {:.3} +- {:.3} | {:.3} +- {:.3} | {:.3} +- {:.3} | {:.4} | {:.4} | {:.4} +- {:.4} |",
             r.shape,
             r.spray_angle_deg,
             r.study_beta,
             r.beta,
             r.alpha,
             r.thickness_ratio,
+            r.thickness_ratio_stderr,
             r.normalised_sample_ratio_cylinder,
+            r.normalised_sample_ratio_cylinder_stderr,
             r.normalised_sample_ratio_cone,
+            r.normalised_sample_ratio_cone_stderr,
             r.rsd_average_tablet,
-            r.rsd_cap_band
+            r.rsd_average_tablet_noise_free,
+            r.rsd_cap_band,
+            r.rsd_cap_band_stderr
         );
     }
     text.push_str("\n| shape | the study's claim | pancoat | holds |\n| --- | --- | --- | --- |\n");
@@ -204,11 +321,18 @@ fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
             c.shape,
             c.claim,
             c.pancoat,
-            if c.holds { "yes" } else { "**no**" }
+            c.verdict.word()
         );
     }
-    let held = checks.iter().filter(|c| c.holds).count();
-    let _ = writeln!(text, "\n{held} of {} claims hold.", checks.len());
+    let count = |v: Verdict| checks.iter().filter(|c| c.verdict == v).count();
+    let _ = writeln!(
+        text,
+        "\nOf {} claims: {} hold, {} fail, {} undecided at this run length.",
+        checks.len(),
+        count(Verdict::Holds),
+        count(Verdict::Fails),
+        count(Verdict::Undecided)
+    );
     text
 }
 
@@ -265,6 +389,14 @@ mod tests {
 
     fn row(angle: f64, ratio: f64, cyl: f64, rsd9: f64, rsd12: f64) -> Row {
         Row {
+            thickness_ratio_stderr: 0.01,
+            normalised_sample_ratio_cylinder_stderr: 0.005,
+            normalised_sample_ratio_cone_stderr: 0.005,
+            rsd_cap_band_stderr: 0.001,
+            within_region_pattern_variance: rsd9 * rsd9 - rsd12 * rsd12 - 1e-6,
+            within_region_pattern_variance_stderr: 1e-6,
+            within_region_noise_rsd: 1e-3,
+            rsd_average_tablet_noise_free: rsd9,
             shape: "flat".into(),
             spray_angle_deg: angle,
             study_beta: 1.323,
@@ -281,7 +413,7 @@ mod tests {
     #[test]
     fn claims_are_judged_on_the_numbers() {
         let rows = [
-            row(30.0, 0.81, 0.83, 0.10, 0.09),
+            row(30.0, 0.81, 0.82, 0.10, 0.09),
             row(60.0, 0.99, 1.10, 0.05, 0.001),
         ];
         let found = checks("flat", &rows);
@@ -289,21 +421,44 @@ mod tests {
             found
                 .iter()
                 .filter(|c| c.claim.contains(needle))
-                .map(|c| c.holds)
+                .map(|c| c.verdict)
                 .collect::<Vec<_>>()
         };
-        assert_eq!(verdict("beta"), [true]);
-        assert_eq!(verdict("below 1 at 30"), [true]);
-        assert_eq!(verdict("above 1 at 60"), [false]);
+        use Verdict::{Fails, Holds, Undecided};
+        assert_eq!(verdict("beta"), [Holds]);
+        assert_eq!(verdict("below 1 at 30"), [Holds]);
+        // 0.99 +- 0.01: two standard errors straddle 1.
+        assert_eq!(verdict("above 1 at 60"), [Undecided]);
         assert_eq!(
             verdict("30 deg: normalised sample ratio (cylinder)"),
-            [true]
+            [Holds]
         );
         assert_eq!(
             verdict("60 deg: normalised sample ratio (cylinder)"),
-            [false]
+            [Fails]
         );
-        assert_eq!(verdict("60 deg: RSD"), [false]);
+        assert_eq!(verdict("30 deg: RSD"), [Holds]);
+        assert_eq!(verdict("60 deg: RSD"), [Fails]);
+    }
+
+    #[test]
+    fn an_uncertain_pattern_leaves_eq12_undecided() {
+        // Eq. 9 0.06 vs Eq. 12 0.02, and a noise of 0.05 in Eq. 9: the
+        // pattern's variance is 0.0007; with the noise gone the gap would be
+        // 0.0123, within 0.02.
+        let mut r = row(30.0, 0.9, 0.9, 0.06, 0.02);
+        r.within_region_noise_rsd = 0.05;
+        r.within_region_pattern_variance = 0.06f64.powi(2) - 0.02f64.powi(2) - 0.05f64.powi(2);
+        r.within_region_pattern_variance_stderr = 1e-5;
+        assert_eq!(eq12_verdict(&r), Verdict::Holds);
+        // The same estimate, but so uncertain that a gap over 0.02 is possible.
+        r.within_region_pattern_variance_stderr = 5e-4;
+        assert_eq!(eq12_verdict(&r), Verdict::Undecided);
+        // No noise: the pattern alone puts them 0.04 apart.
+        r.within_region_noise_rsd = 1e-4;
+        r.within_region_pattern_variance = 0.06f64.powi(2) - 0.02f64.powi(2);
+        r.within_region_pattern_variance_stderr = 1e-5;
+        assert_eq!(eq12_verdict(&r), Verdict::Fails);
     }
 
     #[test]

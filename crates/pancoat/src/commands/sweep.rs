@@ -110,31 +110,6 @@ pub fn parse_angles(spec: &str) -> anyhow::Result<Vec<f64>> {
     Ok(angles)
 }
 
-/// Standard error of the thickness ratio by batch means: the ratio of each
-/// block of frames, from its cap and band pixel counts (Eqs. 2-4: the ratio
-/// is (n_c / n_b) / beta), and the spread of those block ratios.
-pub fn ratio_stderr(cap_pixels: &[u64], band_pixels: &[u64], beta: f64, blocks: usize) -> f64 {
-    let n = cap_pixels.len().min(band_pixels.len());
-    if blocks < 2 || n < blocks {
-        return f64::NAN;
-    }
-    let ratios: Vec<f64> = (0..blocks)
-        .filter_map(|b| {
-            let (lo, hi) = (b * n / blocks, (b + 1) * n / blocks);
-            let cap: u64 = cap_pixels[lo..hi].iter().sum();
-            let band: u64 = band_pixels[lo..hi].iter().sum();
-            (band > 0).then(|| cap as f64 / band as f64 / beta)
-        })
-        .collect();
-    if ratios.len() < 2 {
-        return f64::NAN;
-    }
-    let k = ratios.len() as f64;
-    let mean = ratios.iter().sum::<f64>() / k;
-    let variance = ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (k - 1.0);
-    (variance / k).sqrt()
-}
-
 /// Linear interpolation of the crossings of `ratio = 1` between adjacent
 /// angles, with the uncertainty propagated from the two standard errors.
 pub fn crossings(points: &[SweepPoint]) -> Vec<Crossing> {
@@ -168,7 +143,7 @@ fn point(result: &SetupResult, blocks: usize) -> SweepPoint {
     SweepPoint {
         spray_angle_deg: result.spray_angle_deg,
         thickness_ratio: result.main.thickness_ratio,
-        thickness_ratio_stderr: ratio_stderr(
+        thickness_ratio_stderr: pancoat_coating::analysis::block_ratio_stderr(
             &s.frame_cap_pixels,
             &s.frame_band_pixels,
             result.main.cap_band_area_ratio,
@@ -316,17 +291,5 @@ mod tests {
         // At a grid point the uncertainty is one standard error over the slope.
         assert!((found[0].uncertainty_deg - 0.01 / 0.005).abs() < 1e-9);
         assert!(crossings(&points[..3]).is_empty());
-    }
-
-    #[test]
-    fn batch_means_stderr_vanishes_for_a_steady_ratio_and_grows_with_noise() {
-        let cap = vec![200u64; 80];
-        let band = vec![100u64; 80];
-        assert!(ratio_stderr(&cap, &band, 2.0, 8).abs() < 1e-12);
-        let noisy: Vec<u64> = (0..80)
-            .map(|k| if k % 20 < 10 { 180 } else { 220 })
-            .collect();
-        assert!(ratio_stderr(&noisy, &band, 2.0, 8) > 0.01);
-        assert!(ratio_stderr(&cap[..4], &band[..4], 2.0, 8).is_nan());
     }
 }

@@ -542,29 +542,42 @@ fn tablet_histograms(input: &ReportInput<'_>) -> Result<Vec<Figure>> {
 fn summary_table(input: &ReportInput<'_>) -> String {
     let mut out = String::from(
         "<table><tr><th>spray angle</th><th>thickness ratio</th><th>alpha</th><th>sample ratio (cyl / cone)</th>\
-         <th>normalised (cyl / cone)</th><th>RSD Eq. 9</th><th>RSD Eq. 12</th><th>inter-tablet CoV</th>\
-         <th>deposited / sprayed</th></tr>",
+         <th>normalised (cyl / cone)</th><th>RSD Eq. 9</th><th>Eq. 9 without noise</th><th>RSD Eq. 12</th>\
+         <th>within-region w: pattern / noise</th><th>inter-tablet CoV</th><th>deposited / sprayed</th></tr>",
     );
     for s in &input.coating.setups {
-        let m = &s.main;
+        let (m, u, w) = (&s.main, &s.uncertainty, &s.average_tablet_spread);
         let _ = write!(
             out,
-            "<tr><td>{:.1} deg</td><td>{:.4}</td><td>{:.4}</td><td>{:.4} / {:.4}</td><td>{:.4} / {:.4}</td>\
-             <td>{:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:.1} %</td></tr>",
+            "<tr><td>{:.1} deg</td><td>{:.4} &plusmn; {:.4}</td><td>{:.4}</td><td>{:.4} / {:.4}</td>\
+             <td>{:.4} &plusmn; {:.4} / {:.4} &plusmn; {:.4}</td><td>{:.4}</td><td>{:.4}</td><td>{:.4} &plusmn; {:.4}</td>\
+             <td>{:.4} / {:.4}</td><td>{:.4}</td><td>{:.1} %</td></tr>",
             s.spray_angle_deg,
             m.thickness_ratio,
+            u.thickness_ratio_stderr,
             m.projected_area_ratio,
             m.sample_ratio_cylinder,
             m.sample_ratio_cone,
             m.normalised_sample_ratio_cylinder,
+            u.normalised_sample_ratio_cylinder_stderr,
             m.normalised_sample_ratio_cone,
+            u.normalised_sample_ratio_cone_stderr,
             m.rsd_average_tablet,
+            w.rsd_average_tablet_noise_free,
             m.rsd_cap_band,
+            u.rsd_cap_band_stderr,
+            w.within_region_pattern_rsd,
+            w.within_region_noise_rsd,
             m.inter_tablet_cov,
             100.0 * s.deposited_volume_m3 / s.sprayed_volume_m3.max(f64::MIN_POSITIVE)
         );
     }
-    out.push_str("</table>");
+    out.push_str(
+        "</table><p>&plusmn;: standard errors by batch means over 8 blocks of frames. \
+         Eq. 9 splits exactly as Eq. 9&sup2; = Eq. 12&sup2; + w&sup2;; the within-region spread w is split \
+         into a pattern and sampling noise by comparing the average tablets of the even and the odd \
+         tablet ids (the noise falls as the run grows; docs/coating.md).</p>",
+    );
     out
 }
 
