@@ -148,13 +148,12 @@ impl NozzleClearance {
         let pixels = self
             .fraction_of_zone_behind_nozzle_plane
             .map_or(String::new(), |f| {
-                format!(", {:.2} % of the zone's pixels saw through them", 100.0 * f)
+                format!("; {:.2} % of the zone's pixels saw through them", 100.0 * f)
             });
         Some(format!(
-            "warning: spray set-up {label}: the bed reaches the nozzle in {} of {frames} frames (up to {} tablets at the nozzle plane, {} with the centre above it in {} frames{pixels}); the image method sees through the part above the plane: move the nozzle away from the bed (`nozzle_mm`) or use fewer tablets (docs/coating.md, \"Nozzle clearance\")",
+            "warning: spray set-up {label}: the bed reaches the nozzle in {} of {frames} frames (up to {} tablets at the nozzle plane; a tablet centre above it in {} frames{pixels}); the image method sees through the part above the plane: move the nozzle away from the bed (`nozzle_mm`) or use fewer tablets (docs/coating.md, \"Nozzle clearance\")",
             self.frames_with_buried_nozzle,
             self.max_tablets_at_nozzle_plane,
-            if self.frames_with_tablets_above_nozzle_plane > 0 { "some" } else { "none" },
             self.frames_with_tablets_above_nozzle_plane,
         ))
     }

@@ -201,16 +201,19 @@ impl Coater {
     }
 
     /// For every set-up in which the bed reached the nozzle so far, a
-    /// warning naming it ([`NozzleClearance::warning`]).
+    /// warning naming it ([`NozzleClearance::warning`]); set-ups that differ
+    /// only in what the warning does not name share one.
     pub fn nozzle_warnings(&self) -> Vec<String> {
-        self.states
-            .iter()
-            .filter_map(|state| {
-                state
-                    .nozzle_clearance()
-                    .warning(self.frames, &state.setup.label())
-            })
-            .collect()
+        let mut warnings: Vec<String> = Vec::new();
+        for state in &self.states {
+            let warning = state
+                .nozzle_clearance()
+                .warning(self.frames, &state.setup.label());
+            if let Some(text) = warning.filter(|w| !warnings.contains(w)) {
+                warnings.push(text);
+            }
+        }
+        warnings
     }
 
     /// The results so far.

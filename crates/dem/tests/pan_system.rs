@@ -98,26 +98,32 @@ fn tablet_on_the_floor_stays_at_rest() {
     assert!(sim.all_inside(1e-4));
 }
 
-/// With e = 1 and mu = 0 the contacts are conservative: kinetic plus
-/// potential energy (gravity, from the pan floor, plus the Hertz springs'
-/// `8/15 E* sqrt(R*) delta^(5/2)`) stays within 1e-3 of the start.
-#[test]
-fn elastic_frictionless_bed_conserves_energy() {
-    let elastic = PairCoefficients {
-        friction: 0.0,
-        restitution: 1.0,
-    };
+/// 60 flat tablets filled into the pan with the given pair coefficients
+/// (dt 2e-6 s), and their total energy: kinetic plus potential (gravity,
+/// from the pan floor) plus the Hertz springs' `8/15 E* sqrt(R*) delta^(5/2)`.
+fn energy_bed(pair: PairCoefficients) -> (Simulation, impl Fn(&Simulation) -> f64) {
     let mut setup = quick_setup(60, DemConfig::default());
-    setup.materials.tablet_tablet = elastic;
-    setup.materials.tablet_pan = elastic;
+    setup.materials.tablet_tablet = pair;
+    setup.materials.tablet_pan = pair;
     setup.dem.time_step_s = Some(2e-6);
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
     let floor_energy: f64 =
         sim.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
-    let total = |s: &Simulation| {
+    let total = move |s: &Simulation| {
         s.kinetic_energy() + s.potential_energy() + s.elastic_energy() + floor_energy
     };
+    (sim, total)
+}
+
+/// With e = 1 and mu = 0 the contacts are conservative: the total energy
+/// stays within 1e-3 of the start.
+#[test]
+fn elastic_frictionless_bed_conserves_energy() {
+    let (mut sim, total) = energy_bed(PairCoefficients {
+        friction: 0.0,
+        restitution: 1.0,
+    });
     let start = total(&sim);
     let mut max_kinetic: f64 = 0.0;
     for _ in 0..100 {
@@ -138,29 +144,17 @@ fn elastic_frictionless_bed_conserves_energy() {
 }
 
 /// With friction (mu 0.74) the contacts only dissipate: with elastic
-/// normal contacts (e = 1) and with the study's e = 0.74, kinetic plus
-/// potential plus Hertz elastic energy never rises between samples by more
-/// than 1e-4 of the start (the tangential springs' small stored energy is
-/// not counted; the largest rise seen is 4e-6), and the bed loses energy
-/// overall.
+/// normal contacts (e = 1) and with the study's e = 0.74, the total energy
+/// never rises between samples by more than 1e-4 of the start (the
+/// tangential springs' small stored energy is not counted; the largest rise
+/// seen is 4e-6), and the bed loses energy overall.
 #[test]
 fn frictional_bed_only_dissipates_energy() {
     for restitution in [1.0, 0.74] {
-        let pair = PairCoefficients {
+        let (mut sim, total) = energy_bed(PairCoefficients {
             friction: 0.74,
             restitution,
-        };
-        let mut setup = quick_setup(60, DemConfig::default());
-        setup.materials.tablet_tablet = pair;
-        setup.materials.tablet_pan = pair;
-        setup.dem.time_step_s = Some(2e-6);
-        let mut sim = Simulation::new(&setup).expect("valid");
-        sim.fill(&mut |_| {}).expect("fills");
-        let floor_energy: f64 =
-            sim.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
-        let total = |s: &Simulation| {
-            s.kinetic_energy() + s.potential_energy() + s.elastic_energy() + floor_energy
-        };
+        });
         let start = total(&sim);
         let mut previous = start;
         let mut largest_rise: f64 = 0.0;
