@@ -182,38 +182,46 @@ fn tangential_force(
 ) -> DVec3 {
     let mut shear = *shear_m + v_t * dt_s;
     shear -= shear.dot(normal) * normal;
-    let spring = -law.stiffness * shear;
     let damping_force = -law.damping * v_t;
-    let force = match law.cap {
-        TangentialCap::Spring => {
-            let spring_magnitude = spring.length();
-            if spring_magnitude > law.limit {
-                // Sliding: the spring is scaled to the limit, no damping.
-                let sliding = spring * (law.limit / spring_magnitude);
-                shear = -sliding / law.stiffness;
-                sliding
-            } else {
-                spring + damping_force
-            }
-        }
-        TangentialCap::Total => {
-            let total = spring + damping_force;
-            let magnitude = total.length();
-            if magnitude > law.limit {
-                let capped = total * (law.limit / magnitude);
-                shear = if law.stiffness > 0.0 {
-                    -(capped - damping_force) / law.stiffness
-                } else {
-                    DVec3::ZERO
-                };
-                capped
-            } else {
-                total
-            }
-        }
+    let (force, history) = match law.cap {
+        TangentialCap::Spring => spring_cap(shear, damping_force, law),
+        TangentialCap::Total => total_cap(shear, damping_force, law),
     };
-    *shear_m = shear;
+    *shear_m = history;
     force
+}
+
+/// LIGGGHTS 3.x: the spring alone against the limit. Sliding gives the
+/// spring scaled to the limit, no damping, and the history that gives it;
+/// sticking gives spring plus damping and keeps the history.
+fn spring_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3, DVec3) {
+    let spring = -law.stiffness * shear;
+    let magnitude = spring.length();
+    if magnitude > law.limit {
+        let sliding = spring * (law.limit / magnitude);
+        (sliding, -sliding / law.stiffness)
+    } else {
+        (spring + damping_force, shear)
+    }
+}
+
+/// LAMMPS `gran/hertz/history`: spring plus damping against the limit,
+/// scaled down to it, and the history set so that spring and damping give
+/// the capped force: `s' = (limit / |F_t|) (s + gamma_t v_t / k_t) -
+/// gamma_t v_t / k_t`.
+fn total_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3, DVec3) {
+    let total = -law.stiffness * shear + damping_force;
+    let magnitude = total.length();
+    if magnitude <= law.limit {
+        return (total, shear);
+    }
+    let capped = total * (law.limit / magnitude);
+    let history = if law.stiffness > 0.0 {
+        -(capped - damping_force) / law.stiffness
+    } else {
+        DVec3::ZERO
+    };
+    (capped, history)
 }
 
 /// Contact duration of an undamped Hertz impact at speed `v`:
