@@ -20,6 +20,9 @@ pub const STIFFNESS_STEP: f64 = 10.0;
 /// The shortest relaxation after each step of the ramp, s.
 pub const RELAX_TIME_S: f64 = 0.02;
 
+/// How often the settling criterion is checked while relaxing, s.
+const RELAX_CHECK_INTERVAL_S: f64 = 0.01;
+
 impl Simulation {
     /// Takes this settled bed over to `setup`: checks that the tablets and the
     /// pan are the same, ramps the stiffness to `setup`'s (see the module
@@ -61,7 +64,7 @@ impl Simulation {
     fn relax(&mut self, on_interval: &mut dyn FnMut(&Simulation)) {
         self.stage = Stage::Settle;
         self.prepare();
-        let interval_steps = (0.01 / self.dt_s).ceil().max(1.0) as u64;
+        let interval_steps = (RELAX_CHECK_INTERVAL_S / self.dt_s).ceil().max(1.0) as u64;
         let min_steps = (RELAX_TIME_S / self.dt_s).ceil() as u64;
         let max_steps = ((self.dem.settle.max_time_s / self.dt_s).ceil() as u64).max(min_steps);
         let mut steps = 0;
