@@ -195,7 +195,9 @@ pub struct SetupResult {
     pub pixel_area_m2: f64,
     /// Mean bed distance used for the cone over the frames where it was known, m.
     pub mean_bed_distance_m: Option<f64>,
-    /// Whether the bed reached the nozzle ([`crate::clearance`]).
+    /// Whether the bed reached the nozzle ([`crate::clearance`]); its keys
+    /// sit beside the ratios in `coating.json`.
+    #[serde(flatten)]
     pub nozzle_clearance: NozzleClearance,
     /// Standard errors of the main shape's ratios.
     pub uncertainty: Uncertainty,

@@ -540,6 +540,11 @@ mod tests {
             "inter_tablet_cov",
             "deposited_volume_m3",
             "sprayed_volume_m3",
+            "frames_with_buried_nozzle",
+            "pixels_behind_nozzle_plane",
+            "min_bed_clearance_mm",
+            "uncertainty",
+            "average_tablet_spread",
         ] {
             assert!(setup.get(key).is_some(), "coating.json lacks {key}");
         }

@@ -313,7 +313,9 @@ fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
             r.rsd_cap_band_stderr
         );
     }
-    text.push_str("\n| shape | the study's claim | pancoat | verdict |\n| --- | --- | --- | --- |\n");
+    text.push_str(
+        "\n| shape | the study's claim | pancoat | verdict |\n| --- | --- | --- | --- |\n",
+    );
     for c in checks {
         let _ = writeln!(
             text,
