@@ -1,14 +1,22 @@
 //! Sphere-steps per second on the study's case: 1000 flat tablets of 7
 //! spheres (the LIGGGHTS anchor template) in the 35.8 mm x 150 mm pan at
-//! 20 rpm, filled and settled at reduced stiffness, then timed while
-//! rotating with 1 and 2 threads (medians of several repeats).
+//! 20 rpm, filled and settled at the quick preset's stiffness, then timed
+//! while rotating with 1 and 2 threads (medians of several repeats). With
+//! `--spheres`, 7000 loose spheres of the template's radius instead (the
+//! anchors' `liggghts_spheres` case).
 //!
-//! `cargo run --release -p pancoat-dem --example bench_pan -- [STEPS] [REPEATS] [DT_S] [SKIN]`
+//! ```text
+//! cargo run --release -p pancoat-dem --example bench_pan -- \
+//!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--spheres]
+//! ```
 //!
-//! `DT_S` (default: the quick preset's 2.5e-5 s) is the time step of the
-//! timed rotation; 1e-6 s is the study's (the bed keeps the quick preset's
-//! stiffness either way). `SKIN` is the Verlet skin over the sphere radius
-//! (default 0.3).
+//! `--stiffness` (default: the quick preset's 1e-3) is the factor on the
+//! Young's moduli of the timed rotation; 1 is the study's E 5 GPa / 210 GPa,
+//! reached from the settled bed by `Simulation::carry_over` (stiffness
+//! ramped in steps of 10). `--dt` (default: the quick preset's 2.5e-5 s) is
+//! the timed time step; the study's is 1e-6 s. Each thread count prints one
+//! line `pancoat case=.. threads=.. wall_s=.. cpu_s=.. sphere_steps_per_s=..
+//! contacts=..` (medians; contacts sampled every 1000 steps).
 
 use std::time::Instant;
 
@@ -27,67 +35,152 @@ const TEMPLATE: &str = "0 0 0 1.52e-3
 1.2475e-3 -2.160733e-3 0 1.52e-3
 ";
 
+/// The command line.
+#[derive(Debug)]
+struct Options {
+    steps: u64,
+    repeats: usize,
+    dt_s: Option<f64>,
+    stiffness: Option<f64>,
+    skin: Option<f64>,
+    spheres: bool,
+}
+
+fn options() -> Result<Options, String> {
+    let mut options = Options {
+        steps: 2000,
+        repeats: 3,
+        dt_s: None,
+        stiffness: None,
+        skin: None,
+        spheres: false,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(flag) = args.next() {
+        if flag == "--spheres" {
+            options.spheres = true;
+            continue;
+        }
+        let value = args.next().ok_or_else(|| format!("{flag} needs a value"))?;
+        let number = |v: &str| {
+            v.parse::<f64>()
+                .map_err(|_| format!("{flag} {v}: not a number"))
+        };
+        match flag.as_str() {
+            "--steps" => options.steps = number(&value)? as u64,
+            "--repeats" => options.repeats = (number(&value)? as usize).max(1),
+            "--dt" => options.dt_s = Some(number(&value)?),
+            "--stiffness" => options.stiffness = Some(number(&value)?),
+            "--skin" => options.skin = Some(number(&value)?),
+            _ => return Err(format!("unknown option {flag}")),
+        }
+    }
+    Ok(options)
+}
+
+/// User plus system CPU time of this process so far, s (Linux
+/// `/proc/self/stat`, in USER_HZ = 100 ticks per second); `NaN` elsewhere.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    let after_name = stat.rsplit(')').next().unwrap_or("");
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let ticks = |k: usize| fields.get(k).and_then(|f| f.parse::<f64>().ok());
+    match (ticks(11), ticks(12)) {
+        (Some(user), Some(system)) => (user + system) / 100.0,
+        _ => f64::NAN,
+    }
+}
+
+/// One timed run: wall s, CPU s, mean contacts.
+fn timed_run(sim: &mut Simulation, steps: u64) -> (f64, f64, f64) {
+    let (mut wall, mut contacts, mut samples) = (0.0, 0.0, 0.0);
+    let cpu_start = cpu_seconds();
+    let mut done = 0;
+    while done < steps {
+        let chunk = (steps - done).min(1000);
+        let t0 = Instant::now();
+        sim.run_steps(chunk);
+        wall += t0.elapsed().as_secs_f64();
+        done += chunk;
+        contacts += sim.diagnostics().contacts as f64;
+        samples += 1.0;
+    }
+    (wall, cpu_seconds() - cpu_start, contacts / samples)
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let args: Vec<String> = std::env::args().collect();
-    let steps: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2000);
-    let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3);
-    let timed_dt: Option<f64> = args.get(3).and_then(|s| s.parse().ok());
-    let skin: Option<f64> = args.get(4).and_then(|s| s.parse().ok());
-    let tablet = builtin_tablet("flat").ok_or("no flat tablet")?.build()?;
-    let spheres: Vec<ClumpSphere> = read_template(TEMPLATE, "tablet7")?;
+    let options = options()?;
     let materials = MaterialsConfig::default();
-    let shape =
-        ShapeTemplate::from_tablet(&tablet, Some(&spheres), materials.tablet.density_kg_m3)?;
+    let spheres: Vec<ClumpSphere> = read_template(TEMPLATE, "tablet7")?;
+    let (shape, count, case) = if options.spheres {
+        let sphere = ShapeTemplate::sphere(spheres[0].radius, materials.tablet.density_kg_m3)?;
+        (sphere, 7000, "spheres")
+    } else {
+        let tablet = builtin_tablet("flat").ok_or("no flat tablet")?.build()?;
+        let clump =
+            ShapeTemplate::from_tablet(&tablet, Some(&spheres), materials.tablet.density_kg_m3)?;
+        (clump, 1000, "tablets")
+    };
     let mut dem = DemConfig::default();
-    if let Some(skin) = skin {
+    if let Some(skin) = options.skin {
         dem.skin_fraction = skin;
     }
-    let setup = SimulationSetup::single_shape(shape, 1000, PanConfig::default(), materials, dem, 1);
+    let setup =
+        SimulationSetup::single_shape(shape, count, PanConfig::default(), materials, dem, 1);
     let mut sim = Simulation::new(&setup)?;
     let started = Instant::now();
     sim.fill(&mut |_| {})?;
     let settled = sim.settle(&mut |_| {});
+    let mut timed = setup.clone();
+    timed.dem.stiffness_scale = options.stiffness;
+    timed.dem.time_step_s = options.dt_s;
+    sim.carry_over(&timed, &mut |_| {})?;
     eprintln!(
-        "filled and settled ({settled}) in {:.1} s wall, {:.2} s simulated, {} steps",
+        "filled, settled ({settled}) and carried over to stiffness x{} in {:.1} s wall, {:.2} s simulated, {} steps",
+        timed.dem.stiffness(),
         started.elapsed().as_secs_f64(),
         sim.time_s,
         sim.step_count
     );
     sim.start_rotation();
-    if let Some(dt) = timed_dt {
-        sim.dt_s = dt.min(sim.dt_s);
-    }
     let builds_before = sim.neighbours.builds;
-    sim.run_steps(steps);
+    sim.run_steps(options.steps);
     let warmup_builds = sim.neighbours.builds - builds_before;
-    let spheres_count = sim.spheres.len() as f64;
+    let sphere_count = sim.spheres.len() as f64;
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
-        let mut rates: Vec<f64> = (0..repeats)
+        let runs: Vec<(f64, f64, f64)> = (0..options.repeats)
             .map(|_| {
                 let mut copy = sim.clone();
-                pool.install(|| {
-                    let t0 = Instant::now();
-                    copy.run_steps(steps);
-                    spheres_count * steps as f64 / t0.elapsed().as_secs_f64()
-                })
+                pool.install(|| timed_run(&mut copy, options.steps))
             })
             .collect();
-        rates.sort_by(f64::total_cmp);
-        let median = rates[rates.len() / 2];
+        let wall = median(runs.iter().map(|r| r.0).collect());
+        let cpu = median(runs.iter().map(|r| r.1).collect());
+        let contacts = median(runs.iter().map(|r| r.2).collect());
         println!(
-            "threads {threads}: {median:.3e} sphere-steps/s (median of {repeats} x {steps} steps), {:.2} x LIGGGHTS' 5.8e6",
-            median / 5.8e6
+            "pancoat case={case} threads={threads} wall_s={wall:.3} cpu_s={cpu:.3} sphere_steps_per_s={:.4e} contacts={contacts:.0} steps={} repeats={}",
+            sphere_count * options.steps as f64 / wall,
+            options.steps,
+            options.repeats
         );
     }
-    println!(
-        "time step {:e} s, {} spheres, {} listed pairs, {} contacts, {warmup_builds} rebuilds in {steps} warm-up steps",
+    eprintln!(
+        "time step {:e} s, stiffness x{}, {} spheres, {} listed pairs, {warmup_builds} rebuilds in {} warm-up steps",
         sim.dt_s,
+        timed.dem.stiffness(),
         sim.spheres.len(),
         sim.neighbours.pairs.len(),
-        sim.diagnostics().contacts,
+        options.steps,
     );
     Ok(())
 }
