@@ -18,7 +18,7 @@ use crate::scene::Scene;
 use crate::setup::SprayGeometry;
 
 /// The nozzle's clearance in one frame.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct FrameClearance {
     /// Tablets over the zone (centre within the zone's ellipse widened by
     /// `R_b`) whose bounding sphere reaches the nozzle plane (depth of the

@@ -84,7 +84,6 @@ struct SetupState {
     missed_m3: f64,
     last_bed_distance_m: Option<f64>,
     series: TimeSeries,
-    clearances: Vec<FrameClearance>,
 }
 
 /// Coats tablets frame by frame for any number of spray set-ups.
@@ -260,7 +259,6 @@ impl SetupState {
             missed_m3: 0.0,
             last_bed_distance_m: None,
             series: TimeSeries::default(),
-            clearances: Vec::new(),
         }
     }
 
@@ -333,7 +331,6 @@ impl SetupState {
             pixels_behind_nozzle_plane: counts.behind_nozzle_plane,
             ray_hits,
         };
-        self.clearances.push(clearance);
         self.record(context, tally);
     }
 
@@ -445,12 +442,9 @@ impl SetupState {
         s.frame_band_pixels.push(tally.band_pixels);
         s.frame_tablets_in_zone.push(tally.tablets_in_zone as u32);
         s.bed_distance_m.push(tally.bed_distance_m);
-        s.frame_tablets_at_nozzle_plane
-            .push(tally.clearance.tablets_at_nozzle_plane);
+        s.frame_clearance.push(tally.clearance);
         s.frame_pixels_behind_nozzle_plane
             .push(tally.pixels_behind_nozzle_plane);
-        s.frame_bed_clearance_m
-            .push(tally.clearance.bed_clearance_m);
         s.frame_cylinder_hits_cap_band.push(tally.ray_hits[0]);
         s.frame_cone_hits_cap_band.push(tally.ray_hits[1]);
     }
@@ -544,7 +538,7 @@ impl SetupState {
 
     fn nozzle_clearance(&self) -> NozzleClearance {
         NozzleClearance::summarise(
-            &self.clearances,
+            &self.series.frame_clearance,
             (self.setup.image_projection == Projection::Orthographic)
                 .then_some(&self.series.frame_pixels_behind_nozzle_plane[..]),
             self.grid.pixels_in_zone,

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::clearance::NozzleClearance;
+use crate::clearance::{FrameClearance, NozzleClearance};
 use crate::setup::SpraySetup;
 
 /// The headline quantities of one shape under one spray set-up.
@@ -80,14 +80,11 @@ pub struct TimeSeries {
     pub frame_tablets_in_zone: Vec<u32>,
     /// Bed distance used for the cone in the frame, m (`None` when unknown).
     pub bed_distance_m: Vec<Option<f64>>,
-    /// Tablets over the zone reaching the nozzle plane in the frame
-    /// ([`crate::clearance`]).
-    pub frame_tablets_at_nozzle_plane: Vec<u32>,
+    /// The nozzle's clearance in the frame ([`crate::clearance`]).
+    pub frame_clearance: Vec<FrameClearance>,
     /// Zone pixels where the orthographic image clipped a tablet at the
     /// nozzle plane in the frame (0 for the perspective image).
     pub frame_pixels_behind_nozzle_plane: Vec<u64>,
-    /// The bed's clearance below the nozzle plane in the frame, m.
-    pub frame_bed_clearance_m: Vec<Option<f64>>,
     /// Cylinder rays of the frame that hit a cap / a band of the main shape.
     pub frame_cylinder_hits_cap_band: Vec<[u64; 2]>,
     /// Cone rays of the frame that hit a cap / a band of the main shape.

@@ -377,7 +377,10 @@ fn series_csv(result: &SetupResult) -> String {
     );
     for i in 0..s.time_s.len() {
         let bed = s.bed_distance_m[i].map_or(String::new(), |d| d.to_string());
-        let clearance = s.frame_bed_clearance_m[i].map_or(String::new(), |d| d.to_string());
+        let frame_clearance = &s.frame_clearance[i];
+        let clearance = frame_clearance
+            .bed_clearance_m
+            .map_or(String::new(), |d| d.to_string());
         let _ = writeln!(
             text,
             "{},{},{},{},{},{},{},{},{:e},{:e},{:e},{},{},{},{bed},{},{},{clearance}",
@@ -395,7 +398,7 @@ fn series_csv(result: &SetupResult) -> String {
             s.frame_cap_pixels[i],
             s.frame_band_pixels[i],
             s.frame_tablets_in_zone[i],
-            s.frame_tablets_at_nozzle_plane[i],
+            frame_clearance.tablets_at_nozzle_plane,
             s.frame_pixels_behind_nozzle_plane[i],
         );
     }
