@@ -4,8 +4,8 @@
 mod common;
 
 use common::{
-    add, alumina, contact_time, empty_simulation, in_contact, materials, run_through_contact,
-    sphere_mass, stiffer, youngs_eff, WallImpact,
+    add, alumina, cast_iron, contact_time, empty_simulation, in_contact, materials,
+    run_through_contact, sphere_mass, stiffer, youngs_eff, WallImpact,
 };
 use glam::DVec3;
 use pancoat_dem::contact::{
@@ -204,6 +204,20 @@ fn damping_beta_matches_its_definition() {
     assert!((damping_beta(e) - expected).abs() < 1e-15);
 }
 
+/// Two spheres on the x axis, centres at `-+gap`, moving towards each
+/// other at `speed` each; ready to step.
+fn add_head_on_pair(sim: &mut Simulation, gap: f64, speed: f64) {
+    for side in [-1.0, 1.0] {
+        add(
+            sim,
+            DVec3::new(side * gap, 0.0, 0.0),
+            DVec3::new(-side * speed, 0.0, 0.0),
+            DVec3::ZERO,
+        );
+    }
+    sim.prepare();
+}
+
 /// One sample of an impact: time since first contact, overlap, force.
 #[derive(Debug, Clone, Copy)]
 struct Sample {
@@ -312,20 +326,7 @@ fn test1_binary_impact_follows_hertz_throughout() {
             materials(material, material, frictionless(1.0)),
             t_c / 2000.0,
         );
-        let gap = 1.00001 * radius;
-        add(
-            &mut sim,
-            DVec3::new(-gap, 0.0, 0.0),
-            DVec3::new(10.0, 0.0, 0.0),
-            DVec3::ZERO,
-        );
-        add(
-            &mut sim,
-            DVec3::new(gap, 0.0, 0.0),
-            DVec3::new(-10.0, 0.0, 0.0),
-            DVec3::ZERO,
-        );
-        sim.prepare();
+        add_head_on_pair(&mut sim, 1.00001 * radius, 10.0);
         let samples = record_impact(&mut sim, |s| {
             let distance = (s.tablets.position[1] - s.tablets.position[0]).length();
             (2.0 * radius - distance, s.tablets.force[1].x)
@@ -384,30 +385,9 @@ fn rebound_ratio_pair(e: f64) -> f64 {
     let shape = ShapeTemplate::sphere(radius, 4000.0).expect("sphere");
     let dt = 2e-9;
     let mut sim = empty_simulation(shape, materials(alumina(), alumina(), frictionless(e)), dt);
-    let gap = 1.0001 * radius;
-    add(
-        &mut sim,
-        DVec3::new(-gap, 0.0, 0.0),
-        DVec3::new(3.9, 0.0, 0.0),
-        DVec3::ZERO,
-    );
-    add(
-        &mut sim,
-        DVec3::new(gap, 0.0, 0.0),
-        DVec3::new(-3.9, 0.0, 0.0),
-        DVec3::ZERO,
-    );
-    sim.prepare();
+    add_head_on_pair(&mut sim, 1.0001 * radius, 3.9);
     run_through_contact(&mut sim, 1_000_000);
     (sim.tablets.velocity[1].x - sim.tablets.velocity[0].x) / 7.8
-}
-
-fn cast_iron() -> Material {
-    Material {
-        youngs_modulus_pa: 100e9,
-        poisson_ratio: 0.25,
-        density_kg_m3: 7000.0,
-    }
 }
 
 /// Chung & Ooi test 3: rebound / impact speed = e, sphere-sphere and

@@ -130,6 +130,26 @@ fn gross_sliding(v_n: f64, v_t: f64, mu: f64, e: f64) -> (f64, f64, f64) {
     )
 }
 
+/// Checks an impact in gross sliding against the rigid-body closed form:
+/// `v_t'` within 1 %, `omega' R` within 2 %; returns the closed form's
+/// rebound angle, degrees.
+fn assert_gross_sliding(what: &str, got: Rebound, case: &WallImpact, v_n: f64, v_t: f64) -> f64 {
+    let (mu, e) = (case.pair.friction, case.pair.restitution);
+    let (v_t_after, spin_r, rebound_deg) = gross_sliding(v_n, v_t, mu, e);
+    assert!(
+        (got.tangential / v_t_after - 1.0).abs() < 0.01,
+        "{what}: v_t' {} vs {v_t_after}",
+        got.tangential
+    );
+    assert!(
+        (got.spin * case.radius_m / spin_r - 1.0).abs() < 0.02,
+        "{what}: spin {} vs {}",
+        got.spin,
+        spin_r / case.radius_m
+    );
+    rebound_deg
+}
+
 fn test4(cap: TangentialCap) -> WallImpact {
     WallImpact {
         sphere: alumina(),
@@ -191,24 +211,15 @@ fn test4_oblique_impact_at_constant_speed() {
             case.radius_m,
         );
         if angle_deg > 1.3 * transition_deg {
-            let (v_t_after, spin_r, rebound_deg) = gross_sliding(v_n, v_t, mu, e);
-            assert!(
-                (got.tangential / v_t_after - 1.0).abs() < 0.01,
-                "{angle_deg} deg: v_t' {} vs {v_t_after}",
-                got.tangential
-            );
-            assert!(
-                (got.spin * case.radius_m / spin_r - 1.0).abs() < 0.02,
-                "{angle_deg} deg: spin {} vs {}",
-                got.spin,
-                spin_r / case.radius_m
-            );
+            let what = format!("{angle_deg} deg");
+            let rebound_deg = assert_gross_sliding(&what, got, &case, v_n, v_t);
             assert!(
                 (got.angle_deg() / rebound_deg - 1.0).abs() < 0.01,
                 "{angle_deg} deg: rebound {} vs {rebound_deg}",
                 got.angle_deg()
             );
             // The reference reproduces the closed form too.
+            let (_, spin_r, _) = gross_sliding(v_n, v_t, mu, e);
             assert!((reference.spin * case.radius_m / spin_r - 1.0).abs() < 0.02);
         }
     }
@@ -260,18 +271,7 @@ fn test5_constant_normal_speed_varying_tangential_speed() {
                 case.radius_m,
             );
             if v_t > 1.3 * transition {
-                let (v_t_after, spin_r, _) = gross_sliding(v_n, v_t, pair.friction, 1.0);
-                assert!(
-                    (got.tangential / v_t_after - 1.0).abs() < 0.01,
-                    "{what}: v_t' {} vs {v_t_after}",
-                    got.tangential
-                );
-                assert!(
-                    (got.spin * case.radius_m / spin_r - 1.0).abs() < 0.02,
-                    "{what}: spin {} vs {}",
-                    got.spin,
-                    spin_r / case.radius_m
-                );
+                assert_gross_sliding(&what, got, &case, v_n, v_t);
             }
         }
     }

@@ -142,11 +142,7 @@ fn eccentric_clump_impact_matches_the_impulse_law() {
         &spheres,
     )
     .expect("valid clump");
-    let stiff = Material {
-        youngs_modulus_pa: 100e9,
-        poisson_ratio: 0.25,
-        density_kg_m3: 7000.0,
-    };
+    let stiff = common::cast_iron();
     let elastic = PairCoefficients {
         friction: 0.0,
         restitution: 1.0,

@@ -80,6 +80,15 @@ pub fn alumina() -> Material {
     }
 }
 
+/// Cast iron (Chung & Ooi test 3's wall): E 100 GPa, nu 0.25, rho 7000.
+pub fn cast_iron() -> Material {
+    Material {
+        youngs_modulus_pa: 100e9,
+        poisson_ratio: 0.25,
+        density_kg_m3: 7000.0,
+    }
+}
+
 /// Aluminium alloy (Chung & Ooi test 4's wall): E 70 GPa, nu 0.33, rho 2700.
 pub fn aluminium() -> Material {
     Material {
