@@ -44,6 +44,8 @@ struct Options {
     stiffness: Option<f64>,
     skin: Option<f64>,
     spheres: bool,
+    state: Option<std::path::PathBuf>,
+    threads: Vec<usize>,
 }
 
 fn options() -> Result<Options, String> {
@@ -54,6 +56,8 @@ fn options() -> Result<Options, String> {
         stiffness: None,
         skin: None,
         spheres: false,
+        state: None,
+        threads: vec![1, 2],
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
@@ -72,6 +76,13 @@ fn options() -> Result<Options, String> {
             "--dt" => options.dt_s = Some(number(&value)?),
             "--stiffness" => options.stiffness = Some(number(&value)?),
             "--skin" => options.skin = Some(number(&value)?),
+            "--state" => options.state = Some(value.into()),
+            "--threads" => {
+                options.threads = value
+                    .split(',')
+                    .map(|v| number(v).map(|n| (n as usize).max(1)))
+                    .collect::<Result<_, _>>()?
+            }
             _ => return Err(format!("unknown option {flag}")),
         }
     }
@@ -110,6 +121,27 @@ fn timed_run(sim: &mut Simulation, steps: u64) -> (f64, f64, f64) {
     (wall, cpu_seconds() - cpu_start, contacts / samples)
 }
 
+/// Fills and settles `setup` at its own stiffness, then carries the bed
+/// over to `timed`'s stiffness and time step.
+fn carried_over_bed(
+    setup: &SimulationSetup,
+    timed: &SimulationSetup,
+) -> Result<Simulation, Box<dyn std::error::Error>> {
+    let mut sim = Simulation::new(setup)?;
+    let started = Instant::now();
+    sim.fill(&mut |_| {})?;
+    let settled = sim.settle(&mut |_| {});
+    sim.carry_over(timed, &mut |_| {})?;
+    eprintln!(
+        "filled, settled ({settled}) and carried over to stiffness x{} in {:.1} s wall, {:.2} s simulated, {} steps",
+        timed.dem.stiffness(),
+        started.elapsed().as_secs_f64(),
+        sim.time_s,
+        sim.step_count
+    );
+    Ok(sim)
+}
+
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
     values[values.len() / 2]
@@ -134,27 +166,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let setup =
         SimulationSetup::single_shape(shape, count, PanConfig::default(), materials, dem, 1);
-    let mut sim = Simulation::new(&setup)?;
-    let started = Instant::now();
-    sim.fill(&mut |_| {})?;
-    let settled = sim.settle(&mut |_| {});
     let mut timed = setup.clone();
     timed.dem.stiffness_scale = options.stiffness;
     timed.dem.time_step_s = options.dt_s;
-    sim.carry_over(&timed, &mut |_| {})?;
-    eprintln!(
-        "filled, settled ({settled}) and carried over to stiffness x{} in {:.1} s wall, {:.2} s simulated, {} steps",
-        timed.dem.stiffness(),
-        started.elapsed().as_secs_f64(),
-        sim.time_s,
-        sim.step_count
-    );
+    let cached = options.state.as_ref().filter(|path| path.exists());
+    let mut sim = match cached {
+        Some(path) => {
+            // The whole state is serialised (forces and pair list included),
+            // so the read bed steps on exactly as the saved one would.
+            let sim: Simulation = serde_json::from_slice(&std::fs::read(path)?)?;
+            eprintln!("read the carried-over bed from {}", path.display());
+            sim
+        }
+        None => {
+            let sim = carried_over_bed(&setup, &timed)?;
+            if let Some(path) = &options.state {
+                std::fs::write(path, serde_json::to_vec(&sim)?)?;
+            }
+            sim
+        }
+    };
     sim.start_rotation();
     let builds_before = sim.neighbours.builds;
     sim.run_steps(options.steps);
     let warmup_builds = sim.neighbours.builds - builds_before;
     let sphere_count = sim.spheres.len() as f64;
-    for threads in [1, 2] {
+    for &threads in &options.threads {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;

@@ -17,10 +17,9 @@ use crate::state::{Spheres, Tablets};
 pub struct PairOutput {
     /// Force on the tablet of sphere `i` (the other gets minus this), N.
     pub force: DVec3,
-    /// Torque on `i`'s tablet about its centre of mass, N m.
-    pub torque_i: DVec3,
-    /// Torque on `j`'s tablet about its centre of mass, N m.
-    pub torque_j: DVec3,
+    /// Torques about their centres of mass on the tablets of sphere `i`
+    /// (`[0]`) and sphere `j` (`[1]`), N m.
+    pub torque: [DVec3; 2],
 }
 
 /// Force and torque of the walls on one sphere.
@@ -48,8 +47,37 @@ fn point_velocity(tablets: &Tablets, t: usize, x: DVec3) -> DVec3 {
     tablets.velocity[t] + tablets.angular_velocity[t].cross(x - tablets.position[t])
 }
 
-/// The contact of pair `[i, j]`, updating its history (reset when apart).
+/// The contact of pair `[i, j]`, updating its history; `None` when the
+/// spheres do not touch (the history is then reset).
 pub fn pair_contact(
+    pair: [u32; 2],
+    history: &mut ContactHistory,
+    spheres: &Spheres,
+    tablets: &Tablets,
+    law: &PairLaw,
+    dt_s: f64,
+) -> Option<PairOutput> {
+    if pair_touches(pair, spheres) {
+        Some(touching_pair_contact(
+            pair, history, spheres, tablets, law, dt_s,
+        ))
+    } else {
+        if history.shear_m != DVec3::ZERO {
+            history.shear_m = DVec3::ZERO;
+        }
+        None
+    }
+}
+
+/// Whether the two spheres of `pair` overlap.
+pub fn pair_touches(pair: [u32; 2], spheres: &Spheres) -> bool {
+    let (i, j) = (pair[0] as usize, pair[1] as usize);
+    let reach = spheres.radius[i] + spheres.radius[j];
+    (spheres.position[i] - spheres.position[j]).length_squared() < reach * reach
+}
+
+/// The contact of a pair that [`pair_touches`], updating its history.
+pub fn touching_pair_contact(
     pair: [u32; 2],
     history: &mut ContactHistory,
     spheres: &Spheres,
@@ -60,17 +88,9 @@ pub fn pair_contact(
     let (i, j) = (pair[0] as usize, pair[1] as usize);
     let delta = spheres.position[i] - spheres.position[j];
     let (ri, rj) = (spheres.radius[i], spheres.radius[j]);
-    let reach = ri + rj;
-    let distance_sq = delta.length_squared();
-    if distance_sq >= reach * reach {
-        if history.shear_m != DVec3::ZERO {
-            history.shear_m = DVec3::ZERO;
-        }
-        return PairOutput::default();
-    }
-    let distance = distance_sq.sqrt();
+    let distance = delta.length();
     let normal = delta / distance;
-    let overlap_m = reach - distance;
+    let overlap_m = ri + rj - distance;
     let contact_point = spheres.position[i] - normal * (ri - 0.5 * overlap_m);
     let (ti, tj) = (spheres.owner[i] as usize, spheres.owner[j] as usize);
     let kinematics = ContactKinematics {
@@ -84,8 +104,10 @@ pub fn pair_contact(
     let force = contact_force(law, &kinematics, &mut history.shear_m, dt_s);
     PairOutput {
         force,
-        torque_i: (contact_point - tablets.position[ti]).cross(force),
-        torque_j: (contact_point - tablets.position[tj]).cross(-force),
+        torque: [
+            (contact_point - tablets.position[ti]).cross(force),
+            (contact_point - tablets.position[tj]).cross(-force),
+        ],
     }
 }
 

@@ -24,6 +24,7 @@ pub mod pan;
 pub mod rigid;
 pub mod simulation;
 pub mod state;
+mod step;
 pub mod timestep;
 pub mod validate;
 

@@ -1,14 +1,17 @@
 //! Neighbour search: a cell list over the pan's bounding box with a Verlet
 //! skin. The pair list holds every sphere pair `i < j` of different tablets
-//! closer than `r_i + r_j + skin`, sorted by `(i, j)`; it is rebuilt when a
-//! sphere has moved more than half the skin since the last build. The
-//! contact history (one [`ContactHistory`] per pair) is carried across
-//! rebuilds by merging the old and new sorted lists.
+//! closer than `r_i + r_j + skin`, sorted by `(i, j)`, and the wall list every
+//! sphere closer than the skin to a wall; both are rebuilt when a sphere has
+//! moved more than half the skin since the last build (so until then no
+//! other pair, and no other sphere, can touch). The contact history (one
+//! [`ContactHistory`] per pair) is carried across rebuilds by merging the
+//! old and new sorted lists.
 
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::pan::Pan;
 use crate::state::Spheres;
 
 /// The history of one sphere-sphere contact.
@@ -36,6 +39,13 @@ pub struct NeighbourList {
     /// Per tablet, its pairs as `pair << 1 | side` (side 0: the tablet owns
     /// sphere `i`, 1: sphere `j`), in increasing pair order.
     pub tablet_entries: Vec<u32>,
+    /// Spheres closer than the skin to a wall at the last build, ascending.
+    #[serde(default)]
+    pub wall_spheres: Vec<u32>,
+    /// Per tablet, where its spheres start in `wall_spheres` (CSR; a
+    /// tablet's spheres are contiguous, so its candidates are too).
+    #[serde(default)]
+    pub tablet_wall_start: Vec<u32>,
 }
 
 /// A uniform grid of cells over a box.
@@ -144,31 +154,29 @@ impl NeighbourList {
         }
     }
 
-    /// Whether some sphere has moved more than half the skin since the last
-    /// build (or the sphere count changed).
-    pub fn needs_rebuild(&self, spheres: &Spheres) -> bool {
-        if self.reference.len() != spheres.len() {
-            return true;
-        }
-        let limit = 0.25 * self.skin_m * self.skin_m;
-        spheres
-            .position
-            .par_iter()
-            .zip(&self.reference)
-            .with_min_len(1024)
-            .any(|(p, q)| (*p - *q).length_squared() > limit)
+    /// The squared displacement since the last build above which the list
+    /// must be rebuilt: half the skin, squared.
+    pub fn rebuild_limit_sq(&self) -> f64 {
+        0.25 * self.skin_m * self.skin_m
+    }
+
+    /// Whether the list was built for `sphere_count` spheres of
+    /// `tablet_count` tablets (else it must be rebuilt before use).
+    pub fn is_current(&self, spheres: &Spheres, tablet_count: usize) -> bool {
+        self.reference.len() == spheres.len() && self.tablet_wall_start.len() == tablet_count + 1
     }
 
     /// Rebuilds the pair list from the current positions (the cell grid
     /// covers the spheres' bounding box), carrying the history of pairs
-    /// still listed.
-    pub fn rebuild(&mut self, spheres: &Spheres, tablet_count: usize) {
+    /// still listed, and the wall list for `pan`.
+    pub fn rebuild(&mut self, spheres: &Spheres, tablet_count: usize, pan: &Pan) {
         self.builds += 1;
         if spheres.is_empty() {
             *self = NeighbourList {
                 skin_m: self.skin_m,
                 builds: self.builds,
                 tablet_start: vec![0; tablet_count + 1],
+                tablet_wall_start: vec![0; tablet_count + 1],
                 ..Default::default()
             };
             return;
@@ -190,6 +198,23 @@ impl NeighbourList {
         self.pairs = pairs;
         self.reference.clone_from(&spheres.position);
         self.index_by_tablet(spheres, tablet_count);
+        self.list_wall_spheres(spheres, tablet_count, pan);
+    }
+
+    /// The spheres closer than the skin to a wall, and their CSR by tablet.
+    fn list_wall_spheres(&mut self, spheres: &Spheres, tablet_count: usize, pan: &Pan) {
+        self.wall_spheres.clear();
+        let mut start = vec![0u32; tablet_count + 1];
+        for s in 0..spheres.len() {
+            if pan.wall_gap_m(spheres.position[s], spheres.radius[s]) < self.skin_m {
+                self.wall_spheres.push(s as u32);
+                start[spheres.owner[s] as usize + 1] += 1;
+            }
+        }
+        for t in 0..tablet_count {
+            start[t + 1] += start[t];
+        }
+        self.tablet_wall_start = start;
     }
 
     /// Builds the per-tablet CSR of pair entries.

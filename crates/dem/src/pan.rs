@@ -44,6 +44,17 @@ impl Pan {
         rho + r + margin_m <= self.radius_m && centre.z.abs() + r + margin_m <= 0.5 * self.length_m
     }
 
+    /// The smallest gap between a sphere (centre, radius) and the walls,
+    /// m (negative when it overlaps one).
+    pub fn wall_gap_m(&self, centre: DVec3, radius_m: f64) -> f64 {
+        let rho = (centre.x * centre.x + centre.y * centre.y).sqrt();
+        let half_length = 0.5 * self.length_m;
+        (self.radius_m - rho)
+            .min(half_length - centre.z)
+            .min(half_length + centre.z)
+            - radius_m
+    }
+
     /// Lower and upper corners of the pan's bounding box, m.
     pub fn bounds(&self) -> (DVec3, DVec3) {
         let half = DVec3::new(self.radius_m, self.radius_m, 0.5 * self.length_m);

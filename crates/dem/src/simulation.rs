@@ -5,18 +5,17 @@ use glam::{DQuat, DVec3};
 use pancoat_geometry::Pose;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::contact::PairLaw;
 use crate::error::DemError;
-use crate::forces::{pair_contact, wall_contact, PairOutput, WallHistory, WallOutput};
+use crate::forces::WallHistory;
 use crate::material::{mix, Material};
 use crate::neighbour::NeighbourList;
 use crate::pan::{wall_overlap, Pan, Wall};
-use crate::rigid;
 use crate::state::{push_tablet, ShapeTemplate, Spheres, Tablets};
+use crate::step::StepScratch;
 use crate::timestep::TimeScales;
 use crate::validate;
 
@@ -196,10 +195,9 @@ pub struct Simulation {
     pub dem: DemConfig,
     /// The time scales of the set-up.
     pub time_scales: TimeScales,
+    /// Scratch buffers of the force pass (rebuilt on the next step).
     #[serde(skip)]
-    pair_buffer: Vec<PairOutput>,
-    #[serde(skip)]
-    wall_buffer: Vec<WallOutput>,
+    pub(crate) scratch: StepScratch,
 }
 
 impl Simulation {
@@ -232,8 +230,7 @@ impl Simulation {
             rng: ChaCha8Rng::seed_from_u64(setup.seed),
             dem: setup.dem,
             time_scales,
-            pair_buffer: Vec::new(),
-            wall_buffer: Vec::new(),
+            scratch: StepScratch::default(),
         })
     }
 
@@ -281,171 +278,6 @@ impl Simulation {
     pub fn rotation_time_s(&self) -> Option<f64> {
         self.rotation_start_step
             .map(|start| (self.step_count - start) as f64 * self.dt_s)
-    }
-
-    /// One velocity-Verlet step of `dt_s`, as its stages.
-    pub fn step(&mut self) {
-        self.kick_and_drift();
-        self.place_spheres();
-        self.refresh_neighbours();
-        self.contact_forces();
-        self.sum_loads_and_kick(Some(0.5 * self.dt_s));
-        self.time_s += self.dt_s;
-        self.step_count += 1;
-    }
-
-    /// First half kick (`v += F/m dt/2`, `L += T dt/2`), then the drift:
-    /// centres of mass move, tablets turn (free-rotor splitting,
-    /// [`crate::rigid`]), angular velocities follow.
-    fn kick_and_drift(&mut self) {
-        let (h, dt_s) = (0.5 * self.dt_s, self.dt_s);
-        let t = &mut self.tablets;
-        let state = t
-            .position
-            .par_iter_mut()
-            .zip(t.velocity.par_iter_mut())
-            .zip(t.orientation.par_iter_mut())
-            .zip(t.angular_momentum.par_iter_mut())
-            .zip(t.angular_velocity.par_iter_mut());
-        let loads = t
-            .force
-            .par_iter()
-            .zip(&t.torque)
-            .zip(&t.mass)
-            .zip(&t.principal_moments);
-        state.zip(loads).with_min_len(128).for_each(
-            |(((((x, v), q), l), w), (((f, tq), m), moments))| {
-                *v += *f * (h / m);
-                *l += *tq * h;
-                *x += *v * dt_s;
-                let mut body = q.inverse() * *l;
-                rigid::free_rotor_step(q, &mut body, *moments, dt_s);
-                *w = rigid::angular_velocity(*q, *l, *moments);
-            },
-        );
-    }
-
-    fn update_angular_velocities(&mut self) {
-        let t = &mut self.tablets;
-        t.angular_velocity
-            .par_iter_mut()
-            .zip(
-                t.orientation
-                    .par_iter()
-                    .zip(&t.angular_momentum)
-                    .zip(&t.principal_moments),
-            )
-            .with_min_len(256)
-            .for_each(|(w, ((q, l), moments))| *w = rigid::angular_velocity(*q, *l, *moments));
-    }
-
-    /// Sphere centres and velocities from their tablets' poses.
-    fn place_spheres(&mut self) {
-        let t = &self.tablets;
-        let s = &mut self.spheres;
-        s.position
-            .par_iter_mut()
-            .zip(s.velocity.par_iter_mut())
-            .zip(s.owner.par_iter().zip(&s.body_offset))
-            .with_min_len(512)
-            .for_each(|((x, v), (owner, offset))| {
-                let k = *owner as usize;
-                let arm = t.orientation[k] * *offset;
-                *x = t.position[k] + arm;
-                *v = t.velocity[k] + t.angular_velocity[k].cross(arm);
-            });
-    }
-
-    /// Rebuilds the pair list when a sphere moved more than half the skin.
-    fn refresh_neighbours(&mut self) {
-        if self.neighbours.needs_rebuild(&self.spheres) {
-            self.neighbours.rebuild(&self.spheres, self.tablets.len());
-        }
-    }
-
-    /// Forces and torques on every tablet: pairs, walls, gravity.
-    fn compute_forces(&mut self) {
-        self.contact_forces();
-        self.sum_loads_and_kick(None);
-    }
-
-    /// Pair and wall contact forces, side by side (one fork-join).
-    fn contact_forces(&mut self) {
-        let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
-        let (laws, dt_s) = (&self.laws, self.dt_s);
-        let (list, pair_buffer) = (&mut self.neighbours, &mut self.pair_buffer);
-        let (wall_history, wall_buffer) = (&mut self.wall_history, &mut self.wall_buffer);
-        rayon::join(
-            || {
-                pair_forces(
-                    list,
-                    pair_buffer,
-                    spheres,
-                    tablets,
-                    &laws.tablet_tablet,
-                    dt_s,
-                )
-            },
-            || {
-                let law = &laws.tablet_pan;
-                wall_forces(wall_history, wall_buffer, spheres, tablets, pan, law, dt_s);
-            },
-        );
-    }
-
-    /// Sums pair and wall contributions and gravity per tablet in a fixed
-    /// order (pair order, then sphere order), so the result is independent
-    /// of threads; then, with `kick = Some(h)`, the second half kick
-    /// `v += F/m h`, `L += T h` and the new angular velocity.
-    fn sum_loads_and_kick(&mut self, kick: Option<f64>) {
-        let t = &mut self.tablets;
-        let sums = LoadSums {
-            pairs: &self.pair_buffer,
-            walls: &self.wall_buffer,
-            list: &self.neighbours,
-            first_sphere: &t.first_sphere,
-            gravity: self.gravity_m_s2,
-        };
-        let state = t
-            .force
-            .par_iter_mut()
-            .zip(t.torque.par_iter_mut())
-            .zip(t.velocity.par_iter_mut())
-            .zip(t.angular_momentum.par_iter_mut())
-            .zip(t.angular_velocity.par_iter_mut());
-        let fixed = t
-            .mass
-            .par_iter()
-            .zip(&t.orientation)
-            .zip(&t.principal_moments);
-        state.zip(fixed).enumerate().with_min_len(128).for_each(
-            |(k, (((((force, torque), v), l), w), ((m, q), moments)))| {
-                let (f, tq) = sums.of_tablet(k, *m);
-                *force = f;
-                *torque = tq;
-                if let Some(h) = kick {
-                    *v += f * (h / m);
-                    *l += tq * h;
-                    *w = rigid::angular_velocity(*q, *l, *moments);
-                }
-            },
-        );
-    }
-
-    /// Brings the scratch buffers and forces up to date after tablets were
-    /// added or the state was read back.
-    pub fn prepare(&mut self) {
-        self.update_angular_velocities();
-        self.place_spheres();
-        self.neighbours.rebuild(&self.spheres, self.tablets.len());
-        self.compute_forces();
-    }
-
-    /// Runs `steps` steps.
-    pub fn run_steps(&mut self, steps: u64) {
-        for _ in 0..steps {
-            self.step();
-        }
     }
 
     /// Starts the pan turning; the trajectory's time 0.
@@ -558,80 +390,4 @@ impl Simulation {
             .map(|q: &DQuat| (q.length() - 1.0).abs())
             .fold(0.0, f64::max)
     }
-}
-
-/// What the per-tablet sum of loads reads.
-struct LoadSums<'a> {
-    pairs: &'a [PairOutput],
-    walls: &'a [WallOutput],
-    list: &'a NeighbourList,
-    first_sphere: &'a [u32],
-    gravity: DVec3,
-}
-
-impl LoadSums<'_> {
-    /// Force and torque on tablet `k` of mass `mass_kg`: gravity, its pairs
-    /// in pair order, its spheres' wall contacts in sphere order.
-    fn of_tablet(&self, k: usize, mass_kg: f64) -> (DVec3, DVec3) {
-        let mut force = self.gravity * mass_kg;
-        let mut torque = DVec3::ZERO;
-        let entries = self.list.tablet_start[k] as usize..self.list.tablet_start[k + 1] as usize;
-        for &entry in &self.list.tablet_entries[entries] {
-            let out = &self.pairs[(entry >> 1) as usize];
-            if entry & 1 == 0 {
-                force += out.force;
-                torque += out.torque_i;
-            } else {
-                force -= out.force;
-                torque += out.torque_j;
-            }
-        }
-        let spheres = self.first_sphere[k] as usize..self.first_sphere[k + 1] as usize;
-        for wall in &self.walls[spheres] {
-            force += wall.force;
-            torque += wall.torque;
-        }
-        (force, torque)
-    }
-}
-
-/// Every listed pair's force and torques into `buffer`, updating histories.
-fn pair_forces(
-    list: &mut NeighbourList,
-    buffer: &mut Vec<PairOutput>,
-    spheres: &Spheres,
-    tablets: &Tablets,
-    law: &PairLaw,
-    dt_s: f64,
-) {
-    buffer.resize(list.pairs.len(), PairOutput::default());
-    list.pairs
-        .par_iter()
-        .zip(list.history.par_iter_mut())
-        .zip(buffer.par_iter_mut())
-        .with_min_len(512)
-        .for_each(|((pair, history), out)| {
-            *out = pair_contact(*pair, history, spheres, tablets, law, dt_s);
-        });
-}
-
-/// Every sphere's wall force and torque into `buffer`, updating histories.
-fn wall_forces(
-    history: &mut [WallHistory],
-    buffer: &mut Vec<WallOutput>,
-    spheres: &Spheres,
-    tablets: &Tablets,
-    pan: &Pan,
-    law: &PairLaw,
-    dt_s: f64,
-) {
-    buffer.resize(spheres.len(), WallOutput::default());
-    history
-        .par_iter_mut()
-        .zip(buffer.par_iter_mut())
-        .enumerate()
-        .with_min_len(512)
-        .for_each(|(s, (history, out))| {
-            *out = wall_contact(s, history, spheres, tablets, pan, law, dt_s);
-        });
 }

@@ -157,8 +157,6 @@ fn check_positive(key: &str, value: f64) -> Result<(), DemError> {
 pub struct Spheres {
     /// Centre, m.
     pub position: Vec<DVec3>,
-    /// Velocity of the centre, m/s.
-    pub velocity: Vec<DVec3>,
     /// Radius, m.
     pub radius: Vec<f64>,
     /// Material index (0: tablet).
@@ -264,9 +262,6 @@ pub(crate) fn push_tablet(
     for (offset, &radius) in shape.sphere_offsets.iter().zip(&shape.sphere_radii) {
         let arm = q * *offset;
         spheres.position.push(pose_principal.position + arm);
-        spheres
-            .velocity
-            .push(velocity + angular_velocity.cross(arm));
         spheres.radius.push(radius);
         spheres.material.push(0);
         spheres.owner.push(owner);

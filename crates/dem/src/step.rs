@@ -1,0 +1,617 @@
+//! The time step: velocity Verlet with the free-rotor splitting of
+//! [`crate::rigid`], run as two parallel passes per step.
+//!
+//! 1. The tablet pass, per tablet: the loads of the last force pass summed
+//!    in a fixed order (its pairs in pair order, then its spheres' wall
+//!    contacts in sphere order, then nothing else), the second half kick of
+//!    the previous step, the first half kick of this one (`v += F/m dt/2`,
+//!    `L += T dt/2`, applied twice as two separate updates, so the result is
+//!    the same as two separate passes), the drift (centre of mass, free
+//!    rotor, angular velocity), the tablet's sphere centres, and whether one
+//!    of them has moved more than half the Verlet skin since the last build.
+//! 2. The force pass: every listed sphere pair and every sphere within the
+//!    skin of a wall at the last build, each writing its own record and
+//!    updating its own history.
+//!
+//! Between them, the neighbour list is rebuilt when the tablet pass asked for
+//! it. A run of steps ends with a last sum of loads and second half kick, so
+//! the state between calls is the full step's. Every sum is taken in an order
+//! that does not depend on how the work was split, so the results are the
+//! same for any number of threads.
+
+use glam::{DMat3, DQuat, DVec3};
+use rayon::prelude::*;
+
+use crate::contact::PairLaw;
+use crate::forces::{
+    pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory, WallOutput,
+};
+use crate::neighbour::ContactHistory;
+use crate::neighbour::NeighbourList;
+use crate::pan::Pan;
+use crate::rigid;
+use crate::simulation::Simulation;
+use crate::state::{Spheres, Tablets};
+
+/// Tablets per work item of the tablet pass.
+const TABLETS_PER_CHUNK: usize = 64;
+
+/// The sign of a pair's force on the tablet of its sphere `i` and `j`.
+const SIDE_SIGN: [f64; 2] = [1.0, -1.0];
+
+/// Tablets whose free-rotor steps run side by side.
+const ROTOR_LANES: usize = 4;
+
+/// Spheres per work item of the wall kernel.
+const SPHERES_PER_CHUNK: usize = 512;
+
+/// Pairs per work item of the pair kernel.
+const PAIRS_PER_CHUNK: usize = 512;
+
+/// The records of the last force pass, read by the next tablet pass.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct StepScratch {
+    /// Force and torques of each listed pair; zero for a pair that does not
+    /// touch (so the sums can add every record).
+    pairs: Vec<PairOutput>,
+    /// Whether each listed pair touched in the last force pass.
+    touching: Vec<bool>,
+    /// The walls' force and torque on each wall candidate sphere.
+    walls: Vec<WallOutput>,
+}
+
+impl StepScratch {
+    /// Zero records for a new pair list whose histories are `history`; a
+    /// pair is marked touching where its history is not empty, so that a
+    /// history is never kept for a pair marked apart.
+    fn reset_pairs(&mut self, history: &[ContactHistory]) {
+        self.pairs.clear();
+        self.pairs.resize(history.len(), PairOutput::default());
+        self.touching.clear();
+        self.touching
+            .extend(history.iter().map(|h| h.shear_m != DVec3::ZERO));
+    }
+}
+
+/// Where the first half kick of a step takes its loads from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Loads {
+    /// `tablets.force` and `tablets.torque` as stored (first step of a run).
+    Stored,
+    /// Summed from the last force pass; the previous step's second half
+    /// kick comes first.
+    Fresh,
+}
+
+/// The centre of a sphere at `offset` (principal frame) in a tablet at
+/// `position` turned by `rotation`.
+fn sphere_centre(position: DVec3, rotation: &DMat3, offset: DVec3) -> DVec3 {
+    position + *rotation * offset
+}
+
+impl Simulation {
+    /// One velocity-Verlet step of `dt_s`.
+    pub fn step(&mut self) {
+        self.run_steps(1);
+    }
+
+    /// Runs `steps` velocity-Verlet steps (see the module's documentation).
+    pub fn run_steps(&mut self, steps: u64) {
+        if steps == 0 {
+            return;
+        }
+        // Inside one scope the passes run on the pool's own threads, instead
+        // of each pass being handed over to the pool from outside.
+        rayon::scope(|_| {
+            let mut loads = Loads::Stored;
+            for _ in 0..steps {
+                let moved = self.tablet_pass(loads);
+                if moved
+                    || !self
+                        .neighbours
+                        .is_current(&self.spheres, self.tablets.len())
+                {
+                    self.rebuild_neighbours();
+                }
+                self.contact_forces();
+                self.time_s += self.dt_s;
+                self.step_count += 1;
+                loads = Loads::Fresh;
+            }
+            self.sum_loads_and_kick(Some(0.5 * self.dt_s));
+        });
+    }
+
+    /// Rebuilds the pair list and the wall candidates from the current
+    /// sphere centres; a sphere that is no wall candidate is clear of every
+    /// wall by more than the skin, so its wall histories are reset here
+    /// (the kernel would reset them on its next look).
+    pub(crate) fn rebuild_neighbours(&mut self) {
+        self.neighbours
+            .rebuild(&self.spheres, self.tablets.len(), &self.pan);
+        self.scratch.reset_pairs(&self.neighbours.history);
+        let mut candidates = self.neighbours.wall_spheres.iter().peekable();
+        for (s, history) in self.wall_history.iter_mut().enumerate() {
+            if candidates.peek().is_some_and(|&&c| c as usize == s) {
+                candidates.next();
+            } else if *history != WallHistory::default() {
+                *history = WallHistory::default();
+            }
+        }
+    }
+
+    /// The tablet pass (module doc, 1.); returns whether the pair list must
+    /// be rebuilt.
+    fn tablet_pass(&mut self, loads: Loads) -> bool {
+        let sums = (loads == Loads::Fresh).then_some(LoadSums {
+            scratch: &self.scratch,
+            list: &self.neighbours,
+            gravity: self.gravity_m_s2,
+        });
+        let Spheres {
+            position: sphere_position,
+            body_offset,
+            ..
+        } = &mut self.spheres;
+        let reference = &self.neighbours.reference;
+        let Tablets {
+            position,
+            velocity,
+            orientation,
+            angular_momentum,
+            angular_velocity,
+            mass,
+            principal_moments,
+            first_sphere,
+            force,
+            torque,
+            ..
+        } = &mut self.tablets;
+        let pass = TabletPass {
+            sums,
+            half_dt_s: 0.5 * self.dt_s,
+            dt_s: self.dt_s,
+            mass,
+            moments: principal_moments,
+            first_sphere,
+            offsets: body_offset,
+            reference: (reference.len() == sphere_position.len()).then_some(reference.as_slice()),
+            rebuild_limit_sq: self.neighbours.rebuild_limit_sq(),
+        };
+        let state = TabletState {
+            position,
+            velocity,
+            orientation,
+            momentum: angular_momentum,
+            angular_velocity,
+            force,
+            torque,
+        };
+        let chunks = TabletChunk::split(state, first_sphere, sphere_position);
+        chunks
+            .into_par_iter()
+            .map(|chunk| chunk.advance(&pass))
+            .reduce(|| false, |a, b| a | b)
+    }
+
+    /// Brings the sphere centres, neighbour lists and forces up to date
+    /// after tablets were added or the state was changed from outside.
+    pub fn prepare(&mut self) {
+        self.update_angular_velocities();
+        self.place_spheres();
+        self.rebuild_neighbours();
+        self.contact_forces();
+        self.sum_loads_and_kick(None);
+    }
+
+    /// Sets every angular velocity from the momentum and orientation.
+    pub(crate) fn update_angular_velocities(&mut self) {
+        let t = &mut self.tablets;
+        t.angular_velocity
+            .par_iter_mut()
+            .zip(
+                t.orientation
+                    .par_iter()
+                    .zip(&t.angular_momentum)
+                    .zip(&t.principal_moments),
+            )
+            .with_min_len(256)
+            .for_each(|(w, ((q, l), moments))| *w = rigid::angular_velocity(*q, *l, *moments));
+    }
+
+    /// Sphere centres from their tablets' poses.
+    pub(crate) fn place_spheres(&mut self) {
+        let t = &self.tablets;
+        let s = &mut self.spheres;
+        s.position
+            .par_iter_mut()
+            .zip(s.owner.par_iter().zip(&s.body_offset))
+            .with_min_len(512)
+            .for_each(|(x, (owner, offset))| {
+                let k = *owner as usize;
+                let rotation = DMat3::from_quat(t.orientation[k]);
+                *x = sphere_centre(t.position[k], &rotation, *offset);
+            });
+    }
+
+    /// Pair and wall contact forces, side by side (the force pass).
+    pub(crate) fn contact_forces(&mut self) {
+        let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
+        let (laws, dt_s) = (&self.laws, self.dt_s);
+        let NeighbourList {
+            pairs,
+            history,
+            wall_spheres,
+            ..
+        } = &mut self.neighbours;
+        let StepScratch {
+            pairs: pair_records,
+            touching,
+            walls: wall_records,
+        } = &mut self.scratch;
+        let wall_history = &mut self.wall_history;
+        let bodies = Bodies { spheres, tablets };
+        rayon::join(
+            || {
+                let records = PairRecords {
+                    records: pair_records,
+                    touching,
+                };
+                pair_forces(pairs, history, records, bodies, &laws.tablet_tablet, dt_s);
+            },
+            || {
+                let law = &laws.tablet_pan;
+                let walls = WallCandidates {
+                    spheres: wall_spheres,
+                    history: wall_history,
+                    records: wall_records,
+                };
+                wall_forces(walls, bodies, pan, law, dt_s);
+            },
+        );
+    }
+
+    /// Sums the loads of the last force pass per tablet (see [`LoadSums`]);
+    /// then, with `kick = Some(h)`, the second half kick `v += F/m h`,
+    /// `L += T h` and the new angular velocity.
+    pub(crate) fn sum_loads_and_kick(&mut self, kick: Option<f64>) {
+        let t = &mut self.tablets;
+        let sums = LoadSums {
+            scratch: &self.scratch,
+            list: &self.neighbours,
+            gravity: self.gravity_m_s2,
+        };
+        let state = t
+            .force
+            .par_iter_mut()
+            .zip(t.torque.par_iter_mut())
+            .zip(t.velocity.par_iter_mut())
+            .zip(t.angular_momentum.par_iter_mut())
+            .zip(t.angular_velocity.par_iter_mut());
+        let fixed = t
+            .mass
+            .par_iter()
+            .zip(&t.orientation)
+            .zip(&t.principal_moments);
+        state.zip(fixed).enumerate().with_min_len(128).for_each(
+            |(k, (((((force, torque), v), l), w), ((m, q), moments)))| {
+                let (f, tq) = sums.of_tablet(k, *m);
+                *force = f;
+                *torque = tq;
+                if let Some(h) = kick {
+                    *v += f * (h / m);
+                    *l += tq * h;
+                    *w = rigid::angular_velocity(*q, *l, *moments);
+                }
+            },
+        );
+    }
+}
+
+/// What the tablet pass reads.
+struct TabletPass<'a> {
+    /// The loads to sum (`None`: the stored ones).
+    sums: Option<LoadSums<'a>>,
+    half_dt_s: f64,
+    dt_s: f64,
+    mass: &'a [f64],
+    moments: &'a [DVec3],
+    first_sphere: &'a [u32],
+    offsets: &'a [DVec3],
+    /// Sphere centres at the last build (`None` when the sphere count has
+    /// changed since, so that a rebuild is due anyway).
+    reference: Option<&'a [DVec3]>,
+    rebuild_limit_sq: f64,
+}
+
+/// A run of consecutive tablets and their spheres: the state the tablet
+/// pass changes.
+struct TabletChunk<'a> {
+    first_tablet: usize,
+    first_sphere: usize,
+    position: &'a mut [DVec3],
+    velocity: &'a mut [DVec3],
+    orientation: &'a mut [DQuat],
+    momentum: &'a mut [DVec3],
+    angular_velocity: &'a mut [DVec3],
+    force: &'a mut [DVec3],
+    torque: &'a mut [DVec3],
+    spheres: &'a mut [DVec3],
+}
+
+/// The tablet state the tablet pass changes, whole.
+struct TabletState<'a> {
+    position: &'a mut [DVec3],
+    velocity: &'a mut [DVec3],
+    orientation: &'a mut [DQuat],
+    momentum: &'a mut [DVec3],
+    angular_velocity: &'a mut [DVec3],
+    force: &'a mut [DVec3],
+    torque: &'a mut [DVec3],
+}
+
+impl<'a> TabletChunk<'a> {
+    /// The tablets in runs of [`TABLETS_PER_CHUNK`], each with its spheres
+    /// (`first_sphere` as in [`Tablets`]).
+    fn split(
+        state: TabletState<'a>,
+        first_sphere: &[u32],
+        mut spheres: &'a mut [DVec3],
+    ) -> Vec<Self> {
+        let TabletState {
+            position,
+            velocity,
+            orientation,
+            momentum: angular_momentum,
+            angular_velocity,
+            force,
+            torque,
+        } = state;
+        let size = TABLETS_PER_CHUNK;
+        let mut chunks = Vec::with_capacity(position.len().div_ceil(size));
+        let mut taken = 0;
+        let state = position
+            .chunks_mut(size)
+            .zip(velocity.chunks_mut(size))
+            .zip(orientation.chunks_mut(size))
+            .zip(angular_momentum.chunks_mut(size))
+            .zip(angular_velocity.chunks_mut(size))
+            .zip(force.chunks_mut(size).zip(torque.chunks_mut(size)));
+        for (c, (((((x, v), q), l), w), (f, tq))) in state.enumerate() {
+            let first_tablet = c * size;
+            let end = first_sphere[first_tablet + x.len()] as usize;
+            let (mine, rest) = std::mem::take(&mut spheres).split_at_mut(end - taken);
+            chunks.push(TabletChunk {
+                first_tablet,
+                first_sphere: taken,
+                position: x,
+                velocity: v,
+                orientation: q,
+                momentum: l,
+                angular_velocity: w,
+                force: f,
+                torque: tq,
+                spheres: mine,
+            });
+            spheres = rest;
+            taken = end;
+        }
+        chunks
+    }
+
+    /// The tablet pass over this chunk; whether a sphere has moved more
+    /// than half the skin. The free rotor runs for [`ROTOR_LANES`] tablets
+    /// side by side (see [`rigid::free_rotor_steps`]).
+    fn advance(mut self, pass: &TabletPass) -> bool {
+        let mut moved = pass.reference.is_none();
+        let count = self.position.len();
+        for start in (0..count).step_by(ROTOR_LANES) {
+            let lanes = (count - start).min(ROTOR_LANES);
+            let mut orientation = [DQuat::IDENTITY; ROTOR_LANES];
+            let mut body = [DVec3::ZERO; ROTOR_LANES];
+            let mut moments = [DVec3::ONE; ROTOR_LANES];
+            for lane in 0..lanes {
+                let i = start + lane;
+                self.kick_and_move(i, pass);
+                let k = self.first_tablet + i;
+                orientation[lane] = self.orientation[i];
+                body[lane] = rigid::body_momentum(self.orientation[i], self.momentum[i]);
+                moments[lane] = pass.moments[k];
+            }
+            rigid::free_rotor_steps(&mut orientation, &mut body, &moments, pass.dt_s);
+            for lane in 0..lanes {
+                let i = start + lane;
+                self.orientation[i] = orientation[lane];
+                self.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
+                moved |= self.place_spheres(i, pass);
+            }
+        }
+        moved
+    }
+
+    /// Tablet `i` of the chunk: the sum of its loads and the previous
+    /// step's second half kick (when the loads are fresh), this step's
+    /// first half kick, and the drift of its centre of mass.
+    fn kick_and_move(&mut self, i: usize, pass: &TabletPass) {
+        let k = self.first_tablet + i;
+        let (mass, h) = (pass.mass[k], pass.half_dt_s);
+        let (v, l) = (&mut self.velocity[i], &mut self.momentum[i]);
+        if let Some(sums) = &pass.sums {
+            let (f, tq) = sums.of_tablet(k, mass);
+            self.force[i] = f;
+            self.torque[i] = tq;
+            *v += f * (h / mass);
+            *l += tq * h;
+        }
+        *v += self.force[i] * (h / mass);
+        *l += self.torque[i] * h;
+        self.position[i] += *v * pass.dt_s;
+    }
+
+    /// The sphere centres of tablet `i` of the chunk from its pose;
+    /// whether one has moved more than half the skin since the last build.
+    fn place_spheres(&mut self, i: usize, pass: &TabletPass) -> bool {
+        let k = self.first_tablet + i;
+        let (x, rotation) = (self.position[i], DMat3::from_quat(self.orientation[i]));
+        let mut moved = false;
+        for s in pass.first_sphere[k] as usize..pass.first_sphere[k + 1] as usize {
+            let centre = sphere_centre(x, &rotation, pass.offsets[s]);
+            self.spheres[s - self.first_sphere] = centre;
+            if let Some(reference) = pass.reference {
+                moved |= (centre - reference[s]).length_squared() > pass.rebuild_limit_sq;
+            }
+        }
+        moved
+    }
+}
+
+/// What the per-tablet sum of loads reads.
+struct LoadSums<'a> {
+    scratch: &'a StepScratch,
+    list: &'a NeighbourList,
+    gravity: DVec3,
+}
+
+impl LoadSums<'_> {
+    /// Force and torque on tablet `k` of mass `mass_kg`: gravity, its
+    /// pairs in pair order (a pair that does not touch adds zero), its
+    /// spheres' wall contacts in sphere order.
+    fn of_tablet(&self, k: usize, mass_kg: f64) -> (DVec3, DVec3) {
+        let mut force = self.gravity * mass_kg;
+        let mut torque = DVec3::ZERO;
+        let list = self.list;
+        let entries = list.tablet_start[k] as usize..list.tablet_start[k + 1] as usize;
+        for &entry in &list.tablet_entries[entries] {
+            let out = &self.scratch.pairs[(entry >> 1) as usize];
+            let side = (entry & 1) as usize;
+            // `+ (-1 * f)` is `- f` exactly: no branch on the side.
+            force += out.force * SIDE_SIGN[side];
+            torque += out.torque[side];
+        }
+        let walls = list.tablet_wall_start[k] as usize..list.tablet_wall_start[k + 1] as usize;
+        for wall in &self.scratch.walls[walls] {
+            force += wall.force;
+            torque += wall.torque;
+        }
+        (force, torque)
+    }
+}
+
+/// The bodies the force kernels read.
+#[derive(Clone, Copy)]
+struct Bodies<'a> {
+    spheres: &'a Spheres,
+    tablets: &'a Tablets,
+}
+
+/// Where the pair kernel writes.
+struct PairRecords<'a> {
+    records: &'a mut Vec<PairOutput>,
+    touching: &'a mut Vec<bool>,
+}
+
+/// Every listed pair's force and torques, updating histories.
+fn pair_forces(
+    pairs: &[[u32; 2]],
+    history: &mut [ContactHistory],
+    out: PairRecords,
+    bodies: Bodies,
+    law: &PairLaw,
+    dt_s: f64,
+) {
+    if out.touching.len() != pairs.len() {
+        let mut fresh = StepScratch::default();
+        fresh.reset_pairs(history);
+        (*out.records, *out.touching) = (fresh.pairs, fresh.touching);
+    }
+    let size = PAIRS_PER_CHUNK;
+    pairs
+        .par_chunks(size)
+        .zip(history.par_chunks_mut(size))
+        .zip(out.records.par_chunks_mut(size))
+        .zip(out.touching.par_chunks_mut(size))
+        .for_each(|(((pairs, history), records), touching)| {
+            let chunk = PairChunk {
+                pairs,
+                history,
+                records,
+                touching,
+            };
+            chunk.forces(bodies, law, dt_s);
+        });
+}
+
+/// A run of consecutive pairs with their histories and records.
+struct PairChunk<'a> {
+    pairs: &'a [[u32; 2]],
+    history: &'a mut [ContactHistory],
+    records: &'a mut [PairOutput],
+    touching: &'a mut [bool],
+}
+
+impl PairChunk<'_> {
+    /// First the overlap test of every pair (a pair that stopped touching
+    /// gets a zero record and an empty history; only a pair marked
+    /// touching can have a history), then the contact force of those that
+    /// touch: two loops, so that neither has a branch that goes one way or
+    /// the other at random.
+    fn forces(self, bodies: Bodies, law: &PairLaw, dt_s: f64) {
+        let mut hits = [0u16; PAIRS_PER_CHUNK];
+        let mut count = 0;
+        for (k, pair) in self.pairs.iter().enumerate() {
+            let touches = pair_touches(*pair, bodies.spheres);
+            hits[count] = k as u16;
+            count += usize::from(touches);
+            if self.touching[k] && !touches {
+                self.records[k] = PairOutput::default();
+                self.history[k] = ContactHistory::default();
+            }
+            self.touching[k] = touches;
+        }
+        let (spheres, tablets) = (bodies.spheres, bodies.tablets);
+        for &k in &hits[..count] {
+            let k = usize::from(k);
+            let history = &mut self.history[k];
+            self.records[k] =
+                touching_pair_contact(self.pairs[k], history, spheres, tablets, law, dt_s);
+        }
+    }
+}
+
+/// The wall candidates and where the wall kernel writes.
+struct WallCandidates<'a> {
+    /// Candidate spheres, ascending.
+    spheres: &'a [u32],
+    /// Wall histories of all spheres.
+    history: &'a mut [WallHistory],
+    /// One record per candidate.
+    records: &'a mut Vec<WallOutput>,
+}
+
+/// The walls' force and torque on every candidate sphere, updating its
+/// histories; the work is split by runs of spheres.
+fn wall_forces(walls: WallCandidates, bodies: Bodies, pan: &Pan, law: &PairLaw, dt_s: f64) {
+    walls
+        .records
+        .resize(walls.spheres.len(), WallOutput::default());
+    let mut work = Vec::with_capacity(walls.history.len().div_ceil(SPHERES_PER_CHUNK));
+    let (mut candidates, mut records) = (walls.spheres, walls.records.as_mut_slice());
+    for (c, history) in walls.history.chunks_mut(SPHERES_PER_CHUNK).enumerate() {
+        let first = c * SPHERES_PER_CHUNK;
+        let end = first + history.len();
+        let count = candidates.partition_point(|&s| (s as usize) < end);
+        let (mine, rest) = candidates.split_at(count);
+        let (mine_out, rest_out) = std::mem::take(&mut records).split_at_mut(count);
+        work.push((first, history, mine, mine_out));
+        (candidates, records) = (rest, rest_out);
+    }
+    work.into_par_iter()
+        .for_each(|(first, history, candidates, records)| {
+            for (&s, record) in candidates.iter().zip(records) {
+                let s = s as usize;
+                let (spheres, tablets) = (bodies.spheres, bodies.tablets);
+                *record =
+                    wall_contact(s, &mut history[s - first], spheres, tablets, pan, law, dt_s);
+            }
+        });
+}
