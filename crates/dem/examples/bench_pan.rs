@@ -7,9 +7,13 @@
 //!
 //! ```text
 //! cargo run --release -p pancoat-dem --example bench_pan -- \
-//!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--spheres]
+//!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--spheres] \
+//!     [--tablets N] [--state FILE] [--threads 1,2]
 //! ```
 //!
+//! `--tablets N` runs N bodies in a pan scaled by `(N / 1000)^(1/3)` (the
+//! same fill); `--state FILE` keeps the carried-over bed in FILE and reads
+//! it back on the next run; `--threads 1,2` lists the thread counts.
 //! `--stiffness` (default: the quick preset's 1e-3) is the factor on the
 //! Young's moduli of the timed rotation; 1 is the study's E 5 GPa / 210 GPa,
 //! reached from the settled bed by `Simulation::carry_over` (stiffness
@@ -46,6 +50,7 @@ struct Options {
     spheres: bool,
     state: Option<std::path::PathBuf>,
     threads: Vec<usize>,
+    scale: Option<usize>,
 }
 
 fn options() -> Result<Options, String> {
@@ -58,6 +63,7 @@ fn options() -> Result<Options, String> {
         spheres: false,
         state: None,
         threads: vec![1, 2],
+        scale: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
@@ -77,6 +83,7 @@ fn options() -> Result<Options, String> {
             "--stiffness" => options.stiffness = Some(number(&value)?),
             "--skin" => options.skin = Some(number(&value)?),
             "--state" => options.state = Some(value.into()),
+            "--tablets" => options.scale = Some(number(&value)? as usize),
             "--threads" => {
                 options.threads = value
                     .split(',')
@@ -102,6 +109,23 @@ fn cpu_seconds() -> f64 {
         (Some(user), Some(system)) => (user + system) / 100.0,
         _ => f64::NAN,
     }
+}
+
+/// The process's peak resident memory, MB (Linux `/proc/self/status`
+/// `VmHWM`); `NaN` elsewhere.
+fn peak_rss_mb() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|line| line.strip_prefix("VmHWM:"))
+        .and_then(|rest| {
+            rest.trim()
+                .trim_end_matches("kB")
+                .trim()
+                .parse::<f64>()
+                .ok()
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
 /// One timed run: wall s, CPU s, mean contacts.
@@ -160,12 +184,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ShapeTemplate::from_tablet(&tablet, Some(&spheres), materials.tablet.density_kg_m3)?;
         (clump, 1000, "tablets")
     };
+    // `--tablets N`: N bodies in a pan scaled by (N / base)^(1/3) in
+    // radius and length, so the fill (and the bed's depth over the pan's
+    // size) stays that of the base case.
+    let (count, pan) = match options.scale {
+        Some(tablets) => {
+            let factor = (tablets as f64 / count as f64).cbrt();
+            let base = PanConfig::default();
+            let pan = PanConfig {
+                radius_mm: base.radius_mm * factor,
+                length_mm: base.length_mm * factor,
+                ..base
+            };
+            (tablets.max(1), pan)
+        }
+        None => (count, PanConfig::default()),
+    };
     let mut dem = DemConfig::default();
     if let Some(skin) = options.skin {
         dem.skin_fraction = skin;
     }
-    let setup =
-        SimulationSetup::single_shape(shape, count, PanConfig::default(), materials, dem, 1);
+    let setup = SimulationSetup::single_shape(shape, count, pan, materials, dem, 1);
     let mut timed = setup.clone();
     timed.dem.stiffness_scale = options.stiffness;
     timed.dem.time_step_s = options.dt_s;
@@ -205,10 +244,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let cpu = median(runs.iter().map(|r| r.1).collect());
         let contacts = median(runs.iter().map(|r| r.2).collect());
         println!(
-            "pancoat case={case} threads={threads} wall_s={wall:.3} cpu_s={cpu:.3} sphere_steps_per_s={:.4e} contacts={contacts:.0} steps={} repeats={}",
+            "pancoat case={case} tablets={count} threads={threads} wall_s={wall:.3} cpu_s={cpu:.3} sphere_steps_per_s={:.4e} contacts={contacts:.0} steps={} repeats={} peak_rss_mb={:.1}",
             sphere_count * options.steps as f64 / wall,
             options.steps,
-            options.repeats
+            options.repeats,
+            peak_rss_mb()
         );
     }
     eprintln!(

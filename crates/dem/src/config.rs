@@ -183,7 +183,7 @@ impl Default for DemConfig {
             stiffness_scale: None,
             output_interval_s: 0.05,
             max_rayleigh_fraction: crate::timestep::DEFAULT_RAYLEIGH_FRACTION,
-            skin_fraction: 0.3,
+            skin_fraction: 0.2,
             tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),
         }

@@ -14,6 +14,9 @@ use serde::{Deserialize, Serialize};
 use crate::pan::Pan;
 use crate::state::Spheres;
 
+/// Spheres per work item of the neighbour search.
+const SPHERES_PER_SEARCH: usize = 512;
+
 /// The history of one sphere-sphere contact.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactHistory {
@@ -117,11 +120,12 @@ impl CellList {
         }
     }
 
-    /// Neighbours `j > i` of sphere `i` within `r_i + r_j + skin`, sorted.
-    fn partners(&self, i: usize, spheres: &Spheres, skin_m: f64) -> Vec<u32> {
+    /// Appends the pairs `[i, j]` with the neighbours `j > i` of sphere `i`
+    /// within `r_i + r_j + skin`, sorted by `j`.
+    fn push_partners(&self, i: usize, spheres: &Spheres, skin_m: f64, pairs: &mut Vec<[u32; 2]>) {
         let (p, r, owner) = (spheres.position[i], spheres.radius[i], spheres.owner[i]);
         let c = self.grid.coords(p);
-        let mut found = Vec::new();
+        let first = pairs.len();
         for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.grid.dims[2] - 1) {
             for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.grid.dims[1] - 1) {
                 for x in c[0].saturating_sub(1)..=(c[0] + 1).min(self.grid.dims[0] - 1) {
@@ -134,14 +138,13 @@ impl CellList {
                         }
                         let reach = r + spheres.radius[ju] + skin_m;
                         if (spheres.position[ju] - p).length_squared() < reach * reach {
-                            found.push(j);
+                            pairs.push([i as u32, j]);
                         }
                     }
                 }
             }
         }
-        found.sort_unstable();
-        found
+        pairs[first..].sort_unstable();
     }
 }
 
@@ -185,15 +188,21 @@ impl NeighbourList {
         let (low, high) = bounding_box(&spheres.position);
         let grid = Grid::new(low, high, 2.0 * max_radius + self.skin_m);
         let cells = CellList::build(grid, &spheres.position);
-        let partners: Vec<Vec<u32>> = (0..spheres.len())
+        // Runs of spheres, each searched into one vector (in sphere order,
+        // so the concatenation is sorted).
+        let runs: Vec<Vec<[u32; 2]>> = (0..spheres.len().div_ceil(SPHERES_PER_SEARCH))
             .into_par_iter()
-            .with_min_len(256)
-            .map(|i| cells.partners(i, spheres, self.skin_m))
+            .map(|run| {
+                let first = run * SPHERES_PER_SEARCH;
+                let end = (first + SPHERES_PER_SEARCH).min(spheres.len());
+                let mut pairs = Vec::new();
+                for i in first..end {
+                    cells.push_partners(i, spheres, self.skin_m, &mut pairs);
+                }
+                pairs
+            })
             .collect();
-        let mut pairs = Vec::with_capacity(partners.iter().map(Vec::len).sum());
-        for (i, list) in partners.iter().enumerate() {
-            pairs.extend(list.iter().map(|&j| [i as u32, j]));
-        }
+        let pairs = runs.concat();
         self.history = carry_history(&self.pairs, &self.history, &pairs);
         self.pairs = pairs;
         self.reference.clone_from(&spheres.position);

@@ -524,3 +524,31 @@ fn deepest_overlap(sim: &mut Simulation, overlap: impl Fn(&Simulation) -> f64) -
     );
     deepest
 }
+
+/// The skin decides only which pairs are listed, never a force: runs with
+/// skins of 0.1 and 0.5 sphere radii (rebuilt at different steps, with
+/// lists of different lengths) give bit-identical tablets.
+#[test]
+fn the_trajectory_does_not_depend_on_the_skin() {
+    let run_with = |skin_fraction| {
+        let dem = DemConfig {
+            skin_fraction,
+            ..DemConfig::default()
+        };
+        let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
+        sim.fill(&mut |_| {}).expect("fills");
+        sim.run_steps(8000);
+        sim.start_rotation();
+        sim.run_steps(4000);
+        sim
+    };
+    let (thin, thick) = (run_with(0.1), run_with(0.5));
+    assert!(thin.neighbours.builds > thick.neighbours.builds + 10);
+    assert!(thin.neighbours.pairs.len() < thick.neighbours.pairs.len());
+    assert!(
+        thin.diagnostics().contacts > 100,
+        "{:?}",
+        thin.diagnostics()
+    );
+    assert!(thin.tablets == thick.tablets, "the tablets differ");
+}

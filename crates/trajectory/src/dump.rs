@@ -40,22 +40,65 @@ impl Snapshot {
     }
 }
 
-struct Lines<'a> {
-    inner: std::iter::Enumerate<std::str::Lines<'a>>,
-    path: &'a str,
-    last: usize,
+/// A text dump read one snapshot at a time from any buffered source, so
+/// that memory holds one snapshot whatever the file's length.
+#[derive(Debug)]
+pub struct DumpReader<R> {
+    source: R,
+    path: String,
+    /// The last line read, 1-based.
+    line: usize,
+    buffer: String,
+    /// The line of an `ITEM: TIMESTEP` already read: the next snapshot's.
+    next_timestep: Option<usize>,
+    /// Whether a snapshot was read (an empty file is an error).
+    started: bool,
+    finished: bool,
 }
 
-impl<'a> Lines<'a> {
-    fn next_line(&mut self, wanted: &str) -> Result<(usize, &'a str), TrajectoryError> {
-        match self.inner.next() {
-            Some((index, text)) => {
-                self.last = index + 1;
-                Ok((index + 1, text))
-            }
+impl<R: std::io::BufRead> DumpReader<R> {
+    /// A reader of the dump in `source`, named `path` in errors.
+    pub fn new(source: R, path: &str) -> Self {
+        DumpReader {
+            source,
+            path: path.to_string(),
+            line: 0,
+            buffer: String::new(),
+            next_timestep: None,
+            started: false,
+            finished: false,
+        }
+    }
+
+    /// The next line without its line ending, `None` at the end.
+    fn read_line(&mut self) -> Result<Option<(usize, &str)>, TrajectoryError> {
+        self.buffer.clear();
+        let read = self.source.read_line(&mut self.buffer).map_err(|e| {
+            let reason = if e.kind() == std::io::ErrorKind::InvalidData {
+                "not UTF-8 text; give a text dump".to_string()
+            } else {
+                format!("cannot read: {e}")
+            };
+            self.error(self.line + 1, reason)
+        })?;
+        if read == 0 {
+            return Ok(None);
+        }
+        self.line += 1;
+        Ok(Some((
+            self.line,
+            self.buffer.trim_end_matches(['\n', '\r']),
+        )))
+    }
+
+    fn next_line(&mut self, wanted: &str) -> Result<(usize, &str), TrajectoryError> {
+        let last = self.line;
+        let path = self.path.clone();
+        match self.read_line()? {
+            Some(found) => Ok(found),
             None => Err(TrajectoryError::Parse {
-                path: self.path.to_string(),
-                line: self.last + 1,
+                path,
+                line: last + 1,
                 reason: format!("the file ends where {wanted} was expected (cut off?)"),
             }),
         }
@@ -63,7 +106,7 @@ impl<'a> Lines<'a> {
 
     fn error(&self, line: usize, reason: String) -> TrajectoryError {
         TrajectoryError::Parse {
-            path: self.path.to_string(),
+            path: self.path.clone(),
             line,
             reason,
         }
@@ -78,93 +121,139 @@ impl<'a> Lines<'a> {
         let values: Result<Vec<f64>, _> = text.split_whitespace().map(str::parse::<f64>).collect();
         match values {
             Ok(v) if v.len() >= count => Ok((line, v)),
-            _ => Err(self.error(
-                line,
-                format!(
+            _ => {
+                let reason = format!(
                     "expected {wanted} ({count} numbers), found `{}`",
                     text.trim()
-                ),
-            )),
+                );
+                Err(self.error(line, reason))
+            }
         }
     }
-}
 
-/// Parses every snapshot of a text dump.
-pub fn parse_dump(text: &str, path: &str) -> Result<Vec<Snapshot>, TrajectoryError> {
-    let mut lines = Lines {
-        inner: text.lines().enumerate(),
-        path,
-        last: 0,
-    };
-    let mut snapshots = Vec::new();
-    let mut current: Option<Snapshot> = None;
-    let mut atom_count: Option<usize> = None;
-    while let Some((index, raw)) = lines.inner.next() {
-        let line = index + 1;
-        lines.last = line;
-        let item = raw.trim();
-        if item.is_empty() {
-            continue;
-        }
-        let Some(item) = item.strip_prefix("ITEM:").map(str::trim) else {
-            return Err(lines.error(line, format!("expected an `ITEM:` line, found `{item}`")));
-        };
-        if item == "TIMESTEP" {
-            if let Some(done) = current.take() {
-                snapshots.push(done);
+    /// The next `ITEM:` line's item, skipping blank lines; `None` at the
+    /// end of the file.
+    fn next_item(&mut self) -> Result<Option<(usize, String)>, TrajectoryError> {
+        loop {
+            let Some((line, raw)) = self.read_line()? else {
+                return Ok(None);
+            };
+            let item = raw.trim();
+            if item.is_empty() {
+                continue;
             }
-            let (_, values) = lines.numbers("the step number", 1)?;
-            current = Some(Snapshot {
-                step: values[0] as u64,
-                time_s: None,
-                line,
-                atoms_line: 0,
-                bounds: [[0.0, 1.0]; 3],
-                columns: Vec::new(),
-                rows: Vec::new(),
-            });
-            atom_count = None;
-            continue;
+            return match item.strip_prefix("ITEM:").map(str::trim) {
+                Some(item) => Ok(Some((line, item.to_string()))),
+                None => {
+                    let reason = format!("expected an `ITEM:` line, found `{item}`");
+                    Err(self.error(line, reason))
+                }
+            };
         }
-        let Some(snapshot) = current.as_mut() else {
-            return Err(lines.error(line, "the dump must start with `ITEM: TIMESTEP`".into()));
+    }
+
+    /// Reads one snapshot whose `ITEM: TIMESTEP` is at `line`, up to the
+    /// next `ITEM: TIMESTEP` (kept for the next call) or the end.
+    fn snapshot(&mut self, line: usize) -> Result<Snapshot, TrajectoryError> {
+        let (_, values) = self.numbers("the step number", 1)?;
+        let mut snapshot = Snapshot {
+            step: values[0] as u64,
+            time_s: None,
+            line,
+            atoms_line: 0,
+            bounds: [[0.0, 1.0]; 3],
+            columns: Vec::new(),
+            rows: Vec::new(),
         };
+        let mut atom_count: Option<usize> = None;
+        while let Some((line, item)) = self.next_item()? {
+            if item == "TIMESTEP" {
+                self.next_timestep = Some(line);
+                break;
+            }
+            self.item(&mut snapshot, &mut atom_count, line, &item)?;
+        }
+        Ok(snapshot)
+    }
+
+    /// One item (other than `TIMESTEP`) of `snapshot`.
+    fn item(
+        &mut self,
+        snapshot: &mut Snapshot,
+        atom_count: &mut Option<usize>,
+        line: usize,
+        item: &str,
+    ) -> Result<(), TrajectoryError> {
         if item == "TIME" {
-            snapshot.time_s = Some(lines.numbers("the time", 1)?.1[0]);
+            snapshot.time_s = Some(self.numbers("the time", 1)?.1[0]);
         } else if item == "UNITS" {
-            lines.next_line("the unit style")?;
+            self.next_line("the unit style")?;
         } else if item.starts_with("NUMBER OF ATOMS") {
-            let (at, values) = lines.numbers("the atom count", 1)?;
+            let (at, values) = self.numbers("the atom count", 1)?;
             if values[0] < 0.0 || values[0].fract() != 0.0 {
-                return Err(lines.error(at, "the atom count must be a whole number".into()));
+                return Err(self.error(at, "the atom count must be a whole number".into()));
             }
-            atom_count = Some(values[0] as usize);
+            *atom_count = Some(values[0] as usize);
         } else if item.starts_with("BOX BOUNDS") {
             for axis in 0..3 {
-                let (_, v) = lines.numbers("a box bounds line `lo hi`", 2)?;
+                let (_, v) = self.numbers("a box bounds line `lo hi`", 2)?;
                 snapshot.bounds[axis] = [v[0], v[1]];
             }
         } else if let Some(names) = item.strip_prefix("ATOMS") {
             let count = atom_count.ok_or_else(|| {
-                lines.error(line, "`ITEM: ATOMS` before `ITEM: NUMBER OF ATOMS`".into())
+                self.error(line, "`ITEM: ATOMS` before `ITEM: NUMBER OF ATOMS`".into())
             })?;
-            read_atoms(&mut lines, snapshot, names, line, count)?;
+            read_atoms(self, snapshot, names, line, count)?;
         } else {
-            return Err(lines.error(line, format!("unknown dump item `ITEM: {item}`")));
+            return Err(self.error(line, format!("unknown dump item `ITEM: {item}`")));
         }
+        Ok(())
     }
-    snapshots.extend(current);
-    if snapshots.is_empty() {
-        return Err(lines.error(
-            1,
-            "no `ITEM: TIMESTEP` found: not a LAMMPS/LIGGGHTS dump".into(),
-        ));
+
+    fn next_snapshot(&mut self) -> Result<Option<Snapshot>, TrajectoryError> {
+        let line = match self.next_timestep.take() {
+            Some(line) => line,
+            None => match self.next_item()? {
+                Some((line, item)) if item == "TIMESTEP" => line,
+                Some((line, _)) => {
+                    let reason = "the dump must start with `ITEM: TIMESTEP`".to_string();
+                    return Err(self.error(line, reason));
+                }
+                None if self.started => return Ok(None),
+                None => {
+                    let reason = "no `ITEM: TIMESTEP` found: not a LAMMPS/LIGGGHTS dump";
+                    return Err(self.error(1, reason.into()));
+                }
+            },
+        };
+        self.started = true;
+        self.snapshot(line).map(Some)
     }
-    Ok(snapshots)
 }
 
-fn read_atoms(
-    lines: &mut Lines,
+impl<R: std::io::BufRead> Iterator for DumpReader<R> {
+    type Item = Result<Snapshot, TrajectoryError>;
+
+    /// The next snapshot; after an error, nothing more.
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.finished {
+            return None;
+        }
+        let next = self.next_snapshot().transpose();
+        if !matches!(next, Some(Ok(_))) {
+            self.finished = true;
+        }
+        next
+    }
+}
+
+/// Parses every snapshot of a text dump held in memory.
+pub fn parse_dump(text: &str, path: &str) -> Result<Vec<Snapshot>, TrajectoryError> {
+    DumpReader::new(text.as_bytes(), path).collect()
+}
+
+fn read_atoms<R: std::io::BufRead>(
+    lines: &mut DumpReader<R>,
     snapshot: &mut Snapshot,
     names: &str,
     line: usize,
@@ -173,28 +262,23 @@ fn read_atoms(
     snapshot.columns = names.split_whitespace().map(str::to_string).collect();
     snapshot.atoms_line = line;
     let width = snapshot.columns.len();
-    snapshot.rows.reserve(count);
+    // Room for what the file can hold, not for what a header may claim.
+    snapshot.rows.reserve(count.min(1 << 16));
     for _ in 0..count {
         let (at, text) = lines.next_line("an atom row")?;
         let values: Result<Vec<f64>, _> = text.split_whitespace().map(str::parse::<f64>).collect();
-        match values {
-            Ok(v) if v.len() == width => snapshot.rows.push(v),
-            Ok(v) => {
-                return Err(lines.error(
-                    at,
-                    format!(
-                        "the atom row has {} values but `ITEM: ATOMS` names {width} columns",
-                        v.len()
-                    ),
-                ))
+        let reason = match values {
+            Ok(v) if v.len() == width => {
+                snapshot.rows.push(v);
+                continue;
             }
-            Err(_) => {
-                return Err(lines.error(
-                    at,
-                    format!("the atom row `{}` is not all numbers", text.trim()),
-                ))
-            }
-        }
+            Ok(v) => format!(
+                "the atom row has {} values but `ITEM: ATOMS` names {width} columns",
+                v.len()
+            ),
+            Err(_) => format!("the atom row `{}` is not all numbers", text.trim()),
+        };
+        return Err(lines.error(at, reason));
     }
     Ok(())
 }
@@ -305,41 +389,149 @@ pub fn snapshots_to_frames(
     map: &FrameMap,
     path: &str,
 ) -> Result<(Vec<Frame>, FitReport), TrajectoryError> {
-    let first = &snapshots[0];
-    let quaternion = [
-        ["quat1", "quat2", "quat3", "quat4"],
-        ["qw", "qx", "qy", "qz"],
-        ["quatw", "quati", "quatj", "quatk"],
-    ]
-    .into_iter()
-    .find(|names| names.iter().all(|n| first.column(&[n]).is_some()));
-    let body_column = first.column(&["mol", "id_multisphere", "body"]);
-    match (quaternion, body_column, settings.template) {
-        (Some(names), _, _) => per_body(snapshots, names, settings, map, path),
-        (None, Some(body), Some(template)) => per_sphere(snapshots, body, template, settings, map, path),
-        (None, Some(_), None) => Err(error_at(
-            path,
-            first.atoms_line,
-            "a per-sphere dump of multi-sphere bodies needs the clump template (--template FILE, lines `x y z r`)".into(),
-        )),
-        (None, None, _) => Err(error_at(
-            path,
-            first.atoms_line,
-            "the ATOMS columns have neither quaternions (quat1..quat4 or qw qx qy qz) nor a body column (mol); pancoat cannot recover tablet orientations".into(),
-        )),
-    }
+    let mut converter = SnapshotConverter::new(&snapshots[0], settings, map, path)?;
+    let frames = snapshots
+        .iter()
+        .map(|snapshot| converter.frame(snapshot))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((frames, converter.report()))
 }
 
-fn per_body(
-    snapshots: &[Snapshot],
-    names: [&str; 4],
-    settings: &DumpSettings,
-    map: &FrameMap,
-    path: &str,
-) -> Result<(Vec<Frame>, FitReport), TrajectoryError> {
-    let mut frames = Vec::with_capacity(snapshots.len());
-    let mut ids: Vec<i64> = Vec::new();
-    for snapshot in snapshots {
+/// How a dump gives orientations.
+#[derive(Debug, Clone)]
+enum Orientations {
+    /// Per body, from these quaternion columns (w, x, y, z).
+    PerBody([&'static str; 4]),
+    /// Per sphere: the spheres of each body fitted to the template (in
+    /// metres); `mismatch_m` is the residual above which ids are taken to
+    /// be out of template order.
+    PerSphere {
+        template_m: Vec<DVec3>,
+        mismatch_m: f64,
+    },
+}
+
+/// Turns the snapshots of one dump into frames one at a time, checking that
+/// every snapshot holds the first one's bodies, and gathers the fit report.
+#[derive(Debug)]
+pub struct SnapshotConverter<'a> {
+    settings: DumpSettings<'a>,
+    map: &'a FrameMap,
+    path: &'a str,
+    orientations: Orientations,
+    /// Body ids of the first snapshot, ascending.
+    bodies: Vec<i64>,
+    frames: usize,
+    report: FitReport,
+    residual_sum_m: f64,
+    fits: usize,
+}
+
+impl<'a> SnapshotConverter<'a> {
+    /// A converter for dumps laid out as `first` (quaternion columns, or a
+    /// body column and `settings.template`).
+    pub fn new(
+        first: &Snapshot,
+        settings: &DumpSettings<'a>,
+        map: &'a FrameMap,
+        path: &'a str,
+    ) -> Result<Self, TrajectoryError> {
+        let quaternion = [
+            ["quat1", "quat2", "quat3", "quat4"],
+            ["qw", "qx", "qy", "qz"],
+            ["quatw", "quati", "quatj", "quatk"],
+        ]
+        .into_iter()
+        .find(|names| names.iter().all(|n| first.column(&[n]).is_some()));
+        let body_column = first.column(&["mol", "id_multisphere", "body"]);
+        let orientations = match (quaternion, body_column, settings.template) {
+            (Some(names), _, _) => Orientations::PerBody(names),
+            (None, Some(_), Some(template)) => {
+                let min_radius_m = template
+                    .iter()
+                    .map(|s| s.radius)
+                    .fold(f64::INFINITY, f64::min)
+                    * map.scale;
+                Orientations::PerSphere {
+                    template_m: template.iter().map(|s| s.centre * map.scale).collect(),
+                    mismatch_m: 0.01 * min_radius_m,
+                }
+            }
+            (None, Some(_), None) => return Err(error_at(
+                path,
+                first.atoms_line,
+                "a per-sphere dump of multi-sphere bodies needs the clump template (--template FILE, lines `x y z r`)".into(),
+            )),
+            (None, None, _) => return Err(error_at(
+                path,
+                first.atoms_line,
+                "the ATOMS columns have neither quaternions (quat1..quat4 or qw qx qy qz) nor a body column (mol); pancoat cannot recover tablet orientations".into(),
+            )),
+        };
+        let per_sphere = matches!(orientations, Orientations::PerSphere { .. });
+        Ok(SnapshotConverter {
+            settings: *settings,
+            map,
+            path,
+            orientations,
+            bodies: Vec::new(),
+            frames: 0,
+            report: FitReport {
+                per_sphere,
+                ..FitReport::default()
+            },
+            residual_sum_m: 0.0,
+            fits: 0,
+        })
+    }
+
+    /// The frame of `snapshot`.
+    pub fn frame(&mut self, snapshot: &Snapshot) -> Result<Frame, TrajectoryError> {
+        let frame = match self.orientations.clone() {
+            Orientations::PerBody(names) => self.per_body(snapshot, names)?,
+            Orientations::PerSphere {
+                template_m,
+                mismatch_m,
+            } => self.per_sphere(snapshot, &template_m, mismatch_m)?,
+        };
+        self.frames += 1;
+        Ok(frame)
+    }
+
+    /// The fit report over the frames so far.
+    pub fn report(&self) -> FitReport {
+        FitReport {
+            mean_rms_residual_m: self.residual_sum_m / self.fits.max(1) as f64,
+            ..self.report
+        }
+    }
+
+    /// Checks that `these` (ascending body ids) are the first snapshot's.
+    fn same_bodies(
+        &mut self,
+        these: Vec<i64>,
+        snapshot: &Snapshot,
+        column: &str,
+    ) -> Result<(), TrajectoryError> {
+        if self.frames == 0 {
+            self.bodies = these;
+            return Ok(());
+        }
+        if these == self.bodies {
+            return Ok(());
+        }
+        Err(error_at(self.path, snapshot.line, format!(
+            "this snapshot has {} bodies, the first {}, or other {column}; every snapshot needs the same bodies",
+            these.len(), self.bodies.len()
+        )))
+    }
+
+    fn per_body(
+        &mut self,
+        snapshot: &Snapshot,
+        names: [&str; 4],
+    ) -> Result<Frame, TrajectoryError> {
+        let (path, map) = (self.path, self.map);
         let layout = layout(snapshot, path)?;
         let q_cols = names.map(|n| snapshot.column(&[n]));
         let [Some(qw), Some(qx), Some(qy), Some(qz)] = q_cols else {
@@ -354,14 +546,7 @@ fn per_body(
         let mut rows: Vec<&Vec<f64>> = snapshot.rows.iter().collect();
         rows.sort_by(|a, b| a[layout.id].total_cmp(&b[layout.id]));
         let these: Vec<i64> = rows.iter().map(|r| r[layout.id] as i64).collect();
-        if frames.is_empty() {
-            ids = these.clone();
-        } else if these != ids {
-            return Err(error_at(path, snapshot.line, format!(
-                "this snapshot has {} bodies, the first {}, or other ids; every snapshot needs the same bodies",
-                these.len(), ids.len()
-            )));
-        }
+        self.same_bodies(these, snapshot, "ids")?;
         let mut poses = Vec::with_capacity(rows.len());
         for (k, row) in rows.iter().enumerate() {
             let q = DQuat::from_xyzw(row[qx], row[qy], row[qz], row[qw]);
@@ -372,7 +557,7 @@ fn per_body(
                     snapshot.atoms_line,
                     format!(
                         "body id {} has a quaternion of norm {norm}; expected a unit quaternion",
-                        these[k]
+                        self.bodies[k]
                     ),
                 ));
             }
@@ -392,45 +577,29 @@ fn per_body(
                     .collect(),
             )
         };
-        frames.push(Frame {
-            time_s: snapshot_time(snapshot, settings, path)?,
+        Ok(Frame {
+            time_s: snapshot_time(snapshot, &self.settings, path)?,
             poses,
             velocities: block(v_cols, &|v| map.velocity(v)),
             angular_velocities: block(w_cols, &|w| map.angular_velocity(w)),
-        });
+        })
     }
-    Ok((frames, FitReport::default()))
-}
 
-fn per_sphere(
-    snapshots: &[Snapshot],
-    body_column: usize,
-    template: &[ClumpSphere],
-    settings: &DumpSettings,
-    map: &FrameMap,
-    path: &str,
-) -> Result<(Vec<Frame>, FitReport), TrajectoryError> {
-    // The template is in the dump's length units, in the tablet mesh frame.
-    let template_m: Vec<DVec3> = template.iter().map(|s| s.centre * map.scale).collect();
-    let mut report = FitReport {
-        per_sphere: true,
-        ..FitReport::default()
-    };
-    let min_radius_m = template
-        .iter()
-        .map(|s| s.radius)
-        .fold(f64::INFINITY, f64::min)
-        * map.scale;
-    let mismatch_m = 0.01 * min_radius_m;
-    let mut residual_sum = 0.0;
-    let mut fits = 0usize;
-    let mut frames = Vec::with_capacity(snapshots.len());
-    let mut bodies: Vec<i64> = Vec::new();
-    for (frame_index, snapshot) in snapshots.iter().enumerate() {
+    fn per_sphere(
+        &mut self,
+        snapshot: &Snapshot,
+        template_m: &[DVec3],
+        mismatch_m: f64,
+    ) -> Result<Frame, TrajectoryError> {
+        let (path, map) = (self.path, self.map);
         let layout = layout(snapshot, path)?;
-        let body = snapshot
-            .column(&["mol", "id_multisphere", "body"])
-            .unwrap_or(body_column);
+        let Some(body) = snapshot.column(&["mol", "id_multisphere", "body"]) else {
+            return Err(error_at(
+                path,
+                snapshot.atoms_line,
+                "this snapshot has no body column (mol)".into(),
+            ));
+        };
         let mut groups: BTreeMap<i64, Vec<(f64, DVec3)>> = BTreeMap::new();
         for row in &snapshot.rows {
             groups.entry(row[body] as i64).or_default().push((
@@ -438,26 +607,18 @@ fn per_sphere(
                 map.point(position(row, &layout, &snapshot.bounds)),
             ));
         }
-        let these: Vec<i64> = groups.keys().copied().collect();
-        if frames.is_empty() {
-            bodies = these;
-        } else if these != bodies {
-            return Err(error_at(path, snapshot.line, format!(
-                "this snapshot has {} bodies, the first {}, or other mol ids; every snapshot needs the same bodies",
-                these.len(), bodies.len()
-            )));
-        }
+        self.same_bodies(groups.keys().copied().collect(), snapshot, "mol ids")?;
         let mut poses = Vec::with_capacity(groups.len());
         for (tablet, (mol, mut spheres)) in groups.into_iter().enumerate() {
             spheres.sort_by(|a, b| a.0.total_cmp(&b.0));
-            if spheres.len() != template.len() {
+            if spheres.len() != template_m.len() {
                 return Err(error_at(path, snapshot.atoms_line, format!(
                     "body (mol) {mol} has {} spheres but the template has {}; use the template the dump was made with",
-                    spheres.len(), template.len()
+                    spheres.len(), template_m.len()
                 )));
             }
             let observed: Vec<DVec3> = spheres.iter().map(|s| s.1).collect();
-            let mut fit = fit_rigid(&template_m, &observed).ok_or_else(|| {
+            let mut fit = fit_rigid(template_m, &observed).ok_or_else(|| {
                 error_at(
                     path,
                     snapshot.atoms_line,
@@ -466,28 +627,26 @@ fn per_sphere(
             })?;
             if fit.rms_residual > mismatch_m {
                 // The ids are not in template order: match the spheres by position.
-                if let Some((unordered, _)) = fit_rigid_unordered(&template_m, &observed) {
+                if let Some((unordered, _)) = fit_rigid_unordered(template_m, &observed) {
                     if unordered.rms_residual < fit.rms_residual {
                         fit = unordered;
-                        report.reordered_bodies += 1;
+                        self.report.reordered_bodies += 1;
                     }
                 }
             }
-            if fit.rms_residual > report.max_rms_residual_m {
-                report.max_rms_residual_m = fit.rms_residual;
-                report.worst = (frame_index, tablet);
+            if fit.rms_residual > self.report.max_rms_residual_m {
+                self.report.max_rms_residual_m = fit.rms_residual;
+                self.report.worst = (self.frames, tablet);
             }
-            residual_sum += fit.rms_residual;
-            fits += 1;
+            self.residual_sum_m += fit.rms_residual;
+            self.fits += 1;
             poses.push(fit.pose);
         }
-        frames.push(Frame {
-            time_s: snapshot_time(snapshot, settings, path)?,
+        Ok(Frame {
+            time_s: snapshot_time(snapshot, &self.settings, path)?,
             poses,
             velocities: None,
             angular_velocities: None,
-        });
+        })
     }
-    report.mean_rms_residual_m = residual_sum / fits.max(1) as f64;
-    Ok((frames, report))
 }

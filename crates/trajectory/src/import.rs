@@ -2,7 +2,8 @@
 //! dumps, each optionally gzip-compressed), the format recognised from the
 //! content unless forced, and saving by extension.
 
-use std::io::Read;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
 use pancoat_geometry::clump::read_template;
@@ -11,10 +12,12 @@ use pancoat_geometry::{
 };
 
 use crate::csv::{frames_from_csv, frames_to_csv};
-use crate::dump::{parse_dump, snapshots_to_frames, DumpSettings, FitReport};
+use crate::dump::{
+    parse_dump, snapshots_to_frames, DumpReader, DumpSettings, FitReport, SnapshotConverter,
+};
 use crate::error::io_error;
 use crate::frame_map::{FrameMap, SourceFrame};
-use crate::native::{write_pctraj, MAGIC};
+use crate::native::{write_pctraj, TrajectoryWriter, MAGIC};
 use crate::{
     Frame, PanRecord, ShapeRecord, TrajectoryError, TrajectoryHeader, TrajectoryReader, Truncation,
 };
@@ -385,4 +388,120 @@ pub fn save_trajectory(
             Ok(())
         }
     }
+}
+
+/// Whether `path` holds a text dump (gzip-compressed or not), by its first
+/// bytes, or as `options` says.
+pub fn is_dump(path: &Path, options: &ImportOptions) -> Result<bool, TrajectoryError> {
+    if let Some(format) = options.format {
+        return Ok(format == InputFormat::Dump);
+    }
+    let mut head = Vec::with_capacity(4096);
+    File::open(path)
+        .and_then(|file| file.take(4096).read_to_end(&mut head))
+        .map_err(|e| io_error(path, e))?;
+    let gzip = head.starts_with(&[0x1f, 0x8b]);
+    if gzip {
+        // The compressed head may not hold 4 KiB of text; read it through
+        // the decoder instead.
+        let file = File::open(path).map_err(|e| io_error(path, e))?;
+        head.clear();
+        let _ = flate2::read::GzDecoder::new(file)
+            .take(4096)
+            .read_to_end(&mut head);
+    }
+    Ok(String::from_utf8_lossy(&head)
+        .trim_start()
+        .starts_with("ITEM:"))
+}
+
+/// Converts a LIGGGHTS/LAMMPS text dump (gzip-compressed or not) into a
+/// `.pctraj` one snapshot at a time: memory holds one snapshot and one
+/// frame whatever the dump's length. The output is written to
+/// `OUTPUT.partial` and renamed when whole. The frame interval of the header
+/// is that of the first two frames. Returns the header, the frame count and
+/// what the import found.
+pub fn stream_dump_to_pctraj(
+    input: &Path,
+    options: &ImportOptions,
+    output: &Path,
+) -> Result<(TrajectoryHeader, usize, ImportReport), TrajectoryError> {
+    let file = File::open(input).map_err(|e| io_error(input, e))?;
+    let mut magic = [0u8; 2];
+    let gzip = (&file).read_exact(&mut magic).is_ok() && magic == [0x1f, 0x8b];
+    let file = File::open(input).map_err(|e| io_error(input, e))?;
+    let source: Box<dyn BufRead> = if gzip {
+        let decoder = flate2::read::GzDecoder::new(BufReader::new(file));
+        Box::new(BufReader::with_capacity(1 << 20, decoder))
+    } else {
+        Box::new(BufReader::with_capacity(1 << 20, file))
+    };
+    let name = input.display().to_string();
+    let map = FrameMap::new(&options.source_frame)?;
+    let template = load_template(options)?;
+    let settings = DumpSettings {
+        template: template.as_deref(),
+        timestep_s: options.timestep_s,
+    };
+    let mut snapshots = DumpReader::new(source, &name);
+    let first = snapshots
+        .next()
+        .transpose()?
+        .ok_or_else(|| TrajectoryError::Parse {
+            path: name.clone(),
+            line: 1,
+            reason: "no snapshot".into(),
+        })?;
+    let mut converter = SnapshotConverter::new(&first, &settings, &map, &name)?;
+    let mut pending = vec![converter.frame(&first)?];
+    drop(first);
+    if let Some(second) = snapshots.next().transpose()? {
+        pending.push(converter.frame(&second)?);
+    }
+    let (shape, shape_note) = choose_shape(options, template.as_deref(), map.scale)?;
+    let tablets = pending[0].poses.len();
+    let per_sphere = converter.report().per_sphere;
+    let fit_note = if per_sphere {
+        "; rigid fit of the template (streamed: residuals in the conversion report)"
+    } else {
+        ""
+    };
+    let header = TrajectoryHeader {
+        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
+        config_hash: String::new(),
+        seed: 0,
+        shapes: vec![shape],
+        tablet_shapes: vec![0; tablets],
+        pan: options.pan,
+        frame_interval_s: nominal_interval(&pending),
+        source: format!("LIGGGHTS/LAMMPS dump {name}{fit_note}"),
+    };
+    let partial = partial_path(output);
+    let mut writer = TrajectoryWriter::create(&partial, &header)?;
+    let mut count = 0;
+    for frame in pending.drain(..) {
+        writer.append(&frame)?;
+        count += 1;
+    }
+    for snapshot in snapshots {
+        writer.append(&converter.frame(&snapshot?)?)?;
+        count += 1;
+    }
+    writer.finish()?;
+    std::fs::rename(&partial, output).map_err(|e| io_error(output, e))?;
+    let report = ImportReport {
+        format: InputFormat::Dump,
+        gzip,
+        fit: per_sphere.then(|| converter.report()),
+        shape_note,
+        truncation: None,
+    };
+    Ok((header, count, report))
+}
+
+/// `OUTPUT.partial`, beside `output`.
+fn partial_path(output: &Path) -> PathBuf {
+    let mut name = output.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    output.with_file_name(name)
 }

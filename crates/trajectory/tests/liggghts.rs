@@ -187,3 +187,32 @@ fn check_orientations_against_raw_spheres(
         );
     }
 }
+
+/// The streamed conversion (one snapshot in memory at a time) writes
+/// exactly the frames the in-memory import reads, into a `.pctraj` that is
+/// only renamed into place when whole.
+#[test]
+fn streamed_dump_conversion_equals_the_in_memory_import() {
+    let dump = fixture("liggghts_tablets7_3frames.dump.gz");
+    if !dump.exists() {
+        println!("SKIPPED: the LIGGGHTS fixture is not there");
+        return;
+    }
+    let options = options(None);
+    let (header, frames, _) = load_trajectory_with_report(&dump, &options).expect("import");
+    let out = temp_dir("streamed").join("streamed.pctraj");
+    let (streamed_header, count, report) =
+        pancoat_trajectory::stream_dump_to_pctraj(&dump, &options, &out).expect("streams");
+    assert_eq!(count, frames.len());
+    assert!(report.fit.is_some_and(|fit| fit.per_sphere));
+    assert_eq!(streamed_header.tablet_shapes, header.tablet_shapes);
+    assert_eq!(streamed_header.frame_interval_s, header.frame_interval_s);
+    assert!(!out.with_file_name("streamed.pctraj.partial").exists());
+    let mut reader = pancoat_trajectory::TrajectoryReader::open(&out).expect("opens");
+    let read = reader.read_all().expect("reads");
+    assert_eq!(read.len(), frames.len());
+    for (got, want) in read.iter().zip(&frames) {
+        assert_eq!(got.time_s, want.time_s);
+        assert_eq!(got.poses, want.poses);
+    }
+}

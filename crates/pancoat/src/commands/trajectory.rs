@@ -8,8 +8,9 @@ use clap::{Args, Subcommand};
 use glam::DVec3;
 use pancoat_geometry::builtin_tablet;
 use pancoat_trajectory::{
-    load_trajectory_with_report, parse_axis, parse_point, save_trajectory, ImportOptions,
-    ImportReport, InputFormat, PanRecord, ShapeChoice, SourceFrame, TrajectoryReader,
+    is_dump, load_trajectory_with_report, parse_axis, parse_point, save_trajectory,
+    stream_dump_to_pctraj, ImportOptions, ImportReport, InputFormat, OutputFormat, PanRecord,
+    ShapeChoice, SourceFrame, TrajectoryReader,
 };
 use serde::Deserialize;
 
@@ -209,7 +210,21 @@ pub fn run(args: TrajectoryArgs) -> anyhow::Result<()> {
             output,
             import,
         } => {
-            let (header, frames, report) = load_trajectory_with_report(&input, &import.options()?)?;
+            let options = import.options()?;
+            let to_native = OutputFormat::from_path(&output)? == OutputFormat::Native;
+            if to_native && is_dump(&input, &options)? {
+                // A dump of a production pan may not fit in memory: one
+                // snapshot at a time.
+                let (header, frames, report) = stream_dump_to_pctraj(&input, &options, &output)?;
+                print_report(&report);
+                eprintln!(
+                    "wrote {} ({frames} frames, {} tablets)",
+                    output.display(),
+                    header.tablet_count()
+                );
+                return Ok(());
+            }
+            let (header, frames, report) = load_trajectory_with_report(&input, &options)?;
             print_report(&report);
             save_trajectory(&output, &header, &frames)?;
             eprintln!(
