@@ -1,6 +1,8 @@
 //! The coating run: one pass over the frames, every spray set-up at once,
 //! accumulating thickness per tablet per triangle (Eq. 18) and ray hits.
 
+use std::time::Instant;
+
 use pancoat_geometry::Pose;
 use pancoat_trajectory::PanRecord;
 use rayon::prelude::*;
@@ -8,7 +10,9 @@ use rayon::prelude::*;
 use crate::analysis;
 use crate::bed::bed_distance;
 use crate::clearance::{frame_clearance, FrameClearance, NozzleClearance};
-use crate::image::{count_zone_pixels, render_frame, PixelCounts};
+use crate::image::{
+    count_zone_pixels, render_frame, render_frame_timed, PixelCounts, RenderTiming,
+};
 use crate::raster::IdBuffer;
 use crate::rays::{random_zone_points, trace_zone_rays, RayKind, TabletHit};
 use crate::results::{
@@ -84,6 +88,32 @@ struct SetupState {
     missed_m3: f64,
     last_bed_distance_m: Option<f64>,
     series: TimeSeries,
+    timing: CoatTiming,
+}
+
+/// Seconds spent in each part of coating, summed over frames and set-ups
+/// (set-ups run side by side, so the sum may exceed the wall time).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CoatTiming {
+    /// The image method's rendering: culling, transform, rasterisation.
+    pub render: RenderTiming,
+    /// Counting the zone's pixels per triangle and depositing (Eq. 18), s.
+    pub counting_s: f64,
+    /// The ray sampler, s.
+    pub rays_s: f64,
+    /// Bed distance, nozzle clearance and the time series, s.
+    pub other_s: f64,
+}
+
+impl CoatTiming {
+    fn plus(self, other: CoatTiming) -> CoatTiming {
+        CoatTiming {
+            render: self.render.plus(other.render),
+            counting_s: self.counting_s + other.counting_s,
+            rays_s: self.rays_s + other.rays_s,
+            other_s: self.other_s + other.other_s,
+        }
+    }
 }
 
 /// Coats tablets frame by frame for any number of spray set-ups.
@@ -182,6 +212,13 @@ impl Coater {
         Ok(())
     }
 
+    /// Seconds spent in each part of coating so far, summed over set-ups.
+    pub fn timing(&self) -> CoatTiming {
+        self.states
+            .iter()
+            .fold(CoatTiming::default(), |sum, state| sum.plus(state.timing))
+    }
+
     /// Renders the ID image of set-up `setup` for `poses` without depositing
     /// (for inspection, e.g. [`crate::image::write_id_png`]).
     pub fn id_image(
@@ -259,6 +296,7 @@ impl SetupState {
             missed_m3: 0.0,
             last_bed_distance_m: None,
             series: TimeSeries::default(),
+            timing: CoatTiming::default(),
         }
     }
 
@@ -285,11 +323,21 @@ impl SetupState {
 
     fn spray(&mut self, context: &FrameContext) {
         let (scene, poses) = (context.scene, context.poses);
+        let begun = Instant::now();
         let bed = self.frame_bed_distance(scene, context.options, poses);
         self.last_bed_distance_m = bed.or(self.last_bed_distance_m);
+        let started = Instant::now();
+        let mut render = RenderTiming::default();
         let counts = match self.image_view(bed) {
             Some(view) => {
-                render_frame(&mut self.buffer, &self.grid, &view, scene, poses);
+                render_frame_timed(
+                    &mut self.buffer,
+                    &self.grid,
+                    &view,
+                    scene,
+                    poses,
+                    &mut render,
+                );
                 count_zone_pixels(
                     &self.buffer,
                     &self.grid,
@@ -310,8 +358,10 @@ impl SetupState {
             context.main,
         );
         self.update_visits(&in_zone);
+        let counted = Instant::now();
         let hits_before = [self.hits[0][context.main], self.hits[1][context.main]];
         self.sample_rays(scene, poses, context.frame, bed);
+        let traced = Instant::now();
         let ray_hits = [0, 1].map(|k| {
             let now = self.hits[k][context.main];
             [now[0] - hits_before[k][0], now[1] - hits_before[k][1]]
@@ -332,6 +382,14 @@ impl SetupState {
             ray_hits,
         };
         self.record(context, tally);
+        let rendered_s = render.culling_s + render.transform_s + render.raster_s;
+        let timing = CoatTiming {
+            render,
+            counting_s: ((counted - started).as_secs_f64() - rendered_s).max(0.0),
+            rays_s: (traced - counted).as_secs_f64(),
+            other_s: (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64(),
+        };
+        self.timing = self.timing.plus(timing);
     }
 
     /// Eq. 18 for every triangle that holds pixels; returns the main

@@ -3,6 +3,7 @@
 //! the elliptic zone that each triangle holds (the n_ij of Eq. 18).
 
 use std::path::Path;
+use std::time::Instant;
 
 use glam::DVec3;
 use pancoat_geometry::Pose;
@@ -27,6 +28,29 @@ pub struct PixelCounts {
     pub behind_nozzle_plane: u64,
 }
 
+/// Seconds spent in each phase of rendering, summed over frames.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RenderTiming {
+    /// Choosing the tablets to draw: the bounding-sphere test against the
+    /// image, the depth sort and the occlusion tiles, s.
+    pub culling_s: f64,
+    /// Vertices to the image plane, s.
+    pub transform_s: f64,
+    /// Triangles into the ID buffer with the depth test, s.
+    pub raster_s: f64,
+}
+
+impl RenderTiming {
+    /// The sum of two timings.
+    pub fn plus(self, other: RenderTiming) -> RenderTiming {
+        RenderTiming {
+            culling_s: self.culling_s + other.culling_s,
+            transform_s: self.transform_s + other.transform_s,
+            raster_s: self.raster_s + other.raster_s,
+        }
+    }
+}
+
 /// Renders the tablets of one frame into `buffer` (cleared first). Tablets
 /// whose bounding sphere cannot reach the image are culled, the rest are
 /// drawn nearest first and skipped when everything they could cover is
@@ -39,7 +63,27 @@ pub fn render_frame(
     scene: &Scene,
     poses: &[Pose],
 ) {
-    render(buffer, grid, view, scene, poses, true);
+    render(
+        buffer,
+        grid,
+        view,
+        scene,
+        poses,
+        true,
+        &mut RenderTiming::default(),
+    );
+}
+
+/// As [`render_frame`], adding the time of each phase to `timing`.
+pub fn render_frame_timed(
+    buffer: &mut IdBuffer,
+    grid: &ZoneGrid,
+    view: &View,
+    scene: &Scene,
+    poses: &[Pose],
+    timing: &mut RenderTiming,
+) {
+    render(buffer, grid, view, scene, poses, true, timing);
 }
 
 /// As [`render_frame`] but drawing every tablet that may reach the image,
@@ -51,7 +95,15 @@ pub fn render_frame_without_occlusion(
     scene: &Scene,
     poses: &[Pose],
 ) {
-    render(buffer, grid, view, scene, poses, false);
+    render(
+        buffer,
+        grid,
+        view,
+        scene,
+        poses,
+        false,
+        &mut RenderTiming::default(),
+    );
 }
 
 fn render(
@@ -61,7 +113,14 @@ fn render(
     scene: &Scene,
     poses: &[Pose],
     occlusion: bool,
+    timing: &mut RenderTiming,
 ) {
+    let mut clock = Instant::now();
+    let mut lap = |phase: &mut f64| {
+        let now = Instant::now();
+        *phase += (now - clock).as_secs_f64();
+        clock = now;
+    };
     buffer.clear();
     let mut order: Vec<(f64, usize)> = poses
         .iter()
@@ -94,6 +153,7 @@ fn render(
                 continue;
             }
         }
+        lap(&mut timing.culling_s);
         let orientation = pose.orientation.normalize();
         corners.clear();
         corners.extend(shape.mesh.vertices.iter().map(|&local| {
@@ -103,6 +163,7 @@ fn render(
                 nearness: p.nearness,
             })
         }));
+        lap(&mut timing.transform_s);
         for (triangle, indices) in shape.mesh.triangles.iter().enumerate() {
             let [a, b, c] = indices.map(|i| corners[i as usize]);
             if let (Some(a), Some(b), Some(c)) = (a, b, c) {
@@ -113,9 +174,11 @@ fn render(
                 );
             }
         }
+        lap(&mut timing.raster_s);
         let rect = bounds.map_or(full_rect(buffer), |(rect, _)| rect);
         tiles.update(buffer, rect);
     }
+    lap(&mut timing.culling_s);
 }
 
 /// The whole buffer as a pixel rectangle.

@@ -47,7 +47,7 @@ pub mod view;
 pub mod zone;
 
 pub use clearance::NozzleClearance;
-pub use coater::{Coater, CoatingOptions};
+pub use coater::{CoatTiming, Coater, CoatingOptions};
 pub use error::CoatingError;
 pub use model::ShapeModel;
 pub use results::{

@@ -11,7 +11,8 @@
 //!     [--tablets N] [--state FILE] [--threads 1,2]
 //! ```
 //!
-//! `--tablets N` runs N bodies in a pan scaled by `(N / 1000)^(1/3)` (the
+//! `--shape NAME` times a built-in tablet with its own fitted clump instead
+//! of the flat tablet with the anchor template. `--tablets N` runs N bodies in a pan scaled by `(N / 1000)^(1/3)` (the
 //! same fill); `--state FILE` keeps the carried-over bed in FILE and reads
 //! it back on the next run; `--threads 1,2` lists the thread counts.
 //! `--stiffness` (default: the quick preset's 1e-3) is the factor on the
@@ -51,6 +52,7 @@ struct Options {
     state: Option<std::path::PathBuf>,
     threads: Vec<usize>,
     scale: Option<usize>,
+    shape: Option<String>,
 }
 
 fn options() -> Result<Options, String> {
@@ -64,6 +66,7 @@ fn options() -> Result<Options, String> {
         state: None,
         threads: vec![1, 2],
         scale: None,
+        shape: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
@@ -84,6 +87,7 @@ fn options() -> Result<Options, String> {
             "--skin" => options.skin = Some(number(&value)?),
             "--state" => options.state = Some(value.into()),
             "--tablets" => options.scale = Some(number(&value)? as usize),
+            "--shape" => options.shape = Some(value),
             "--threads" => {
                 options.threads = value
                     .split(',')
@@ -179,9 +183,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let sphere = ShapeTemplate::sphere(spheres[0].radius, materials.tablet.density_kg_m3)?;
         (sphere, 7000, "spheres")
     } else {
-        let tablet = builtin_tablet("flat").ok_or("no flat tablet")?.build()?;
-        let clump =
-            ShapeTemplate::from_tablet(&tablet, Some(&spheres), materials.tablet.density_kg_m3)?;
+        let name = options.shape.as_deref().unwrap_or("flat");
+        let tablet = builtin_tablet(name)
+            .ok_or("no such built-in tablet")?
+            .build()?;
+        // The anchor template for the flat tablet, else the tablet's own
+        // fitted clump (as `pancoat simulate` uses).
+        let template = options.shape.is_none().then_some(spheres.as_slice());
+        let clump = ShapeTemplate::from_tablet(&tablet, template, materials.tablet.density_kg_m3)?;
         (clump, 1000, "tablets")
     };
     // `--tablets N`: N bodies in a pan scaled by (N / base)^(1/3) in

@@ -108,10 +108,14 @@ impl Preset {
             Preset::Paper => 1e-6,
         }
     }
-    /// Rotating time, s.
+    /// Rotating time, s. Quick: 12 s, long enough for the cumulative
+    /// cap-to-band ratio of the default study to have settled (over the
+    /// last third of the run it stays within two batch-means standard
+    /// errors, at 30 and 60 degrees; docs/performance.md), as the 6 s used
+    /// before was not; paper: the study's 60 s.
     pub fn duration_s(self) -> f64 {
         match self {
-            Preset::Quick => 6.0,
+            Preset::Quick => 12.0,
             Preset::Paper => 60.0,
         }
     }

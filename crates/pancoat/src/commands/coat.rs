@@ -93,6 +93,7 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     let mut source = FrameSource::open(&args.trajectory, &args.import)?;
+    let started = std::time::Instant::now();
     let coater = coat_frames(
         &mut source,
         &args.trajectory,
@@ -109,11 +110,30 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
             Ok(())
         },
     )?;
-    eprintln!("coated {} frames", coater.frames());
+    print_timing(&coater, started.elapsed().as_secs_f64());
     let results = coater.results();
     write_outputs(&args, &results)?;
     print_summary(&results);
     Ok(())
+}
+
+/// The frame rate and where the time went (stderr).
+fn print_timing(coater: &Coater, wall_s: f64) {
+    let frames = coater.frames();
+    let t = coater.timing();
+    let setups = coater.setups().count();
+    eprintln!(
+        "coated {frames} frames x {setups} set-ups in {wall_s:.1} s ({:.1} frames/s); \
+         CPU s summed over set-ups: culling {:.2}, transform {:.2}, rasterisation {:.2}, \
+         pixel counting and deposit {:.2}, rays {:.2}, other {:.2}",
+        frames as f64 / wall_s.max(1e-9),
+        t.render.culling_s,
+        t.render.transform_s,
+        t.render.raster_s,
+        t.counting_s,
+        t.rays_s,
+        t.other_s
+    );
 }
 
 /// Sprays every frame of `source` (named `trajectory` in errors) with

@@ -229,9 +229,23 @@ fn summary(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> S
     )
 }
 
-/// Throughput of the engine measured on the 2-core reference machine with
-/// `crates/dem/examples/bench_pan.rs` (2 threads), sphere-steps per second.
-const REFERENCE_SPHERE_STEPS_PER_S: f64 = 1.3e7;
+/// Throughput of `pancoat simulate` on the 2-core reference machine with
+/// 2 threads, sphere-steps per second, at the study's stiffness (time step
+/// 1e-6 s: few contacts begin or end per step, the lists are rebuilt every
+/// few thousand steps) and at the quick preset's (2.5e-5 s: softer, deeper
+/// contacts and a rebuild every ~70 steps). Measured in docs/performance.md
+/// (`bench/dem-vs-liggghts/run.sh`, and the default study's diagnostics).
+const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 3.8e7), (1e-3, 1.75e7)];
+
+/// The reference throughput for a stiffness factor: the measured one
+/// nearest on a log scale.
+fn reference_rate(stiffness: f64) -> f64 {
+    let distance = |reference: f64| (stiffness.max(1e-12) / reference).ln().abs();
+    REFERENCE_SPHERE_STEPS_PER_S
+        .iter()
+        .min_by(|a, b| distance(a.0).total_cmp(&distance(b.0)))
+        .map_or(REFERENCE_SPHERE_STEPS_PER_S[0].1, |&(_, rate)| rate)
+}
 
 /// The estimated wall time of the DEM, from the step count and the
 /// reference throughput (scaled by the threads available, up to 2).
@@ -244,7 +258,8 @@ fn estimate(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> 
     let simulated_s = config.dem.duration() + 0.5;
     let steps = simulated_s / sim.dt_s;
     let threads = rayon::current_num_threads().clamp(1, 2) as f64;
-    let seconds = steps * spheres as f64 / (REFERENCE_SPHERE_STEPS_PER_S * threads / 2.0);
+    let rate = reference_rate(config.dem.stiffness()) * threads / 2.0;
+    let seconds = steps * spheres as f64 / rate;
     let (value, unit) = if seconds > 7200.0 {
         (seconds / 3600.0, "hours")
     } else if seconds > 120.0 {
@@ -253,8 +268,7 @@ fn estimate(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> 
         (seconds, "seconds")
     };
     format!(
-        "estimated DEM time: about {value:.1} {unit} ({steps:.2e} steps x {spheres} spheres at ~{:.1e} sphere-steps/s)",
-        REFERENCE_SPHERE_STEPS_PER_S * threads / 2.0
+        "estimated DEM time: about {value:.1} {unit} ({steps:.2e} steps x {spheres} spheres at ~{rate:.1e} sphere-steps/s)"
     )
 }
 
