@@ -358,26 +358,23 @@ impl<'a> TabletChunk<'a> {
         first_sphere: &[u32],
         mut spheres: &'a mut [DVec3],
     ) -> Vec<Self> {
-        let TabletState {
-            position,
-            velocity,
-            orientation,
-            momentum: angular_momentum,
-            angular_velocity,
-            force,
-            torque,
-        } = state;
         let size = TABLETS_PER_CHUNK;
-        let mut chunks = Vec::with_capacity(position.len().div_ceil(size));
+        let mut chunks = Vec::with_capacity(state.position.len().div_ceil(size));
         let mut taken = 0;
-        let state = position
+        let runs = state
+            .position
             .chunks_mut(size)
-            .zip(velocity.chunks_mut(size))
-            .zip(orientation.chunks_mut(size))
-            .zip(angular_momentum.chunks_mut(size))
-            .zip(angular_velocity.chunks_mut(size))
-            .zip(force.chunks_mut(size).zip(torque.chunks_mut(size)));
-        for (c, (((((x, v), q), l), w), (f, tq))) in state.enumerate() {
+            .zip(state.velocity.chunks_mut(size))
+            .zip(state.orientation.chunks_mut(size))
+            .zip(state.momentum.chunks_mut(size))
+            .zip(state.angular_velocity.chunks_mut(size))
+            .zip(
+                state
+                    .force
+                    .chunks_mut(size)
+                    .zip(state.torque.chunks_mut(size)),
+            );
+        for (c, (((((x, v), q), l), w), (f, tq))) in runs.enumerate() {
             let first_tablet = c * size;
             let end = first_sphere[first_tablet + x.len()] as usize;
             let (mine, rest) = std::mem::take(&mut spheres).split_at_mut(end - taken);

@@ -149,16 +149,14 @@ pub fn load_trajectory_with_report(
     };
     let (shape, shape_note) = choose_shape(options, template.as_deref(), map.scale)?;
     let tablets = frames.first().map_or(0, |f| f.poses.len());
-    let header = TrajectoryHeader {
-        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
-        config_hash: String::new(),
-        seed: 0,
-        shapes: vec![shape],
-        tablet_shapes: vec![0; tablets],
-        pan: options.pan,
-        frame_interval_s: nominal_interval(&frames),
-        source: source_note(format, &name, fit.as_ref()),
-    };
+    let source = source_note(format, &name, fit.as_ref());
+    let header = imported_header(
+        shape,
+        tablets,
+        options.pan,
+        nominal_interval(&frames),
+        source,
+    );
     let report = ImportReport {
         format,
         gzip,
@@ -323,6 +321,27 @@ fn nearest_builtin(
     Ok((record, note))
 }
 
+/// The header of a trajectory imported from another program: one shape
+/// for all `tablets`, no config or seed of pancoat's.
+fn imported_header(
+    shape: ShapeRecord,
+    tablets: usize,
+    pan: Option<PanRecord>,
+    frame_interval_s: f64,
+    source: String,
+) -> TrajectoryHeader {
+    TrajectoryHeader {
+        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
+        config_hash: String::new(),
+        seed: 0,
+        shapes: vec![shape],
+        tablet_shapes: vec![0; tablets],
+        pan,
+        frame_interval_s,
+        source,
+    }
+}
+
 fn nominal_interval(frames: &[Frame]) -> f64 {
     match frames {
         [first, second, ..] => second.time_s - first.time_s,
@@ -466,16 +485,14 @@ pub fn stream_dump_to_pctraj(
     } else {
         ""
     };
-    let header = TrajectoryHeader {
-        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
-        config_hash: String::new(),
-        seed: 0,
-        shapes: vec![shape],
-        tablet_shapes: vec![0; tablets],
-        pan: options.pan,
-        frame_interval_s: nominal_interval(&pending),
-        source: format!("LIGGGHTS/LAMMPS dump {name}{fit_note}"),
-    };
+    let source = format!("LIGGGHTS/LAMMPS dump {name}{fit_note}");
+    let header = imported_header(
+        shape,
+        tablets,
+        options.pan,
+        nominal_interval(&pending),
+        source,
+    );
     let partial = partial_path(output);
     let mut writer = TrajectoryWriter::create(&partial, &header)?;
     let mut count = 0;

@@ -235,7 +235,7 @@ fn summary(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> S
 /// few thousand steps) and at the quick preset's (2.5e-5 s: softer, deeper
 /// contacts and a rebuild every ~70 steps). Measured in docs/performance.md
 /// (`bench/dem-vs-liggghts/run.sh`, and the default study's diagnostics).
-const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 3.8e7), (1e-3, 1.75e7)];
+const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 2.9e7), (1e-3, 1.75e7)];
 
 /// The reference throughput for a stiffness factor: the measured one
 /// nearest on a log scale.
