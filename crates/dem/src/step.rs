@@ -329,17 +329,11 @@ struct TabletPass<'a> {
 struct TabletChunk<'a> {
     first_tablet: usize,
     first_sphere: usize,
-    position: &'a mut [DVec3],
-    velocity: &'a mut [DVec3],
-    orientation: &'a mut [DQuat],
-    momentum: &'a mut [DVec3],
-    angular_velocity: &'a mut [DVec3],
-    force: &'a mut [DVec3],
-    torque: &'a mut [DVec3],
+    state: TabletState<'a>,
     spheres: &'a mut [DVec3],
 }
 
-/// The tablet state the tablet pass changes, whole.
+/// The tablet state the tablet pass changes, of all tablets or of a run.
 struct TabletState<'a> {
     position: &'a mut [DVec3],
     velocity: &'a mut [DVec3],
@@ -378,9 +372,7 @@ impl<'a> TabletChunk<'a> {
             let first_tablet = c * size;
             let end = first_sphere[first_tablet + x.len()] as usize;
             let (mine, rest) = std::mem::take(&mut spheres).split_at_mut(end - taken);
-            chunks.push(TabletChunk {
-                first_tablet,
-                first_sphere: taken,
+            let state = TabletState {
                 position: x,
                 velocity: v,
                 orientation: q,
@@ -388,6 +380,11 @@ impl<'a> TabletChunk<'a> {
                 angular_velocity: w,
                 force: f,
                 torque: tq,
+            };
+            chunks.push(TabletChunk {
+                first_tablet,
+                first_sphere: taken,
+                state,
                 spheres: mine,
             });
             spheres = rest;
@@ -401,7 +398,7 @@ impl<'a> TabletChunk<'a> {
     /// side by side (see [`rigid::free_rotor_steps`]).
     fn advance(mut self, pass: &TabletPass) -> bool {
         let mut moved = pass.reference.is_none();
-        let count = self.position.len();
+        let count = self.state.position.len();
         for start in (0..count).step_by(ROTOR_LANES) {
             let lanes = (count - start).min(ROTOR_LANES);
             let mut orientation = [DQuat::IDENTITY; ROTOR_LANES];
@@ -411,15 +408,16 @@ impl<'a> TabletChunk<'a> {
                 let i = start + lane;
                 self.kick_and_move(i, pass);
                 let k = self.first_tablet + i;
-                orientation[lane] = self.orientation[i];
-                body[lane] = rigid::body_momentum(self.orientation[i], self.momentum[i]);
+                orientation[lane] = self.state.orientation[i];
+                body[lane] =
+                    rigid::body_momentum(self.state.orientation[i], self.state.momentum[i]);
                 moments[lane] = pass.moments[k];
             }
             rigid::free_rotor_steps(&mut orientation, &mut body, &moments, pass.dt_s);
             for lane in 0..lanes {
                 let i = start + lane;
-                self.orientation[i] = orientation[lane];
-                self.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
+                self.state.orientation[i] = orientation[lane];
+                self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
                 moved |= self.place_spheres(i, pass);
             }
         }
@@ -432,24 +430,27 @@ impl<'a> TabletChunk<'a> {
     fn kick_and_move(&mut self, i: usize, pass: &TabletPass) {
         let k = self.first_tablet + i;
         let (mass, h) = (pass.mass[k], pass.half_dt_s);
-        let (v, l) = (&mut self.velocity[i], &mut self.momentum[i]);
+        let (v, l) = (&mut self.state.velocity[i], &mut self.state.momentum[i]);
         if let Some(sums) = &pass.sums {
             let (f, tq) = sums.of_tablet(k, mass);
-            self.force[i] = f;
-            self.torque[i] = tq;
+            self.state.force[i] = f;
+            self.state.torque[i] = tq;
             *v += f * (h / mass);
             *l += tq * h;
         }
-        *v += self.force[i] * (h / mass);
-        *l += self.torque[i] * h;
-        self.position[i] += *v * pass.dt_s;
+        *v += self.state.force[i] * (h / mass);
+        *l += self.state.torque[i] * h;
+        self.state.position[i] += *v * pass.dt_s;
     }
 
     /// The sphere centres of tablet `i` of the chunk from its pose;
     /// whether one has moved more than half the skin since the last build.
     fn place_spheres(&mut self, i: usize, pass: &TabletPass) -> bool {
         let k = self.first_tablet + i;
-        let (x, rotation) = (self.position[i], DMat3::from_quat(self.orientation[i]));
+        let (x, rotation) = (
+            self.state.position[i],
+            DMat3::from_quat(self.state.orientation[i]),
+        );
         let mut moved = false;
         for s in pass.first_sphere[k] as usize..pass.first_sphere[k + 1] as usize {
             let centre = sphere_centre(x, &rotation, pass.offsets[s]);
