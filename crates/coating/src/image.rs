@@ -63,13 +63,12 @@ pub fn render_frame(
     scene: &Scene,
     poses: &[Pose],
 ) {
-    render(
+    render_frame_timed(
         buffer,
         grid,
         view,
         scene,
         poses,
-        true,
         &mut RenderTiming::default(),
     );
 }

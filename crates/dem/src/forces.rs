@@ -47,28 +47,6 @@ fn point_velocity(tablets: &Tablets, t: usize, x: DVec3) -> DVec3 {
     tablets.velocity[t] + tablets.angular_velocity[t].cross(x - tablets.position[t])
 }
 
-/// The contact of pair `[i, j]`, updating its history; `None` when the
-/// spheres do not touch (the history is then reset).
-pub fn pair_contact(
-    pair: [u32; 2],
-    history: &mut ContactHistory,
-    spheres: &Spheres,
-    tablets: &Tablets,
-    law: &PairLaw,
-    dt_s: f64,
-) -> Option<PairOutput> {
-    if pair_touches(pair, spheres) {
-        Some(touching_pair_contact(
-            pair, history, spheres, tablets, law, dt_s,
-        ))
-    } else {
-        if history.shear_m != DVec3::ZERO {
-            history.shear_m = DVec3::ZERO;
-        }
-        None
-    }
-}
-
 /// Whether the two spheres of `pair` overlap.
 pub fn pair_touches(pair: [u32; 2], spheres: &Spheres) -> bool {
     let (i, j) = (pair[0] as usize, pair[1] as usize);

@@ -104,9 +104,7 @@ impl CellList {
         for &c in &cells {
             start[c + 1] += 1;
         }
-        for c in 0..grid.count() {
-            start[c + 1] += start[c];
-        }
+        running_sum(&mut start);
         let mut fill = start.clone();
         let mut entries = vec![0u32; positions.len()];
         for (i, &c) in cells.iter().enumerate() {
@@ -163,8 +161,8 @@ impl NeighbourList {
         0.25 * self.skin_m * self.skin_m
     }
 
-    /// Whether the list was built for `sphere_count` spheres of
-    /// `tablet_count` tablets (else it must be rebuilt before use).
+    /// Whether the list was built for as many spheres as `spheres` holds and
+    /// for `tablet_count` tablets (else it must be rebuilt before use).
     pub fn is_current(&self, spheres: &Spheres, tablet_count: usize) -> bool {
         self.reference.len() == spheres.len() && self.tablet_wall_start.len() == tablet_count + 1
     }
@@ -220,9 +218,7 @@ impl NeighbourList {
                 start[spheres.owner[s] as usize + 1] += 1;
             }
         }
-        for t in 0..tablet_count {
-            start[t + 1] += start[t];
-        }
+        running_sum(&mut start);
         self.tablet_wall_start = start;
     }
 
@@ -234,9 +230,7 @@ impl NeighbourList {
                 start[spheres.owner[s as usize] as usize + 1] += 1;
             }
         }
-        for t in 0..tablet_count {
-            start[t + 1] += start[t];
-        }
+        running_sum(&mut start);
         let mut fill = start.clone();
         let mut entries = vec![0u32; self.pairs.len() * 2];
         for (k, pair) in self.pairs.iter().enumerate() {
@@ -248,6 +242,14 @@ impl NeighbourList {
         }
         self.tablet_start = start;
         self.tablet_entries = entries;
+    }
+}
+
+/// Counts per bin, stored one place up (`start[k + 1]` counts bin `k`),
+/// into CSR starts, in place.
+fn running_sum(start: &mut [u32]) {
+    for t in 1..start.len() {
+        start[t] += start[t - 1];
     }
 }
 

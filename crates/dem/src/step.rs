@@ -236,6 +236,10 @@ impl Simulation {
 
     /// Pair and wall contact forces, side by side (the force pass).
     pub(crate) fn contact_forces(&mut self) {
+        if self.scratch.touching.len() != self.neighbours.pairs.len() {
+            // A state read back: its records are not serialised.
+            self.scratch.reset_pairs(&self.neighbours.history);
+        }
         let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
         let (laws, dt_s) = (&self.laws, self.dt_s);
         let NeighbourList {
@@ -502,10 +506,10 @@ struct Bodies<'a> {
     tablets: &'a Tablets,
 }
 
-/// Where the pair kernel writes.
+/// Where the pair kernel writes: one record and one flag per listed pair.
 struct PairRecords<'a> {
-    records: &'a mut Vec<PairOutput>,
-    touching: &'a mut Vec<bool>,
+    records: &'a mut [PairOutput],
+    touching: &'a mut [bool],
 }
 
 /// Every listed pair's force and torques, updating histories.
@@ -517,11 +521,6 @@ fn pair_forces(
     law: &PairLaw,
     dt_s: f64,
 ) {
-    if out.touching.len() != pairs.len() {
-        let mut fresh = StepScratch::default();
-        fresh.reset_pairs(history);
-        (*out.records, *out.touching) = (fresh.pairs, fresh.touching);
-    }
     let size = PAIRS_PER_CHUNK;
     pairs
         .par_chunks(size)

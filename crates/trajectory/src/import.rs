@@ -415,23 +415,14 @@ pub fn is_dump(path: &Path, options: &ImportOptions) -> Result<bool, TrajectoryE
     if let Some(format) = options.format {
         return Ok(format == InputFormat::Dump);
     }
-    let mut head = Vec::with_capacity(4096);
+    // The first 64 KiB (compressed or not) hold far more than the 4 KiB of
+    // text that `sniff` looks at.
+    let mut head = Vec::with_capacity(1 << 16);
     File::open(path)
-        .and_then(|file| file.take(4096).read_to_end(&mut head))
+        .and_then(|file| file.take(1 << 16).read_to_end(&mut head))
         .map_err(|e| io_error(path, e))?;
     let gzip = head.starts_with(&[0x1f, 0x8b]);
-    if gzip {
-        // The compressed head may not hold 4 KiB of text; read it through
-        // the decoder instead.
-        let file = File::open(path).map_err(|e| io_error(path, e))?;
-        head.clear();
-        let _ = flate2::read::GzDecoder::new(file)
-            .take(4096)
-            .read_to_end(&mut head);
-    }
-    Ok(String::from_utf8_lossy(&head)
-        .trim_start()
-        .starts_with("ITEM:"))
+    Ok(sniff(&head, gzip) == InputFormat::Dump)
 }
 
 /// Converts a LIGGGHTS/LAMMPS text dump (gzip-compressed or not) into a
@@ -446,14 +437,16 @@ pub fn stream_dump_to_pctraj(
     output: &Path,
 ) -> Result<(TrajectoryHeader, usize, ImportReport), TrajectoryError> {
     let file = File::open(input).map_err(|e| io_error(input, e))?;
-    let mut magic = [0u8; 2];
-    let gzip = (&file).read_exact(&mut magic).is_ok() && magic == [0x1f, 0x8b];
-    let file = File::open(input).map_err(|e| io_error(input, e))?;
+    let mut file = BufReader::with_capacity(1 << 20, file);
+    let gzip = file
+        .fill_buf()
+        .map_err(|e| io_error(input, e))?
+        .starts_with(&[0x1f, 0x8b]);
     let source: Box<dyn BufRead> = if gzip {
-        let decoder = flate2::read::GzDecoder::new(BufReader::new(file));
+        let decoder = flate2::read::GzDecoder::new(file);
         Box::new(BufReader::with_capacity(1 << 20, decoder))
     } else {
-        Box::new(BufReader::with_capacity(1 << 20, file))
+        Box::new(file)
     };
     let name = input.display().to_string();
     let map = FrameMap::new(&options.source_frame)?;

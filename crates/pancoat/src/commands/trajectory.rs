@@ -212,25 +212,19 @@ pub fn run(args: TrajectoryArgs) -> anyhow::Result<()> {
         } => {
             let options = import.options()?;
             let to_native = OutputFormat::from_path(&output)? == OutputFormat::Native;
-            if to_native && is_dump(&input, &options)? {
+            let (header, frames, report) = if to_native && is_dump(&input, &options)? {
                 // A dump of a production pan may not fit in memory: one
                 // snapshot at a time.
-                let (header, frames, report) = stream_dump_to_pctraj(&input, &options, &output)?;
-                print_report(&report);
-                eprintln!(
-                    "wrote {} ({frames} frames, {} tablets)",
-                    output.display(),
-                    header.tablet_count()
-                );
-                return Ok(());
-            }
-            let (header, frames, report) = load_trajectory_with_report(&input, &options)?;
+                stream_dump_to_pctraj(&input, &options, &output)?
+            } else {
+                let (header, frames, report) = load_trajectory_with_report(&input, &options)?;
+                save_trajectory(&output, &header, &frames)?;
+                (header, frames.len(), report)
+            };
             print_report(&report);
-            save_trajectory(&output, &header, &frames)?;
             eprintln!(
-                "wrote {} ({} frames, {} tablets)",
+                "wrote {} ({frames} frames, {} tablets)",
                 output.display(),
-                frames.len(),
                 header.tablet_count()
             );
             Ok(())
