@@ -75,8 +75,12 @@ impl Simulation {
     /// a multiple of the output interval.
     pub fn run_observed(&mut self, steps: u64, on_interval: &mut dyn FnMut(&Simulation)) {
         let per_interval = self.steps_per_output();
-        for _ in 0..steps {
-            self.step();
+        let mut left = steps;
+        while left > 0 {
+            let to_output = per_interval - self.step_count % per_interval;
+            let chunk = to_output.min(left);
+            self.run_steps(chunk);
+            left -= chunk;
             if self.step_count % per_interval == 0 {
                 on_interval(self);
             }

@@ -47,11 +47,18 @@ fn point_velocity(tablets: &Tablets, t: usize, x: DVec3) -> DVec3 {
     tablets.velocity[t] + tablets.angular_velocity[t].cross(x - tablets.position[t])
 }
 
-/// Whether the two spheres of `pair` overlap.
-pub fn pair_touches(pair: [u32; 2], spheres: &Spheres) -> bool {
+/// `(r_i + r_j)^2` of the spheres of `pair`: the squared distance below
+/// which they touch, m^2.
+pub fn pair_reach_sq(pair: [u32; 2], spheres: &Spheres) -> f64 {
+    let reach = spheres.radius[pair[0] as usize] + spheres.radius[pair[1] as usize];
+    reach * reach
+}
+
+/// Whether the two spheres of `pair` overlap, given its
+/// [`pair_reach_sq`] and the sphere centres.
+pub fn pair_touches(pair: [u32; 2], reach_sq: f64, position: &[DVec3]) -> bool {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
-    let reach = spheres.radius[i] + spheres.radius[j];
-    (spheres.position[i] - spheres.position[j]).length_squared() < reach * reach
+    (position[i] - position[j]).length_squared() < reach_sq
 }
 
 /// The contact of a pair that [`pair_touches`], updating its history.

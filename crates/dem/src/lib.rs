@@ -20,6 +20,7 @@ mod fill;
 pub mod forces;
 pub mod material;
 pub mod neighbour;
+pub mod order;
 pub mod pan;
 pub mod rigid;
 pub mod simulation;

@@ -1,11 +1,15 @@
 //! Neighbour search: a cell list over the pan's bounding box with a Verlet
 //! skin. The pair list holds every sphere pair `i < j` of different tablets
-//! closer than `r_i + r_j + skin`, sorted by `(i, j)`, and the wall list every
-//! sphere closer than the skin to a wall; both are rebuilt when a sphere has
-//! moved more than half the skin since the last build (so until then no
-//! other pair, and no other sphere, can touch). The contact history (one
+//! closer than `r_i + r_j + skin`, grouped by tablet pair: sorted by the
+//! key `(owner i, owner j, i, j)` ([`pair_key`]), with the tablet pairs and
+//! where each one's sphere pairs start beside it, so that the force pass
+//! writes one record per tablet pair and the sum per tablet reads a few
+//! records instead of one per sphere pair. The wall list holds every sphere
+//! closer than the skin to a wall. Both are rebuilt when a sphere has moved
+//! more than half the skin since the last build (so until then no other
+//! pair, and no other sphere, can touch). The contact history (one
 //! [`ContactHistory`] per pair) is carried across rebuilds by merging the
-//! old and new sorted lists.
+//! old and new lists in key order.
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -14,8 +18,9 @@ use serde::{Deserialize, Serialize};
 use crate::pan::Pan;
 use crate::state::Spheres;
 
-/// Spheres per work item of the neighbour search.
-const SPHERES_PER_SEARCH: usize = 512;
+/// Tablets per work item of the neighbour search (a work item holds whole
+/// tablets, so that it can group its pairs by tablet pair).
+const TABLETS_PER_SEARCH: usize = 64;
 
 /// The history of one sphere-sphere contact.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -27,7 +32,8 @@ pub struct ContactHistory {
 /// The Verlet pair list and its history.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct NeighbourList {
-    /// Candidate pairs `[i, j]`, `i < j`, sorted.
+    /// Candidate pairs `[i, j]`, `i < j`, in [`pair_key`] order (grouped by
+    /// tablet pair).
     pub pairs: Vec<[u32; 2]>,
     /// Contact history, one per pair.
     pub history: Vec<ContactHistory>,
@@ -37,10 +43,18 @@ pub struct NeighbourList {
     pub skin_m: f64,
     /// Number of builds so far.
     pub builds: u64,
+    /// The tablet pairs `[a, b]`, `a < b`, with listed sphere pairs, in the
+    /// order of `pairs`.
+    #[serde(default)]
+    pub tablet_pairs: Vec<[u32; 2]>,
+    /// Where each tablet pair's sphere pairs start in `pairs`, one more
+    /// entry than `tablet_pairs` (CSR).
+    #[serde(default)]
+    pub tablet_pair_start: Vec<u32>,
     /// Per tablet, where its entries start in `tablet_entries` (CSR).
     pub tablet_start: Vec<u32>,
-    /// Per tablet, its pairs as `pair << 1 | side` (side 0: the tablet owns
-    /// sphere `i`, 1: sphere `j`), in increasing pair order.
+    /// Per tablet, its tablet pairs as `tablet_pair << 1 | side` (side 0:
+    /// the tablet is `a`, 1: it is `b`), in increasing order.
     pub tablet_entries: Vec<u32>,
     /// Spheres closer than the skin to a wall at the last build, ascending.
     #[serde(default)]
@@ -164,18 +178,23 @@ impl NeighbourList {
     /// Whether the list was built for as many spheres as `spheres` holds and
     /// for `tablet_count` tablets (else it must be rebuilt before use).
     pub fn is_current(&self, spheres: &Spheres, tablet_count: usize) -> bool {
-        self.reference.len() == spheres.len() && self.tablet_wall_start.len() == tablet_count + 1
+        self.reference.len() == spheres.len()
+            && self.tablet_wall_start.len() == tablet_count + 1
+            && self.tablet_pair_start.len() == self.tablet_pairs.len() + 1
     }
 
     /// Rebuilds the pair list from the current positions (the cell grid
     /// covers the spheres' bounding box), carrying the history of pairs
-    /// still listed, and the wall list for `pan`.
-    pub fn rebuild(&mut self, spheres: &Spheres, tablet_count: usize, pan: &Pan) {
+    /// still listed, and the wall list for `pan`; `first_sphere` is
+    /// [`crate::state::Tablets::first_sphere`].
+    pub fn rebuild(&mut self, spheres: &Spheres, first_sphere: &[u32], pan: &Pan) {
+        let tablet_count = first_sphere.len().saturating_sub(1);
         self.builds += 1;
         if spheres.is_empty() {
             *self = NeighbourList {
                 skin_m: self.skin_m,
                 builds: self.builds,
+                tablet_pair_start: vec![0],
                 tablet_start: vec![0; tablet_count + 1],
                 tablet_wall_start: vec![0; tablet_count + 1],
                 ..Default::default()
@@ -186,25 +205,27 @@ impl NeighbourList {
         let (low, high) = bounding_box(&spheres.position);
         let grid = Grid::new(low, high, 2.0 * max_radius + self.skin_m);
         let cells = CellList::build(grid, &spheres.position);
-        // Runs of spheres, each searched into one vector (in sphere order,
-        // so the concatenation is sorted).
-        let runs: Vec<Vec<[u32; 2]>> = (0..spheres.len().div_ceil(SPHERES_PER_SEARCH))
+        // Runs of whole tablets, each searched into one vector and sorted by
+        // key (runs in tablet order, so the concatenation is sorted).
+        let runs: Vec<Vec<[u32; 2]>> = (0..tablet_count.div_ceil(TABLETS_PER_SEARCH))
             .into_par_iter()
             .map(|run| {
-                let first = run * SPHERES_PER_SEARCH;
-                let end = (first + SPHERES_PER_SEARCH).min(spheres.len());
+                let first = first_sphere[run * TABLETS_PER_SEARCH] as usize;
+                let last_tablet = ((run + 1) * TABLETS_PER_SEARCH).min(tablet_count);
                 let mut pairs = Vec::new();
-                for i in first..end {
+                for i in first..first_sphere[last_tablet] as usize {
                     cells.push_partners(i, spheres, self.skin_m, &mut pairs);
                 }
+                pairs.sort_unstable_by_key(|&p| pair_key(p, &spheres.owner));
                 pairs
             })
             .collect();
         let pairs = runs.concat();
-        self.history = carry_history(&self.pairs, &self.history, &pairs);
+        self.history = carry_history(&self.pairs, &self.history, &pairs, &spheres.owner);
         self.pairs = pairs;
         self.reference.clone_from(&spheres.position);
-        self.index_by_tablet(spheres, tablet_count);
+        self.group_by_tablet_pair(spheres);
+        self.index_by_tablet(tablet_count);
         self.list_wall_spheres(spheres, tablet_count, pan);
     }
 
@@ -222,27 +243,47 @@ impl NeighbourList {
         self.tablet_wall_start = start;
     }
 
-    /// Builds the per-tablet CSR of pair entries.
-    fn index_by_tablet(&mut self, spheres: &Spheres, tablet_count: usize) {
+    /// The tablet pairs of the (sorted) sphere pairs and where each starts.
+    fn group_by_tablet_pair(&mut self, spheres: &Spheres) {
+        let owners = |[i, j]: [u32; 2]| [spheres.owner[i as usize], spheres.owner[j as usize]];
+        self.tablet_pairs.clear();
+        self.tablet_pair_start.clear();
+        for (k, &pair) in self.pairs.iter().enumerate() {
+            let tablets = owners(pair);
+            if self.tablet_pairs.last() != Some(&tablets) {
+                self.tablet_pairs.push(tablets);
+                self.tablet_pair_start.push(k as u32);
+            }
+        }
+        self.tablet_pair_start.push(self.pairs.len() as u32);
+    }
+
+    /// Builds the per-tablet CSR of tablet-pair entries.
+    fn index_by_tablet(&mut self, tablet_count: usize) {
         let mut start = vec![0u32; tablet_count + 1];
-        for pair in &self.pairs {
-            for &s in pair {
-                start[spheres.owner[s as usize] as usize + 1] += 1;
+        for pair in &self.tablet_pairs {
+            for &t in pair {
+                start[t as usize + 1] += 1;
             }
         }
         running_sum(&mut start);
         let mut fill = start.clone();
-        let mut entries = vec![0u32; self.pairs.len() * 2];
-        for (k, pair) in self.pairs.iter().enumerate() {
-            for (side, &s) in pair.iter().enumerate() {
-                let t = spheres.owner[s as usize] as usize;
-                entries[fill[t] as usize] = ((k as u32) << 1) | side as u32;
-                fill[t] += 1;
+        let mut entries = vec![0u32; self.tablet_pairs.len() * 2];
+        for (g, pair) in self.tablet_pairs.iter().enumerate() {
+            for (side, &t) in pair.iter().enumerate() {
+                entries[fill[t as usize] as usize] = ((g as u32) << 1) | side as u32;
+                fill[t as usize] += 1;
             }
         }
         self.tablet_start = start;
         self.tablet_entries = entries;
     }
+}
+
+/// The order of the pair list: by the tablets of the two spheres, then by
+/// the spheres (`owner`: [`Spheres::owner`]).
+pub fn pair_key([i, j]: [u32; 2], owner: &[u32]) -> [u32; 4] {
+    [owner[i as usize], owner[j as usize], i, j]
 }
 
 /// Counts per bin, stored one place up (`start[k + 1]` counts bin `k`),
@@ -262,20 +303,43 @@ fn bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
 }
 
 /// The history of each pair of `new_pairs`: taken from `old_pairs` where
-/// the pair was listed before, else empty. Both lists are sorted.
+/// the pair was listed before, else empty. `new_pairs` is in [`pair_key`]
+/// order; `old_pairs` too, unless it was read from a state written before
+/// that order, in which case it is sorted here first.
 fn carry_history(
     old_pairs: &[[u32; 2]],
     old_history: &[ContactHistory],
     new_pairs: &[[u32; 2]],
+    owner: &[u32],
 ) -> Vec<ContactHistory> {
+    let key = |p: [u32; 2]| pair_key(p, owner);
+    let mut old: Vec<([u32; 4], ContactHistory)> = Vec::new();
+    let old_sorted = old_pairs.is_sorted_by_key(|&p| key(p));
+    if !old_sorted {
+        old = old_pairs
+            .iter()
+            .zip(old_history)
+            .map(|(&p, &h)| (key(p), h))
+            .collect();
+        old.sort_unstable_by_key(|&(k, _)| k);
+    }
+    let old_key = |k: usize| {
+        if old_sorted {
+            key(old_pairs[k])
+        } else {
+            old[k].0
+        }
+    };
+    let old_value = |k: usize| if old_sorted { old_history[k] } else { old[k].1 };
     let mut history = Vec::with_capacity(new_pairs.len());
     let mut k = 0;
-    for pair in new_pairs {
-        while k < old_pairs.len() && old_pairs[k] < *pair {
+    for &pair in new_pairs {
+        let wanted = key(pair);
+        while k < old_pairs.len() && old_key(k) < wanted {
             k += 1;
         }
-        if k < old_pairs.len() && old_pairs[k] == *pair {
-            history.push(old_history[k]);
+        if k < old_pairs.len() && old_key(k) == wanted {
+            history.push(old_value(k));
         } else {
             history.push(ContactHistory::default());
         }
@@ -289,16 +353,34 @@ mod tests {
 
     #[test]
     fn history_survives_a_rebuild_that_keeps_the_pair() {
+        // One sphere per tablet, so the key order is the sphere order.
+        let owner: Vec<u32> = (0..10).collect();
         let old = [[0, 5], [1, 2], [3, 4]];
         let shear = |x| ContactHistory {
             shear_m: DVec3::new(x, 0.0, 0.0),
         };
         let history = [shear(1.0), shear(2.0), shear(3.0)];
         let new = [[0, 1], [1, 2], [3, 4], [4, 9]];
-        let carried = carry_history(&old, &history, &new);
+        let carried = carry_history(&old, &history, &new, &owner);
         assert_eq!(
             carried,
             vec![shear(0.0), shear(2.0), shear(3.0), shear(0.0)]
         );
+    }
+
+    #[test]
+    fn history_is_found_in_a_list_of_the_older_order() {
+        // Tablets of two spheres: by sphere, [0, 4] (tablets 0 and 2) comes
+        // before [1, 2] (tablets 0 and 1); by key, tablet pair (0, 1) first.
+        let owner = [0, 0, 1, 1, 2, 2];
+        let shear = |x| ContactHistory {
+            shear_m: DVec3::new(x, 0.0, 0.0),
+        };
+        let by_sphere = [[0, 4], [1, 2], [1, 5]];
+        let history = [shear(1.0), shear(2.0), shear(3.0)];
+        let new = [[1, 2], [0, 4], [1, 5]];
+        assert!(new.is_sorted_by_key(|&p| pair_key(p, &owner)));
+        let carried = carry_history(&by_sphere, &history, &new, &owner);
+        assert_eq!(carried, vec![shear(2.0), shear(1.0), shear(3.0)]);
     }
 }

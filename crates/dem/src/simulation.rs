@@ -165,8 +165,16 @@ pub struct Simulation {
     pub tablets: Tablets,
     /// Their spheres.
     pub spheres: Spheres,
-    /// Pair list and sphere-sphere contact history.
+    /// Pair list and sphere-sphere contact history, in the numbering of
+    /// `internal_order` (see [`Simulation::listed_pairs`] for public
+    /// indices).
     pub neighbours: NeighbourList,
+    /// The order in which the steps keep the tablets (see
+    /// [`crate::order`]): entry `r` is the public index of the tablet at
+    /// internal index `r`; empty before the first step. Between calls the
+    /// tablets and spheres are in the public order.
+    #[serde(default)]
+    pub internal_order: Vec<u32>,
     /// Sphere-wall contact history, one per sphere.
     pub wall_history: Vec<WallHistory>,
     /// The pan.
@@ -217,6 +225,7 @@ impl Simulation {
             spheres: Spheres::default(),
             neighbours: NeighbourList::new(setup.dem.skin_fraction * max_radius),
             wall_history: Vec::new(),
+            internal_order: Vec::new(),
             pan: Pan::from_config(&setup.pan),
             laws,
             dt_s: setup.dem.time_step(),
@@ -316,7 +325,7 @@ impl Simulation {
             8.0 / 15.0 * law.youngs_eff_pa * r_eff.sqrt() * overlap.powf(2.5)
         };
         let mut energy = 0.0;
-        for &[i, j] in &self.neighbours.pairs {
+        for [i, j] in self.listed_pairs() {
             let (i, j) = (i as usize, j as usize);
             let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
             if overlap > 0.0 {
@@ -354,7 +363,7 @@ impl Simulation {
         let s = &self.spheres;
         let mut contacts = 0;
         let mut max_ratio: f64 = 0.0;
-        for &[i, j] in &self.neighbours.pairs {
+        for [i, j] in self.listed_pairs() {
             let (i, j) = (i as usize, j as usize);
             let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
             if overlap > 0.0 {

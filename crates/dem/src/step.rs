@@ -24,7 +24,8 @@ use rayon::prelude::*;
 
 use crate::contact::PairLaw;
 use crate::forces::{
-    pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory, WallOutput,
+    pair_reach_sq, pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory,
+    WallOutput,
 };
 use crate::neighbour::ContactHistory;
 use crate::neighbour::NeighbourList;
@@ -51,25 +52,52 @@ const PAIRS_PER_CHUNK: usize = 512;
 /// The records of the last force pass, read by the next tablet pass.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct StepScratch {
-    /// Force and torques of each listed pair; zero for a pair that does not
-    /// touch (so the sums can add every record).
-    pairs: Vec<PairOutput>,
-    /// Whether each listed pair touched in the last force pass.
+    /// Force and torques of each listed tablet pair: the sum over its
+    /// touching sphere pairs in pair order; zero when none touches.
+    tablet_pairs: Vec<PairOutput>,
+    /// Whether each listed sphere pair touched in the last force pass.
     touching: Vec<bool>,
+    /// `(r_i + r_j)^2` of each listed sphere pair, m^2.
+    reach_sq: Vec<f64>,
+    /// The tablet pair of each listed sphere pair.
+    tablet_pair_of: Vec<u32>,
+    /// The work items of the pair kernel: runs of whole tablet pairs of at
+    /// most [`PAIRS_PER_CHUNK`] sphere pairs (or one larger tablet pair),
+    /// as where each starts in the tablet pairs, one more than the runs.
+    chunk_start: Vec<u32>,
     /// The walls' force and torque on each wall candidate sphere.
     walls: Vec<WallOutput>,
 }
 
 impl StepScratch {
-    /// Zero records for a new pair list whose histories are `history`; a
-    /// pair is marked touching where its history is not empty, so that a
-    /// history is never kept for a pair marked apart.
-    fn reset_pairs(&mut self, history: &[ContactHistory]) {
-        self.pairs.clear();
-        self.pairs.resize(history.len(), PairOutput::default());
+    /// Zero records for a new pair list of `spheres`; a pair is marked
+    /// touching where its history is not empty, so that a history is never
+    /// kept for a pair marked apart.
+    fn reset_pairs(&mut self, list: &NeighbourList, spheres: &Spheres) {
+        self.tablet_pairs.clear();
+        self.tablet_pairs
+            .resize(list.tablet_pairs.len(), PairOutput::default());
         self.touching.clear();
         self.touching
-            .extend(history.iter().map(|h| h.shear_m != DVec3::ZERO));
+            .extend(list.history.iter().map(|h| h.shear_m != DVec3::ZERO));
+        self.reach_sq.clear();
+        self.reach_sq
+            .extend(list.pairs.iter().map(|&p| pair_reach_sq(p, spheres)));
+        self.tablet_pair_of.clear();
+        self.chunk_start.clear();
+        self.chunk_start.push(0);
+        let mut chunk_first_pair = 0;
+        for (g, range) in list.tablet_pair_start.windows(2).enumerate() {
+            let (first, end) = (range[0] as usize, range[1] as usize);
+            self.tablet_pair_of.extend((first..end).map(|_| g as u32));
+            if end - chunk_first_pair > PAIRS_PER_CHUNK && first > chunk_first_pair {
+                self.chunk_start.push(g as u32);
+                chunk_first_pair = first;
+            }
+        }
+        if list.tablet_pairs.len() > *self.chunk_start.last().unwrap_or(&0) as usize {
+            self.chunk_start.push(list.tablet_pairs.len() as u32);
+        }
     }
 }
 
@@ -102,9 +130,17 @@ impl Simulation {
         }
         // Inside one scope the passes run on the pool's own threads, instead
         // of each pass being handed over to the pool from outside.
+        self.enter_internal_order();
         rayon::scope(|_| {
             let mut loads = Loads::Stored;
             for _ in 0..steps {
+                if self.renumber_due() {
+                    if loads == Loads::Fresh {
+                        self.sum_loads_and_kick(Some(0.5 * self.dt_s));
+                    }
+                    self.renumber();
+                    loads = Loads::Stored;
+                }
                 let moved = self.tablet_pass(loads);
                 if moved
                     || !self
@@ -120,6 +156,7 @@ impl Simulation {
             }
             self.sum_loads_and_kick(Some(0.5 * self.dt_s));
         });
+        self.leave_internal_order();
     }
 
     /// Rebuilds the pair list and the wall candidates from the current
@@ -128,8 +165,8 @@ impl Simulation {
     /// (the kernel would reset them on its next look).
     pub(crate) fn rebuild_neighbours(&mut self) {
         self.neighbours
-            .rebuild(&self.spheres, self.tablets.len(), &self.pan);
-        self.scratch.reset_pairs(&self.neighbours.history);
+            .rebuild(&self.spheres, &self.tablets.first_sphere, &self.pan);
+        self.scratch.reset_pairs(&self.neighbours, &self.spheres);
         let mut candidates = self.neighbours.wall_spheres.iter().peekable();
         for (s, history) in self.wall_history.iter_mut().enumerate() {
             if candidates.peek().is_some_and(|&&c| c as usize == s) {
@@ -197,11 +234,13 @@ impl Simulation {
     /// Brings the sphere centres, neighbour lists and forces up to date
     /// after tablets were added or the state was changed from outside.
     pub fn prepare(&mut self) {
+        self.enter_internal_order();
         self.update_angular_velocities();
         self.place_spheres();
         self.rebuild_neighbours();
         self.contact_forces();
         self.sum_loads_and_kick(None);
+        self.leave_internal_order();
     }
 
     /// Sets every angular velocity from the momentum and orientation.
@@ -236,32 +275,46 @@ impl Simulation {
 
     /// Pair and wall contact forces, side by side (the force pass).
     pub(crate) fn contact_forces(&mut self) {
-        if self.scratch.touching.len() != self.neighbours.pairs.len() {
+        if self.scratch.touching.len() != self.neighbours.pairs.len()
+            || self.scratch.tablet_pairs.len() != self.neighbours.tablet_pairs.len()
+        {
             // A state read back: its records are not serialised.
-            self.scratch.reset_pairs(&self.neighbours.history);
+            self.scratch.reset_pairs(&self.neighbours, &self.spheres);
         }
         let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
         let (laws, dt_s) = (&self.laws, self.dt_s);
         let NeighbourList {
             pairs,
             history,
+            tablet_pair_start,
             wall_spheres,
             ..
         } = &mut self.neighbours;
         let StepScratch {
-            pairs: pair_records,
+            tablet_pairs: records,
             touching,
+            reach_sq,
+            tablet_pair_of,
+            chunk_start,
             walls: wall_records,
         } = &mut self.scratch;
         let wall_history = &mut self.wall_history;
         let bodies = Bodies { spheres, tablets };
         rayon::join(
             || {
-                let records = PairRecords {
-                    records: pair_records,
-                    touching,
+                let list = PairList {
+                    pairs,
+                    reach_sq,
+                    tablet_pair_start,
+                    tablet_pair_of,
+                    chunk_start,
                 };
-                pair_forces(pairs, history, records, bodies, &laws.tablet_tablet, dt_s);
+                let out = PairRecords {
+                    history,
+                    touching,
+                    records,
+                };
+                pair_forces(list, out, bodies, &laws.tablet_tablet, dt_s);
             },
             || {
                 let law = &laws.tablet_pan;
@@ -476,15 +529,15 @@ struct LoadSums<'a> {
 
 impl LoadSums<'_> {
     /// Force and torque on tablet `k` of mass `mass_kg`: gravity, its
-    /// pairs in pair order (a pair that does not touch adds zero), its
-    /// spheres' wall contacts in sphere order.
+    /// tablet pairs in list order (a tablet pair that does not touch adds
+    /// zero), its spheres' wall contacts in sphere order.
     fn of_tablet(&self, k: usize, mass_kg: f64) -> (DVec3, DVec3) {
         let mut force = self.gravity * mass_kg;
         let mut torque = DVec3::ZERO;
         let list = self.list;
         let entries = list.tablet_start[k] as usize..list.tablet_start[k + 1] as usize;
         for &entry in &list.tablet_entries[entries] {
-            let out = &self.scratch.pairs[(entry >> 1) as usize];
+            let out = &self.scratch.tablet_pairs[(entry >> 1) as usize];
             let side = (entry & 1) as usize;
             // `+ (-1 * f)` is `- f` exactly: no branch on the side.
             force += out.force * SIDE_SIGN[side];
@@ -506,71 +559,115 @@ struct Bodies<'a> {
     tablets: &'a Tablets,
 }
 
-/// Where the pair kernel writes: one record and one flag per listed pair.
+/// The pair list as the pair kernel reads it.
+struct PairList<'a> {
+    /// Sphere pairs grouped by tablet pair ([`NeighbourList::pairs`]).
+    pairs: &'a [[u32; 2]],
+    /// `(r_i + r_j)^2` of each sphere pair, m^2.
+    reach_sq: &'a [f64],
+    /// Where each tablet pair's sphere pairs start (CSR).
+    tablet_pair_start: &'a [u32],
+    /// The tablet pair of each sphere pair.
+    tablet_pair_of: &'a [u32],
+    /// The work items, as where each starts in the tablet pairs.
+    chunk_start: &'a [u32],
+}
+
+/// What the pair kernel changes: per sphere pair its history and whether
+/// it touches, per tablet pair its record.
 struct PairRecords<'a> {
-    records: &'a mut [PairOutput],
+    history: &'a mut [ContactHistory],
     touching: &'a mut [bool],
+    records: &'a mut [PairOutput],
 }
 
-/// Every listed pair's force and torques, updating histories.
-fn pair_forces(
-    pairs: &[[u32; 2]],
-    history: &mut [ContactHistory],
-    out: PairRecords,
-    bodies: Bodies,
-    law: &PairLaw,
-    dt_s: f64,
-) {
-    let size = PAIRS_PER_CHUNK;
-    pairs
-        .par_chunks(size)
-        .zip(history.par_chunks_mut(size))
-        .zip(out.records.par_chunks_mut(size))
-        .zip(out.touching.par_chunks_mut(size))
-        .for_each(|(((pairs, history), records), touching)| {
-            let chunk = PairChunk {
-                pairs,
-                history,
-                records,
-                touching,
-            };
-            chunk.forces(bodies, law, dt_s);
+/// Every listed pair's force and torques, summed per tablet pair, updating
+/// the histories; the work is split by runs of whole tablet pairs.
+fn pair_forces(list: PairList, out: PairRecords, bodies: Bodies, law: &PairLaw, dt_s: f64) {
+    let mut work = Vec::with_capacity(list.chunk_start.len());
+    let PairRecords {
+        mut history,
+        mut touching,
+        mut records,
+    } = out;
+    for run in list.chunk_start.windows(2) {
+        let (first_group, end_group) = (run[0] as usize, run[1] as usize);
+        let first = list.tablet_pair_start[first_group] as usize;
+        let pair_count = list.tablet_pair_start[end_group] as usize - first;
+        let (h, rest_h) = std::mem::take(&mut history).split_at_mut(pair_count);
+        let (t, rest_t) = std::mem::take(&mut touching).split_at_mut(pair_count);
+        let groups = end_group - first_group;
+        let (r, rest_r) = std::mem::take(&mut records).split_at_mut(groups);
+        work.push(PairChunk {
+            pairs: &list.pairs[first..first + pair_count],
+            reach_sq: &list.reach_sq[first..first + pair_count],
+            tablet_pair_of: &list.tablet_pair_of[first..first + pair_count],
+            first_group,
+            history: h,
+            touching: t,
+            records: r,
         });
+        (history, touching, records) = (rest_h, rest_t, rest_r);
+    }
+    work.into_par_iter()
+        .for_each(|chunk| chunk.forces(bodies, law, dt_s));
 }
 
-/// A run of consecutive pairs with their histories and records.
+/// A run of whole tablet pairs: their sphere pairs with histories and
+/// flags, and their records.
 struct PairChunk<'a> {
     pairs: &'a [[u32; 2]],
+    reach_sq: &'a [f64],
+    tablet_pair_of: &'a [u32],
+    /// The index of the run's first tablet pair.
+    first_group: usize,
     history: &'a mut [ContactHistory],
-    records: &'a mut [PairOutput],
     touching: &'a mut [bool],
+    records: &'a mut [PairOutput],
 }
 
 impl PairChunk<'_> {
-    /// First the overlap test of every pair (a pair that stopped touching
-    /// gets a zero record and an empty history; only a pair marked
-    /// touching can have a history), then the contact force of those that
-    /// touch: two loops, so that neither has a branch that goes one way or
-    /// the other at random.
+    /// First the overlap test of every sphere pair (a pair that stopped
+    /// touching gets an empty history; only a pair marked touching can have
+    /// a history), then the contacts of those that touch, each added to its
+    /// tablet pair's record in pair order: two loops, so that neither has a
+    /// branch that goes one way or the other at random.
     fn forces(self, bodies: Bodies, law: &PairLaw, dt_s: f64) {
-        let mut hits = [0u16; PAIRS_PER_CHUNK];
+        let mut on_stack = [0u32; PAIRS_PER_CHUNK];
+        let mut on_heap = Vec::new();
+        let hits = if self.pairs.len() <= PAIRS_PER_CHUNK {
+            &mut on_stack[..]
+        } else {
+            on_heap.resize(self.pairs.len(), 0);
+            &mut on_heap[..]
+        };
         let mut count = 0;
-        for (k, pair) in self.pairs.iter().enumerate() {
-            let touches = pair_touches(*pair, bodies.spheres);
-            hits[count] = k as u16;
+        let position = &bodies.spheres.position;
+        for (k, (&pair, &reach_sq)) in self.pairs.iter().zip(self.reach_sq).enumerate() {
+            let touches = pair_touches(pair, reach_sq, position);
+            hits[count] = k as u32;
             count += usize::from(touches);
             if self.touching[k] && !touches {
-                self.records[k] = PairOutput::default();
                 self.history[k] = ContactHistory::default();
             }
             self.touching[k] = touches;
         }
+        self.records.fill(PairOutput::default());
         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
         for &k in &hits[..count] {
-            let k = usize::from(k);
-            let history = &mut self.history[k];
-            self.records[k] =
-                touching_pair_contact(self.pairs[k], history, spheres, tablets, law, dt_s);
+            let k = k as usize;
+            let out = touching_pair_contact(
+                self.pairs[k],
+                &mut self.history[k],
+                spheres,
+                tablets,
+                law,
+                dt_s,
+            );
+            let record = &mut self.records[self.tablet_pair_of[k] as usize - self.first_group];
+            record.force += out.force;
+            record.torque[0] += out.torque[0];
+            record.torque[1] += out.torque[1];
         }
     }
 }

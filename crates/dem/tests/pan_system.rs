@@ -406,6 +406,7 @@ fn verlet_lists_hold_every_contact_that_all_pairs_find() {
     for _ in 0..160 {
         sim.run_steps(25);
         let s = &sim.spheres;
+        let (pairs, wall_spheres) = (sim.listed_pairs(), sim.listed_wall_spheres());
         for i in 0..s.len() {
             for j in i + 1..s.len() {
                 let reach = s.radius[i] + s.radius[j];
@@ -415,10 +416,7 @@ fn verlet_lists_hold_every_contact_that_all_pairs_find() {
                 }
                 pair_contacts += 1;
                 let pair = [i as u32, j as u32];
-                assert!(
-                    sim.neighbours.pairs.binary_search(&pair).is_ok(),
-                    "{pair:?} unlisted"
-                );
+                assert!(pairs.binary_search(&pair).is_ok(), "{pair:?} unlisted");
             }
             let p = s.position[i];
             let rho = (p.x * p.x + p.y * p.y).sqrt();
@@ -426,7 +424,7 @@ fn verlet_lists_hold_every_contact_that_all_pairs_find() {
                 rho + s.radius[i] > radius_m || p.z.abs() + s.radius[i] > half_length_m;
             if touches_wall {
                 wall_contacts += 1;
-                let listed = sim.neighbours.wall_spheres.binary_search(&(i as u32));
+                let listed = wall_spheres.binary_search(&(i as u32));
                 assert!(listed.is_ok(), "sphere {i} touches a wall unlisted");
             }
         }
@@ -551,4 +549,69 @@ fn the_trajectory_does_not_depend_on_the_skin() {
         thin.diagnostics()
     );
     assert!(thin.tablets == thick.tablets, "the tablets differ");
+}
+
+/// The steps keep the tablets renumbered along a space-filling curve
+/// (`pancoat_dem::order`); between calls they are back in the public
+/// order. Tablets of two shapes taken in turns: after runs that renumber,
+/// every index still holds its own shape and mass, and no tablet jumps
+/// further than its speed allows (a tablet handed another's state would).
+#[test]
+fn renumbering_keeps_every_tablet_at_its_public_index() {
+    let sphere = ShapeTemplate::sphere(1.52e-3, 1300.0).expect("sphere");
+    let mut setup = quick_setup(160, DemConfig::default());
+    setup.shapes.push(sphere);
+    setup.tablet_shapes = (0..160).map(|k| k % 2).collect();
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.start_rotation();
+    let shapes = sim.tablets.shape.clone();
+    let masses = sim.tablets.mass.clone();
+    assert_eq!(shapes, setup.tablet_shapes, "filled in the shapes' order");
+    for _ in 0..6 {
+        let before = sim.tablets.position.clone();
+        let fastest = sim
+            .tablets
+            .velocity
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, f64::max);
+        let steps = 500;
+        sim.run_steps(steps);
+        assert!(sim.tablets.shape == shapes, "shapes moved between indices");
+        assert!(sim.tablets.mass == masses, "masses moved between indices");
+        let bound = 2.0 * (fastest + 1.0) * steps as f64 * sim.dt_s;
+        for (k, (a, b)) in before.iter().zip(&sim.tablets.position).enumerate() {
+            assert!((*b - *a).length() < bound, "tablet {k} jumped {a} -> {b}");
+        }
+    }
+    let identity: Vec<u32> = (0..160).collect();
+    assert!(
+        sim.internal_order.len() == 160 && sim.internal_order != identity,
+        "the test must see a renumbered bed"
+    );
+}
+
+/// The same steps give the same state whether taken in one call or in
+/// many (each call puts the tablets into the internal order and back; the
+/// renumbering falls on the same steps either way).
+#[test]
+fn steps_split_into_calls_give_the_same_state() {
+    let start = short_run();
+    let mut whole = start.clone();
+    whole.run_steps(2000);
+    let mut split = start;
+    for steps in [1, 299, 700, 999, 1] {
+        split.run_steps(steps);
+    }
+    assert_eq!(split.step_count, whole.step_count);
+    assert!(whole.tablets == split.tablets, "tablet states differ");
+    assert!(
+        whole.neighbours == split.neighbours,
+        "contact histories differ"
+    );
+    assert!(
+        whole.wall_history == split.wall_history,
+        "wall histories differ"
+    );
 }
