@@ -234,6 +234,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sim
         }
     };
+    if let (Some(skin), Some(_)) = (options.skin, cached) {
+        // A read bed keeps its own skin unless told otherwise.
+        let max_radius = sim.spheres.radius.iter().copied().fold(0.0, f64::max);
+        sim.dem.skin_fraction = skin;
+        sim.neighbours.skin_m = skin * max_radius;
+    }
     sim.start_rotation();
     let builds_before = sim.neighbours.builds;
     sim.run_steps(options.steps);

@@ -128,6 +128,7 @@ pub struct ContactKinematics {
 /// the tangential history `shear_m` (the accumulated tangential
 /// displacement) over the time step `dt_s`. Implements the module's
 /// formulas; returns the total force, N.
+#[inline(always)]
 pub fn contact_force(
     law: &PairLaw,
     contact: &ContactKinematics,
@@ -173,6 +174,7 @@ struct TangentialLaw {
 
 /// Mindlin spring with history plus tangential damping under the Coulomb
 /// limit (see [`TangentialCap`]); updates the history and returns the force.
+#[inline(always)]
 fn tangential_force(
     shear_m: &mut DVec3,
     v_t: DVec3,
@@ -194,6 +196,7 @@ fn tangential_force(
 /// LIGGGHTS 3.x: the spring alone against the limit. Sliding gives the
 /// spring scaled to the limit, no damping, and the history that gives it;
 /// sticking gives spring plus damping and keeps the history.
+#[inline(always)]
 fn spring_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3, DVec3) {
     let spring = -law.stiffness * shear;
     let magnitude = spring.length();
@@ -209,6 +212,7 @@ fn spring_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3,
 /// scaled down to it, and the history set so that spring and damping give
 /// the capped force: `s' = (limit / |F_t|) (s + gamma_t v_t / k_t) -
 /// gamma_t v_t / k_t`.
+#[inline(always)]
 fn total_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3, DVec3) {
     let total = -law.stiffness * shear + damping_force;
     let magnitude = total.length();

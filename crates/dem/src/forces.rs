@@ -43,6 +43,7 @@ pub struct WallHistory {
 }
 
 /// Velocity of tablet `t`'s material at world point `x`.
+#[inline(always)]
 fn point_velocity(tablets: &Tablets, t: usize, x: DVec3) -> DVec3 {
     tablets.velocity[t] + tablets.angular_velocity[t].cross(x - tablets.position[t])
 }
@@ -62,6 +63,7 @@ pub fn pair_touches(pair: [u32; 2], reach_sq: f64, position: &[DVec3]) -> bool {
 }
 
 /// The contact of a pair that [`pair_touches`], updating its history.
+#[inline(always)]
 pub fn touching_pair_contact(
     pair: [u32; 2],
     history: &mut ContactHistory,

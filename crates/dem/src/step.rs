@@ -653,23 +653,49 @@ impl PairChunk<'_> {
             self.touching[k] = touches;
         }
         self.records.fill(PairOutput::default());
+        let (pairs, history) = (self.pairs, &mut *self.history);
         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
-        for &k in &hits[..count] {
-            let k = k as usize;
-            let out = touching_pair_contact(
-                self.pairs[k],
-                &mut self.history[k],
-                spheres,
-                tablets,
-                law,
-                dt_s,
+        let contact = |k: usize, shear: &mut ContactHistory| {
+            touching_pair_contact(pairs[k], shear, spheres, tablets, law, dt_s)
+        };
+        // Two contacts per round, so that the chains of dependent square
+        // roots of one overlap with the other's; added in hit order.
+        let mut rounds = hits[..count].chunks_exact(2);
+        for round in &mut rounds {
+            let (a, b) = (round[0] as usize, round[1] as usize);
+            let (mut shear_a, mut shear_b) = (history[a], history[b]);
+            let (out_a, out_b) = (contact(a, &mut shear_a), contact(b, &mut shear_b));
+            (history[a], history[b]) = (shear_a, shear_b);
+            add_to_record(
+                self.records,
+                self.tablet_pair_of[a],
+                self.first_group,
+                &out_a,
             );
-            let record = &mut self.records[self.tablet_pair_of[k] as usize - self.first_group];
-            record.force += out.force;
-            record.torque[0] += out.torque[0];
-            record.torque[1] += out.torque[1];
+            add_to_record(
+                self.records,
+                self.tablet_pair_of[b],
+                self.first_group,
+                &out_b,
+            );
+        }
+        for &k in rounds.remainder() {
+            let k = k as usize;
+            let mut shear = history[k];
+            let out = contact(k, &mut shear);
+            history[k] = shear;
+            add_to_record(self.records, self.tablet_pair_of[k], self.first_group, &out);
         }
     }
+}
+
+/// Adds a contact to the record of its tablet pair `tablet_pair`, in a run
+/// of records that starts at tablet pair `first`.
+fn add_to_record(records: &mut [PairOutput], tablet_pair: u32, first: usize, out: &PairOutput) {
+    let record = &mut records[tablet_pair as usize - first];
+    record.force += out.force;
+    record.torque[0] += out.torque[0];
+    record.torque[1] += out.torque[1];
 }
 
 /// The wall candidates and where the wall kernel writes.
