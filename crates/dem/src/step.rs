@@ -35,7 +35,7 @@ use crate::simulation::Simulation;
 use crate::state::{Spheres, Tablets};
 
 /// Tablets per work item of the tablet pass.
-const TABLETS_PER_CHUNK: usize = 64;
+const TABLETS_PER_CHUNK: usize = 32;
 
 /// The sign of a pair's force on the tablet of its sphere `i` and `j`.
 const SIDE_SIGN: [f64; 2] = [1.0, -1.0];
@@ -46,8 +46,11 @@ const ROTOR_LANES: usize = 4;
 /// Spheres per work item of the wall kernel.
 const SPHERES_PER_CHUNK: usize = 512;
 
+/// Touching pairs whose contacts are computed side by side.
+const CONTACTS_PER_ROUND: usize = 4;
+
 /// Pairs per work item of the pair kernel.
-const PAIRS_PER_CHUNK: usize = 512;
+const PAIRS_PER_CHUNK: usize = 256;
 
 /// The records of the last force pass, read by the next tablet pass.
 #[derive(Debug, Clone, Default)]
@@ -660,24 +663,22 @@ impl PairChunk<'_> {
         };
         // Two contacts per round, so that the chains of dependent square
         // roots of one overlap with the other's; added in hit order.
-        let mut rounds = hits[..count].chunks_exact(2);
+        let mut rounds = hits[..count].chunks_exact(CONTACTS_PER_ROUND);
         for round in &mut rounds {
-            let (a, b) = (round[0] as usize, round[1] as usize);
-            let (mut shear_a, mut shear_b) = (history[a], history[b]);
-            let (out_a, out_b) = (contact(a, &mut shear_a), contact(b, &mut shear_b));
-            (history[a], history[b]) = (shear_a, shear_b);
-            add_to_record(
-                self.records,
-                self.tablet_pair_of[a],
-                self.first_group,
-                &out_a,
-            );
-            add_to_record(
-                self.records,
-                self.tablet_pair_of[b],
-                self.first_group,
-                &out_b,
-            );
+            let mut shear: [ContactHistory; CONTACTS_PER_ROUND] =
+                std::array::from_fn(|lane| history[round[lane] as usize]);
+            let out: [PairOutput; CONTACTS_PER_ROUND] =
+                std::array::from_fn(|lane| contact(round[lane] as usize, &mut shear[lane]));
+            for lane in 0..CONTACTS_PER_ROUND {
+                let k = round[lane] as usize;
+                history[k] = shear[lane];
+                add_to_record(
+                    self.records,
+                    self.tablet_pair_of[k],
+                    self.first_group,
+                    &out[lane],
+                );
+            }
         }
         for &k in rounds.remainder() {
             let k = k as usize;
