@@ -101,17 +101,29 @@ impl Grid {
     }
 }
 
-/// Spheres sorted by cell (counting sort, so by index within a cell).
+/// Spheres sorted by cell (counting sort, so by index within a cell), with
+/// a copy of what the search reads in the same order, so that the spheres
+/// of a row of cells are read from contiguous memory.
 struct CellList {
     grid: Grid,
     start: Vec<u32>,
-    entries: Vec<u32>,
+    entries: Vec<CellEntry>,
+}
+
+/// A sphere as the search reads it.
+#[derive(Debug, Clone, Copy)]
+struct CellEntry {
+    position: DVec3,
+    radius: f64,
+    index: u32,
+    owner: u32,
 }
 
 impl CellList {
-    fn build(grid: Grid, positions: &[DVec3]) -> Self {
+    fn build(grid: Grid, spheres: &Spheres) -> Self {
         let mut start = vec![0u32; grid.count() + 1];
-        let cells: Vec<usize> = positions
+        let cells: Vec<usize> = spheres
+            .position
             .iter()
             .map(|&p| grid.index(grid.coords(p)))
             .collect();
@@ -120,9 +132,20 @@ impl CellList {
         }
         running_sum(&mut start);
         let mut fill = start.clone();
-        let mut entries = vec![0u32; positions.len()];
+        let empty = CellEntry {
+            position: DVec3::ZERO,
+            radius: 0.0,
+            index: 0,
+            owner: 0,
+        };
+        let mut entries = vec![empty; spheres.len()];
         for (i, &c) in cells.iter().enumerate() {
-            entries[fill[c] as usize] = i as u32;
+            entries[fill[c] as usize] = CellEntry {
+                position: spheres.position[i],
+                radius: spheres.radius[i],
+                index: i as u32,
+                owner: spheres.owner[i],
+            };
             fill[c] += 1;
         }
         CellList {
@@ -133,25 +156,28 @@ impl CellList {
     }
 
     /// Appends the pairs `[i, j]` with the neighbours `j > i` of sphere `i`
-    /// within `r_i + r_j + skin`, sorted by `j`.
+    /// within `r_i + r_j + skin`, sorted by `j`. The three cells of a row
+    /// along x are consecutive in the list, so each of the nine rows around
+    /// the sphere's cell is one run of entries.
     fn push_partners(&self, i: usize, spheres: &Spheres, skin_m: f64, pairs: &mut Vec<[u32; 2]>) {
         let (p, r, owner) = (spheres.position[i], spheres.radius[i], spheres.owner[i]);
         let c = self.grid.coords(p);
         let first = pairs.len();
+        let (x_low, x_high) = (
+            c[0].saturating_sub(1),
+            (c[0] + 1).min(self.grid.dims[0] - 1),
+        );
         for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.grid.dims[2] - 1) {
             for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.grid.dims[1] - 1) {
-                for x in c[0].saturating_sub(1)..=(c[0] + 1).min(self.grid.dims[0] - 1) {
-                    let cell = self.grid.index([x, y, z]);
-                    let range = self.start[cell] as usize..self.start[cell + 1] as usize;
-                    for &j in &self.entries[range] {
-                        let ju = j as usize;
-                        if ju <= i || spheres.owner[ju] == owner {
-                            continue;
-                        }
-                        let reach = r + spheres.radius[ju] + skin_m;
-                        if (spheres.position[ju] - p).length_squared() < reach * reach {
-                            pairs.push([i as u32, j]);
-                        }
+                let low = self.start[self.grid.index([x_low, y, z])] as usize;
+                let high = self.start[self.grid.index([x_high, y, z]) + 1] as usize;
+                for entry in &self.entries[low..high] {
+                    if entry.index as usize <= i || entry.owner == owner {
+                        continue;
+                    }
+                    let reach = r + entry.radius + skin_m;
+                    if (entry.position - p).length_squared() < reach * reach {
+                        pairs.push([i as u32, entry.index]);
                     }
                 }
             }
@@ -204,7 +230,7 @@ impl NeighbourList {
         let max_radius = spheres.radius.iter().copied().fold(0.0, f64::max);
         let (low, high) = bounding_box(&spheres.position);
         let grid = Grid::new(low, high, 2.0 * max_radius + self.skin_m);
-        let cells = CellList::build(grid, &spheres.position);
+        let cells = CellList::build(grid, spheres);
         // Runs of whole tablets, each searched into one vector and sorted by
         // key (runs in tablet order, so the concatenation is sorted).
         let runs: Vec<Vec<[u32; 2]>> = (0..tablet_count.div_ceil(TABLETS_PER_SEARCH))

@@ -2,7 +2,7 @@
 //! [`crate::rigid`], run as two parallel passes per step.
 //!
 //! 1. The tablet pass, per tablet: the loads of the last force pass summed
-//!    in a fixed order (its pairs in pair order, then its spheres' wall
+//!    in a fixed order (its tablet pairs by partner, then its spheres' wall
 //!    contacts in sphere order, then nothing else), the second half kick of
 //!    the previous step, the first half kick of this one (`v += F/m dt/2`,
 //!    `L += T dt/2`, applied twice as two separate updates, so the result is
@@ -10,14 +10,17 @@
 //!    rotor, angular velocity), the tablet's sphere centres, and whether one
 //!    of them has moved more than half the Verlet skin since the last build.
 //! 2. The force pass: every listed sphere pair and every sphere within the
-//!    skin of a wall at the last build, each writing its own record and
-//!    updating its own history.
+//!    skin of a wall at the last build, each updating its own history; the
+//!    contacts of a tablet pair are summed, in pair order, into one record
+//!    for the pair, and each wall candidate writes its own.
 //!
 //! Between them, the neighbour list is rebuilt when the tablet pass asked for
-//! it. A run of steps ends with a last sum of loads and second half kick, so
-//! the state between calls is the full step's. Every sum is taken in an order
-//! that does not depend on how the work was split, so the results are the
-//! same for any number of threads.
+//! it. The steps keep the tablets in the internal order of [`crate::order`]
+//! (renewed on a schedule of step counts) and put them back in the public
+//! order when a run of steps ends. A run of steps ends with a last sum of
+//! loads and second half kick, so the state between calls is the full
+//! step's. Every sum is taken in an order that does not depend on how the
+//! work was split, so the results are the same for any number of threads.
 
 use glam::{DMat3, DQuat, DVec3};
 use rayon::prelude::*;
@@ -131,9 +134,9 @@ impl Simulation {
         if steps == 0 {
             return;
         }
+        self.enter_internal_order();
         // Inside one scope the passes run on the pool's own threads, instead
         // of each pass being handed over to the pool from outside.
-        self.enter_internal_order();
         rayon::scope(|_| {
             let mut loads = Loads::Stored;
             for _ in 0..steps {
@@ -661,8 +664,8 @@ impl PairChunk<'_> {
         let contact = |k: usize, shear: &mut ContactHistory| {
             touching_pair_contact(pairs[k], shear, spheres, tablets, law, dt_s)
         };
-        // Two contacts per round, so that the chains of dependent square
-        // roots of one overlap with the other's; added in hit order.
+        // Several contacts per round, so that their chains of dependent
+        // square roots overlap; added to the records in hit order.
         let mut rounds = hits[..count].chunks_exact(CONTACTS_PER_ROUND);
         for round in &mut rounds {
             let mut shear: [ContactHistory; CONTACTS_PER_ROUND] =
