@@ -233,9 +233,9 @@ fn summary(config: &StudyConfig, setup: &SimulationSetup, sim: &Simulation) -> S
 /// 2 threads, sphere-steps per second, at the study's stiffness (time step
 /// 1e-6 s: few contacts begin or end per step, the lists are rebuilt every
 /// few thousand steps) and at the quick preset's (2.5e-5 s: softer, deeper
-/// contacts and a rebuild every ~50 steps). Measured in docs/performance.md
+/// contacts, lists rebuilt every ~20 steps). Measured in docs/performance.md
 /// (`bench/dem-vs-liggghts/run.sh`, and the default study's diagnostics).
-const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 5.1e7), (1e-3, 1.85e7)];
+const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 5.1e7), (1e-3, 2.2e7)];
 
 /// The reference throughput for a stiffness factor: the measured one
 /// nearest on a log scale.
