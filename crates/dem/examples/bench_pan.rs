@@ -211,7 +211,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mut dem = DemConfig::default();
     if let Some(skin) = options.skin {
-        dem.skin_fraction = skin;
+        dem.skin_fraction = Some(skin);
     }
     let setup = SimulationSetup::single_shape(shape, count, pan, materials, dem, 1);
     let mut timed = setup.clone();
@@ -237,7 +237,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let (Some(skin), Some(_)) = (options.skin, cached) {
         // A read bed keeps its own skin unless told otherwise.
         let max_radius = sim.spheres.radius.iter().copied().fold(0.0, f64::max);
-        sim.dem.skin_fraction = skin;
+        sim.dem.skin_fraction = Some(skin);
         sim.neighbours.skin_m = skin * max_radius;
     }
     sim.start_rotation();

@@ -13,6 +13,7 @@
 
 use crate::error::DemError;
 use crate::simulation::{ContactLaws, Simulation, SimulationSetup, Stage};
+use crate::state::ShapeTemplate;
 
 /// The largest factor on the moduli in one step of the stiffness ramp.
 pub const STIFFNESS_STEP: f64 = 10.0;
@@ -49,6 +50,7 @@ impl Simulation {
         self.laws = ContactLaws::of(setup, to);
         self.dt_s = setup.dem.time_step();
         self.dem = setup.dem;
+        self.adopt_skin();
         self.time_scales = time_scales;
         self.pan.target_omega_rad_s = setup.pan.omega_rad_s();
         if to < from {
@@ -56,6 +58,21 @@ impl Simulation {
         }
         self.prepare();
         Ok(())
+    }
+
+    /// Takes the skin of the current DEM settings (it may depend on the
+    /// time step); the next step rebuilds the lists with it.
+    fn adopt_skin(&mut self) {
+        let max_radius = self
+            .shapes
+            .iter()
+            .map(ShapeTemplate::max_radius_m)
+            .fold(0.0, f64::max);
+        let skin_m = self.dem.skin() * max_radius;
+        if skin_m != self.neighbours.skin_m {
+            self.neighbours.skin_m = skin_m;
+            self.neighbours.reference.clear();
+        }
     }
 
     /// Settles at the current laws and time step: at least

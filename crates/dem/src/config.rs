@@ -151,6 +151,13 @@ impl Default for SettleConfig {
     }
 }
 
+/// The default skin fraction at time steps up to [`SMALL_STEP_LIMIT_S`].
+pub const SMALL_STEP_SKIN_FRACTION: f64 = 0.2;
+/// The default skin fraction at longer time steps.
+pub const LARGE_STEP_SKIN_FRACTION: f64 = 0.4;
+/// The longest time step given the thin default skin, s.
+pub const SMALL_STEP_LIMIT_S: f64 = 5e-6;
+
 /// Time stepping and output.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -168,8 +175,9 @@ pub struct DemConfig {
     /// Largest allowed time step as a fraction of the Rayleigh time.
     pub max_rayleigh_fraction: f64,
     /// Verlet skin of the neighbour list, as a fraction of the largest
-    /// sphere radius.
-    pub skin_fraction: f64,
+    /// sphere radius; default from the time step (see
+    /// [`DemConfig::skin`]). Changes the speed only, never the trajectory.
+    pub skin_fraction: Option<f64>,
     /// Which part of the tangential force the Coulomb limit caps:
     /// `spring` (default, LIGGGHTS 3.x as in the study) or `total` (LAMMPS
     /// `gran/hertz/history`); see [`crate::contact`].
@@ -187,7 +195,7 @@ impl Default for DemConfig {
             stiffness_scale: None,
             output_interval_s: 0.05,
             max_rayleigh_fraction: crate::timestep::DEFAULT_RAYLEIGH_FRACTION,
-            skin_fraction: 0.2,
+            skin_fraction: None,
             tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),
         }
@@ -202,6 +210,21 @@ impl DemConfig {
     /// The rotating time in force, s.
     pub fn duration(&self) -> f64 {
         self.duration_s.unwrap_or(self.preset.duration_s())
+    }
+    /// The Verlet skin in force, as a fraction of the largest sphere
+    /// radius: `skin_fraction`, else [`SMALL_STEP_SKIN_FRACTION`] at time
+    /// steps up to [`SMALL_STEP_LIMIT_S`] (the study's 1e-6 s: the lists
+    /// live thousands of steps, a thin skin lists fewer pairs) and
+    /// [`LARGE_STEP_SKIN_FRACTION`] above (the quick preset's 2.5e-5 s: the
+    /// rotating bed crosses a thin skin in ~20 steps, and a thicker one
+    /// saves rebuilds). Measured in docs/performance.md.
+    pub fn skin(&self) -> f64 {
+        self.skin_fraction
+            .unwrap_or(if self.time_step() <= SMALL_STEP_LIMIT_S {
+                SMALL_STEP_SKIN_FRACTION
+            } else {
+                LARGE_STEP_SKIN_FRACTION
+            })
     }
     /// The stiffness factor in force.
     pub fn stiffness(&self) -> f64 {

@@ -223,7 +223,7 @@ impl Simulation {
             shapes: setup.shapes.clone(),
             tablets: Tablets::default(),
             spheres: Spheres::default(),
-            neighbours: NeighbourList::new(setup.dem.skin_fraction * max_radius),
+            neighbours: NeighbourList::new(setup.dem.skin() * max_radius),
             wall_history: Vec::new(),
             internal_order: Vec::new(),
             pan: Pan::from_config(&setup.pan),

@@ -119,7 +119,7 @@ fn check_dem(dem: &DemConfig) -> Result<(), DemError> {
     )?;
     in_range(
         "dem.skin_fraction",
-        dem.skin_fraction,
+        dem.skin(),
         0.01,
         2.0,
         "0.01 <= skin <= 2",

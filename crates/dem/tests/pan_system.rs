@@ -530,7 +530,7 @@ fn deepest_overlap(sim: &mut Simulation, overlap: impl Fn(&Simulation) -> f64) -
 fn the_trajectory_does_not_depend_on_the_skin() {
     let run_with = |skin_fraction| {
         let dem = DemConfig {
-            skin_fraction,
+            skin_fraction: Some(skin_fraction),
             ..DemConfig::default()
         };
         let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
