@@ -362,8 +362,18 @@ fn settled_bed_carries_over_to_a_stiffer_contact() {
     let mut stiff = setup.clone();
     stiff.dem.stiffness_scale = Some(0.1);
     stiff.dem.time_step_s = Some(2.5e-6);
+    let max_radius = sim.spheres.radius.iter().copied().fold(0.0, f64::max);
+    let quick_skin = sim.neighbours.skin_m;
     sim.carry_over(&stiff, &mut |_| {}).expect("carries over");
     assert_eq!(sim.dt_s, 2.5e-6);
+    // The default skin follows the time step: 0.4 radii at 2.5e-5 s, 0.2
+    // at 2.5e-6 s (docs/config.md).
+    assert!(
+        (quick_skin / max_radius - 0.4).abs() < 1e-12,
+        "{quick_skin}"
+    );
+    let skin = sim.neighbours.skin_m;
+    assert!((skin / max_radius - 0.2).abs() < 1e-12, "{skin}");
     let hard = sim.diagnostics().max_overlap_ratio;
     assert!(hard < soft / 10.0, "overlap {soft} -> {hard}");
     assert!(sim.all_inside(1e-4));
