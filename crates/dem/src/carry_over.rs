@@ -12,8 +12,7 @@
 //! `dem.settle.max_time_s` per step).
 
 use crate::error::DemError;
-use crate::simulation::{ContactLaws, Simulation, SimulationSetup, Stage};
-use crate::state::ShapeTemplate;
+use crate::simulation::{skin_m, ContactLaws, Simulation, SimulationSetup, Stage};
 
 /// The largest factor on the moduli in one step of the stiffness ramp.
 pub const STIFFNESS_STEP: f64 = 10.0;
@@ -63,12 +62,7 @@ impl Simulation {
     /// Takes the skin of the current DEM settings (it may depend on the
     /// time step); the next step rebuilds the lists with it.
     fn adopt_skin(&mut self) {
-        let max_radius = self
-            .shapes
-            .iter()
-            .map(ShapeTemplate::max_radius_m)
-            .fold(0.0, f64::max);
-        let skin_m = self.dem.skin() * max_radius;
+        let skin_m = skin_m(&self.dem, &self.shapes);
         if skin_m != self.neighbours.skin_m {
             self.neighbours.skin_m = skin_m;
             self.neighbours.reference.clear();

@@ -321,7 +321,7 @@ fn running_sum(start: &mut [u32]) {
 }
 
 /// The smallest box holding all `points`.
-fn bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
+pub(crate) fn bounding_box(points: &[DVec3]) -> (DVec3, DVec3) {
     points.iter().fold(
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
         |(low, high), &p| (low.min(p), high.max(p)),

@@ -9,7 +9,7 @@
 
 use glam::DVec3;
 
-use crate::neighbour::ContactHistory;
+use crate::neighbour::{bounding_box, ContactHistory};
 use crate::simulation::Simulation;
 use crate::state::{Spheres, Tablets};
 
@@ -19,9 +19,7 @@ const BITS_PER_AXIS: u32 = 10;
 /// The tablets sorted along a Morton curve of their centres of mass over
 /// cells of `cell_m`: entry `r` is the tablet to put at index `r`.
 pub fn morton_order(position: &[DVec3], cell_m: f64) -> Vec<u32> {
-    let low = position
-        .iter()
-        .fold(DVec3::splat(f64::INFINITY), |low, &p| low.min(p));
+    let (low, _) = bounding_box(position);
     let limit = f64::from((1u32 << BITS_PER_AXIS) - 1);
     let mut keyed: Vec<(u32, u32)> = position
         .iter()
@@ -184,8 +182,7 @@ impl Simulation {
         let extent = self
             .shapes
             .iter()
-            .flat_map(|shape| shape.sphere_offsets.iter().zip(&shape.sphere_radii))
-            .map(|(offset, radius)| offset.length() + radius)
+            .map(|shape| shape.bounding_radius_m)
             .fold(0.0, f64::max);
         2.0 * extent.max(f64::MIN_POSITIVE)
     }

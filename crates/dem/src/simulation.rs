@@ -208,22 +208,27 @@ pub struct Simulation {
     pub(crate) scratch: StepScratch,
 }
 
+/// The Verlet skin of `dem` for tablets of `shapes`: its fraction of the
+/// largest sphere radius, m.
+pub(crate) fn skin_m(dem: &DemConfig, shapes: &[ShapeTemplate]) -> f64 {
+    let max_radius = shapes
+        .iter()
+        .map(ShapeTemplate::max_radius_m)
+        .fold(0.0, f64::max);
+    dem.skin() * max_radius
+}
+
 impl Simulation {
     /// Validates `setup` and makes an empty pan (tablets come with
     /// [`Simulation::fill`] or [`Simulation::add_tablet`]).
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
         let laws = ContactLaws::of(setup, setup.dem.stiffness());
-        let max_radius = setup
-            .shapes
-            .iter()
-            .map(ShapeTemplate::max_radius_m)
-            .fold(0.0, f64::max);
         Ok(Simulation {
             shapes: setup.shapes.clone(),
             tablets: Tablets::default(),
             spheres: Spheres::default(),
-            neighbours: NeighbourList::new(setup.dem.skin() * max_radius),
+            neighbours: NeighbourList::new(skin_m(&setup.dem, &setup.shapes)),
             wall_history: Vec::new(),
             internal_order: Vec::new(),
             pan: Pan::from_config(&setup.pan),
