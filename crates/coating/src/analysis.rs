@@ -23,21 +23,12 @@ pub fn relative_standard_deviation(thickness_m: &[f64], areas_m2: &[f64]) -> f64
     (spread / total).sqrt() / mean
 }
 
-/// The average tablet, Eq. 19: h_j = (1/N) sum_i h_ij, the mean over the
-/// `tablets` (each a thickness per triangle, all of one shape) of triangle j.
-pub fn average_tablet<'a>(tablets: impl IntoIterator<Item = &'a [f64]>) -> Vec<f64> {
-    let mut sum: Vec<f64> = Vec::new();
-    let mut count = 0usize;
-    for thickness in tablets {
-        if sum.is_empty() {
-            sum = vec![0.0; thickness.len()];
-        }
-        for (s, h) in sum.iter_mut().zip(thickness) {
-            *s += h;
-        }
-        count += 1;
-    }
-    sum.iter().map(|s| s / count as f64).collect()
+/// The average tablet, Eq. 19: h_j = (1/N) sum_i h_ij, from the sums over
+/// the N tablets of one shape of each triangle's thickness (the coater keeps
+/// these sums as it deposits, so the average costs one pass over one
+/// tablet's triangles, not over every tablet's). `count` 0 gives the sums.
+pub fn average_tablet(sums_m: &[f64], count: usize) -> Vec<f64> {
+    sums_m.iter().map(|s| s / count.max(1) as f64).collect()
 }
 
 /// Mean thickness on the cap and on the band of a tablet, Eqs. 20 and 21:
@@ -97,26 +88,49 @@ pub fn coefficient_of_variation(values: &[f64]) -> f64 {
     variance.sqrt() / mean
 }
 
-/// The visits of a tablet to the spray zone: each run of consecutive frames
-/// in which it received coating (Section 1's "coating trial"), as
-/// (first frame, number of frames).
-pub fn visits(in_zone: &[bool]) -> Vec<(usize, usize)> {
-    let mut runs = Vec::new();
-    let mut start = None;
-    for (frame, &inside) in in_zone.iter().enumerate() {
-        match (inside, start) {
-            (true, None) => start = Some(frame),
-            (false, Some(first)) => {
-                runs.push((first, frame - first));
-                start = None;
-            }
-            _ => {}
+/// The visits of tablets to the spray zone, counted frame by frame: a visit
+/// is a run of consecutive frames in which the tablet received coating
+/// (Section 1's "coating trial").
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VisitTally {
+    in_zone: Vec<bool>,
+    visits: Vec<u32>,
+    frames_in_zone: Vec<u32>,
+}
+
+impl VisitTally {
+    /// A tally of `tablets` tablets, none in the zone yet.
+    pub fn new(tablets: usize) -> Self {
+        VisitTally {
+            in_zone: vec![false; tablets],
+            visits: vec![0; tablets],
+            frames_in_zone: vec![0; tablets],
         }
     }
-    if let Some(first) = start {
-        runs.push((first, in_zone.len() - first));
+
+    /// The next frame: `coated` lists the tablets that received coating in
+    /// it (each once). A tablet not coated in the last frame begins a visit.
+    pub fn record_frame(&mut self, coated: &[usize]) {
+        let mut now = vec![false; self.in_zone.len()];
+        for &tablet in coated {
+            now[tablet] = true;
+            self.frames_in_zone[tablet] += 1;
+            if !self.in_zone[tablet] {
+                self.visits[tablet] += 1;
+            }
+        }
+        self.in_zone = now;
     }
-    runs
+
+    /// Visits of `tablet` so far.
+    pub fn visits(&self, tablet: usize) -> u32 {
+        self.visits[tablet]
+    }
+
+    /// Frames `tablet` spent in the zone so far.
+    pub fn frames_in_zone(&self, tablet: usize) -> u32 {
+        self.frames_in_zone[tablet]
+    }
 }
 
 /// Thickness increment of Eq. 18: h = n V_p dt / A for `pixels` pixels of
@@ -268,4 +282,115 @@ pub fn rsd_cap_band_stderr(alpha: f64, beta: f64, alpha_stderr: f64) -> f64 {
     let slope =
         (rsd_cap_band(alpha + step, beta) - rsd_cap_band(alpha - step, beta)) / (2.0 * step);
     slope.abs() * alpha_stderr
+}
+
+/// The alpha on one side of alpha = beta at which Eq. 12 equals `level`
+/// (`above`: alpha > beta), found by bisection between 0.3 and 6 (the RSD
+/// grows monotonically away from the diagonal); `None` when the level is
+/// not reached there or the alpha falls outside 0.5..=2.6 (the range of the
+/// study's Fig. 1). Draws the iso-RSD contours of Fig. 1.
+pub fn alpha_at_rsd(beta: f64, level: f64, above: bool) -> Option<f64> {
+    let (mut lo, mut hi) = if above { (beta, 6.0) } else { (0.3, beta) };
+    let f = |a: f64| rsd_cap_band(a, beta) - level;
+    if f(if above { hi } else { lo }) < 0.0 {
+        return None;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let inside = f(mid) < 0.0;
+        if inside == above {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let a = 0.5 * (lo + hi);
+    (0.5..=2.6).contains(&a).then_some(a)
+}
+
+/// A power law `y = a t^b`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PowerLaw {
+    /// Prefactor a.
+    pub prefactor: f64,
+    /// Exponent b (about -0.5 for the inter-tablet CoV of random coating
+    /// trials).
+    pub exponent: f64,
+}
+
+/// Fits `y = a t^b` to the points with positive, finite t and y (least
+/// squares on the logarithms); `None` with fewer than three such points or
+/// a single t.
+pub fn fit_power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
+    let logs: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(t, y)| *t > 0.0 && *y > 0.0 && t.is_finite() && y.is_finite())
+        .map(|(t, y)| (t.ln(), y.ln()))
+        .collect();
+    if logs.len() < 3 {
+        return None;
+    }
+    let n = logs.len() as f64;
+    let (sx, sy) = logs
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    let (mx, my) = (sx / n, sy / n);
+    let sxx: f64 = logs.iter().map(|(x, _)| (x - mx).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let exponent = sxy / sxx;
+    Some(PowerLaw {
+        prefactor: (my - exponent * mx).exp(),
+        exponent,
+    })
+}
+
+/// One sampled value of a ratio: at `x` (a spray angle), the ratio and its
+/// standard error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatioPoint {
+    /// Where it was sampled.
+    pub x: f64,
+    /// The ratio (mu_c / mu_b).
+    pub ratio: f64,
+    /// Its standard error.
+    pub stderr: f64,
+}
+
+/// Where a sampled ratio crosses 1, and the standard uncertainty of that x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitCrossing {
+    /// The interpolated x.
+    pub x: f64,
+    /// Its standard uncertainty, from the two neighbours' standard errors.
+    pub x_stderr: f64,
+}
+
+/// Every crossing of `ratio = 1` between neighbouring points (sorted by x),
+/// by linear interpolation; the uncertainty is the interpolated ratio's
+/// standard error, sqrt((1-t)^2 s_a^2 + t^2 s_b^2), over the slope. A point
+/// exactly at 1 is counted once, by the interval it ends.
+pub fn unit_crossings(points: &[RatioPoint]) -> Vec<UnitCrossing> {
+    points
+        .windows(2)
+        .filter_map(|w| {
+            let (a, b) = (&w[0], &w[1]);
+            let (da, db) = (a.ratio - 1.0, b.ratio - 1.0);
+            let crosses = da * db < 0.0 || (db == 0.0 && da != 0.0);
+            if !(da.is_finite() && db.is_finite() && crosses) {
+                return None;
+            }
+            let t = da / (da - db);
+            let span = b.x - a.x;
+            let slope = (b.ratio - a.ratio) / span;
+            let sigma =
+                ((1.0 - t).powi(2) * a.stderr.powi(2) + t.powi(2) * b.stderr.powi(2)).sqrt();
+            Some(UnitCrossing {
+                x: a.x + t * span,
+                x_stderr: sigma / slope.abs(),
+            })
+        })
+        .collect()
 }

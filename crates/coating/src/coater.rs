@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use pancoat_geometry::Pose;
+use pancoat_geometry::{Pose, Surface};
 use pancoat_trajectory::PanRecord;
 use rayon::prelude::*;
 
@@ -21,7 +21,7 @@ use crate::results::{
 };
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
-use crate::setup::{Projection, SprayGeometry, SpraySetup};
+use crate::setup::{SprayGeometry, SpraySetup};
 use crate::view::View;
 use crate::zone::ZoneGrid;
 use crate::CoatingError;
@@ -65,6 +65,69 @@ struct FrameTally {
     ray_hits: [[u64; 2]; 2],
 }
 
+/// The ray hits of one set-up: per kind of ray and shape, the rays that
+/// met a cap and a band triangle (the m_c and m_b of Eq. 6).
+#[derive(Debug, Clone)]
+struct RayHits {
+    /// Per shape, [cap, band], one list per [`RayKind`] in [`RayKind::ALL`] order.
+    per_kind: [Vec<[u64; 2]>; 2],
+}
+
+impl RayHits {
+    fn new(shapes: usize) -> Self {
+        RayHits {
+            per_kind: [vec![[0; 2]; shapes], vec![[0; 2]; shapes]],
+        }
+    }
+
+    /// [cap, band] hits of `kind` on `shape`.
+    fn cap_band(&self, kind: RayKind, shape: usize) -> [u64; 2] {
+        self.per_kind[kind as usize][shape]
+    }
+
+    /// Counts every hit of `hits` (rays of `kind`) on its tablet's shape and
+    /// surface.
+    fn tally(&mut self, scene: &Scene, kind: RayKind, hits: &[Option<TabletHit>]) {
+        for hit in hits.iter().flatten() {
+            let shape = scene.tablet_shapes[hit.tablet as usize] as usize;
+            let surface = if scene.shapes[shape].is_cap[hit.triangle as usize] {
+                Surface::Cap
+            } else {
+                Surface::Band
+            };
+            let counts = &mut self.per_kind[kind as usize][shape];
+            match surface {
+                Surface::Cap => counts[0] += 1,
+                Surface::Band => counts[1] += 1,
+            }
+        }
+    }
+}
+
+/// A shape's ratios at one time (Eqs. 4, 6, 9, 12, 19-21), from the sums so
+/// far.
+#[derive(Debug, Clone, Copy)]
+struct ShapeRatios {
+    /// beta (Eq. 11).
+    beta: f64,
+    /// mu_c / mu_b.
+    thickness_ratio: f64,
+    /// alpha (Eq. 4).
+    projected_area_ratio: f64,
+    /// [cap, band] ray hits per [`RayKind`] in [`RayKind::ALL`] order.
+    hits: [[u64; 2]; 2],
+    /// m_c / m_b (Eq. 6) per kind of ray.
+    sample_ratios: [f64; 2],
+    /// Eq. 9 of the average tablet.
+    rsd_average_tablet: f64,
+    /// Eq. 12.
+    rsd_cap_band: f64,
+    /// CoV of the tablets' coating volumes.
+    inter_tablet_cov: f64,
+    /// Coating on the shape's tablets, m^3.
+    coating_volume_m3: f64,
+}
+
 /// The running state of one spray set-up.
 #[derive(Debug)]
 struct SetupState {
@@ -78,11 +141,8 @@ struct SetupState {
     /// Per shape, sum over its tablets of h_ij (N times Eq. 19's h_j).
     shape_sums_m: Vec<Vec<f64>>,
     tablet_volume_m3: Vec<f64>,
-    tablet_in_zone: Vec<bool>,
-    tablet_visits: Vec<u32>,
-    tablet_frames_in_zone: Vec<u32>,
-    /// [kind][shape] = [cap, band] ray hits.
-    hits: [Vec<[u64; 2]>; 2],
+    visits: analysis::VisitTally,
+    hits: RayHits,
     deposited_m3: f64,
     sprayed_m3: f64,
     missed_m3: f64,
@@ -220,7 +280,7 @@ impl Coater {
     }
 
     /// Renders the ID image of set-up `setup` for `poses` without depositing
-    /// (for inspection, e.g. [`crate::image::write_id_png`]).
+    /// (for inspection, e.g. [`crate::id_png::write_id_png`]).
     pub fn id_image(
         &self,
         setup: usize,
@@ -273,7 +333,6 @@ impl SetupState {
             setup.pixels_down(),
         );
         let tablets = scene.tablet_count();
-        let per_shape_hits = vec![[0u64; 2]; scene.shapes.len()];
         SetupState {
             buffer: IdBuffer::new(grid.width, grid.height),
             grid,
@@ -287,10 +346,8 @@ impl SetupState {
                 .map(|s| vec![0.0; s.triangle_count()])
                 .collect(),
             tablet_volume_m3: vec![0.0; tablets],
-            tablet_in_zone: vec![false; tablets],
-            tablet_visits: vec![0; tablets],
-            tablet_frames_in_zone: vec![0; tablets],
-            hits: [per_shape_hits.clone(), per_shape_hits],
+            visits: analysis::VisitTally::new(tablets),
+            hits: RayHits::new(scene.shapes.len()),
             deposited_m3: 0.0,
             sprayed_m3: 0.0,
             missed_m3: 0.0,
@@ -316,8 +373,8 @@ impl SetupState {
 
     fn image_view(&self, bed_distance_m: Option<f64>) -> Option<View> {
         match self.setup.image_projection {
-            Projection::Orthographic => Some(View::Orthographic(self.geometry)),
-            Projection::Perspective => bed_distance_m.map(|d| View::Perspective(self.geometry, d)),
+            RayKind::Cylinder => Some(View::Orthographic(self.geometry)),
+            RayKind::Cone => bed_distance_m.map(|d| View::Perspective(self.geometry, d)),
         }
     }
 
@@ -357,14 +414,17 @@ impl SetupState {
             context.options.frame_interval_s,
             context.main,
         );
-        self.update_visits(&in_zone);
+        self.visits.record_frame(&in_zone);
         let counted = Instant::now();
-        let hits_before = [self.hits[0][context.main], self.hits[1][context.main]];
+        let hits_before = RayKind::ALL.map(|kind| self.hits.cap_band(kind, context.main));
         self.sample_rays(scene, poses, context.frame, bed);
         let traced = Instant::now();
-        let ray_hits = [0, 1].map(|k| {
-            let now = self.hits[k][context.main];
-            [now[0] - hits_before[k][0], now[1] - hits_before[k][1]]
+        let ray_hits = RayKind::ALL.map(|kind| {
+            let (now, before) = (
+                self.hits.cap_band(kind, context.main),
+                hits_before[kind as usize],
+            );
+            [now[0] - before[0], now[1] - before[1]]
         });
         let clearance = frame_clearance(
             &self.geometry,
@@ -436,18 +496,6 @@ impl SetupState {
         (cap, band, in_zone)
     }
 
-    fn update_visits(&mut self, in_zone: &[usize]) {
-        let mut now = vec![false; self.tablet_in_zone.len()];
-        for &tablet in in_zone {
-            now[tablet] = true;
-            self.tablet_frames_in_zone[tablet] += 1;
-            if !self.tablet_in_zone[tablet] {
-                self.tablet_visits[tablet] += 1;
-            }
-        }
-        self.tablet_in_zone = now;
-    }
-
     /// Casts `rays_per_frame` rays of each kind (seeded per set-up and frame).
     fn sample_rays(&mut self, scene: &Scene, poses: &[Pose], frame: usize, bed: Option<f64>) {
         let count = self.setup.rays_per_frame as usize;
@@ -455,7 +503,7 @@ impl SetupState {
             return;
         }
         let (a, b) = (self.geometry.semi_major_m, self.geometry.semi_minor_m);
-        for (k, kind) in [RayKind::Cylinder, RayKind::Cone].into_iter().enumerate() {
+        for (k, kind) in RayKind::ALL.into_iter().enumerate() {
             let view = match kind {
                 RayKind::Cylinder => View::Orthographic(self.geometry),
                 RayKind::Cone => match bed {
@@ -466,33 +514,21 @@ impl SetupState {
             let mut rng = SplitMix64::for_stream(self.setup.seed, 2 * frame as u64 + k as u64);
             let points = random_zone_points(&mut rng, count, a, b);
             let hits = trace_zone_rays(&view, scene, poses, &points);
-            self.tally(scene, k, &hits);
-        }
-    }
-
-    fn tally(&mut self, scene: &Scene, kind: usize, hits: &[Option<TabletHit>]) {
-        for hit in hits.iter().flatten() {
-            let shape_index = scene.tablet_shapes[hit.tablet as usize] as usize;
-            let side = if scene.shapes[shape_index].is_cap[hit.triangle as usize] {
-                0
-            } else {
-                1
-            };
-            self.hits[kind][shape_index][side] += 1;
+            self.hits.tally(scene, kind, &hits);
         }
     }
 
     fn record(&mut self, context: &FrameContext, tally: FrameTally) {
-        let summary = self.summary(context.scene, context.main, context.main_tablets, None);
+        let ratios = self.ratios(context.scene, context.main, context.main_tablets);
         let s = &mut self.series;
         s.time_s.push(context.time_s);
-        s.thickness_ratio.push(summary.thickness_ratio);
-        s.projected_area_ratio.push(summary.projected_area_ratio);
-        s.sample_ratio_cylinder.push(summary.sample_ratio_cylinder);
-        s.sample_ratio_cone.push(summary.sample_ratio_cone);
-        s.rsd_average_tablet.push(summary.rsd_average_tablet);
-        s.rsd_cap_band.push(summary.rsd_cap_band);
-        s.inter_tablet_cov.push(summary.inter_tablet_cov);
+        s.thickness_ratio.push(ratios.thickness_ratio);
+        s.projected_area_ratio.push(ratios.projected_area_ratio);
+        s.sample_ratio_cylinder.push(ratios.sample_ratios[0]);
+        s.sample_ratio_cone.push(ratios.sample_ratios[1]);
+        s.rsd_average_tablet.push(ratios.rsd_average_tablet);
+        s.rsd_cap_band.push(ratios.rsd_cap_band);
+        s.inter_tablet_cov.push(ratios.inter_tablet_cov);
         s.deposited_volume_m3.push(self.deposited_m3);
         s.sprayed_volume_m3.push(self.sprayed_m3);
         s.missed_volume_m3.push(self.missed_m3);
@@ -512,20 +548,11 @@ impl SetupState {
         (0..scene.tablet_count()).filter(move |&t| scene.tablet_shapes[t] as usize == shape)
     }
 
-    /// The summary of shape `shape` (with the frame interval `dt_s`, also the
-    /// per-tablet RSD and visit statistics, which cost a pass over every triangle).
-    fn summary(
-        &self,
-        scene: &Scene,
-        shape: usize,
-        tablets: usize,
-        dt_s: Option<f64>,
-    ) -> ShapeSummary {
+    /// The ratios of shape `shape` (its `tablets` tablets) so far: what the
+    /// time series follows frame by frame.
+    fn ratios(&self, scene: &Scene, shape: usize, tablets: usize) -> ShapeRatios {
         let model = &scene.shapes[shape];
-        let average: Vec<f64> = self.shape_sums_m[shape]
-            .iter()
-            .map(|s| s / tablets.max(1) as f64)
-            .collect();
+        let average = analysis::average_tablet(&self.shape_sums_m[shape], tablets);
         let (cap_mean, band_mean) =
             analysis::cap_band_means(&average, &model.triangle_areas_m2, &model.is_cap);
         let beta = model.beta();
@@ -534,57 +561,59 @@ impl SetupState {
         let volumes: Vec<f64> = Self::tablets_of(scene, shape)
             .map(|t| self.tablet_volume_m3[t])
             .collect();
-        let [cylinder, cone] = [&self.hits[0][shape], &self.hits[1][shape]]
-            .map(|h| analysis::sample_ratio(h[0], h[1]));
-        let mut summary = ShapeSummary {
-            shape: model.name.clone(),
-            tablets,
-            cap_band_area_ratio: beta,
+        let hits = RayKind::ALL.map(|kind| self.hits.cap_band(kind, shape));
+        ShapeRatios {
+            beta,
             thickness_ratio: ratio,
             projected_area_ratio: alpha,
-            sample_ratio_cylinder: cylinder,
-            sample_ratio_cone: cone,
-            normalised_sample_ratio_cylinder: analysis::normalised_sample_ratio(cylinder, beta),
-            normalised_sample_ratio_cone: analysis::normalised_sample_ratio(cone, beta),
-            cylinder_hits_cap_band: self.hits[0][shape],
-            cone_hits_cap_band: self.hits[1][shape],
+            hits,
+            sample_ratios: hits.map(|h| analysis::sample_ratio(h[0], h[1])),
             rsd_average_tablet: analysis::relative_standard_deviation(
                 &average,
                 &model.triangle_areas_m2,
             ),
             rsd_cap_band: analysis::rsd_cap_band(alpha, beta),
             inter_tablet_cov: analysis::coefficient_of_variation(&volumes),
-            mean_intra_tablet_rsd: f64::NAN,
             coating_volume_m3: volumes.iter().sum(),
-            mean_visits_per_tablet: f64::NAN,
-            mean_time_per_visit_s: f64::NAN,
-        };
-        if let Some(dt_s) = dt_s {
-            self.add_tablet_statistics(scene, shape, dt_s, &mut summary);
         }
-        summary
     }
 
-    fn add_tablet_statistics(
-        &self,
-        scene: &Scene,
-        shape: usize,
-        dt_s: f64,
-        summary: &mut ShapeSummary,
-    ) {
+    /// The summary of shape `shape`: its ratios, and the per-tablet RSD and
+    /// visit statistics (a pass over every triangle, so taken once, at the
+    /// end), with the frame interval `dt_s`.
+    fn summary(&self, scene: &Scene, shape: usize, tablets: usize, dt_s: f64) -> ShapeSummary {
+        let r = self.ratios(scene, shape, tablets);
         let rsds: Vec<f64> = Self::tablets_of(scene, shape)
             .map(|t| self.tablet_rsd(scene, t))
             .filter(|r| r.is_finite())
             .collect();
-        summary.mean_intra_tablet_rsd = rsds.iter().sum::<f64>() / rsds.len() as f64;
-        let tablets: Vec<usize> = Self::tablets_of(scene, shape).collect();
-        let visits: u64 = tablets.iter().map(|&t| self.tablet_visits[t] as u64).sum();
-        let frames: u64 = tablets
+        let members: Vec<usize> = Self::tablets_of(scene, shape).collect();
+        let visits: u64 = members.iter().map(|&t| self.visits.visits(t) as u64).sum();
+        let frames: u64 = members
             .iter()
-            .map(|&t| self.tablet_frames_in_zone[t] as u64)
+            .map(|&t| self.visits.frames_in_zone(t) as u64)
             .sum();
-        summary.mean_visits_per_tablet = visits as f64 / tablets.len() as f64;
-        summary.mean_time_per_visit_s = frames as f64 * dt_s / visits as f64;
+        let [cylinder, cone] = r.sample_ratios;
+        ShapeSummary {
+            shape: scene.shapes[shape].name.clone(),
+            tablets,
+            cap_band_area_ratio: r.beta,
+            thickness_ratio: r.thickness_ratio,
+            projected_area_ratio: r.projected_area_ratio,
+            sample_ratio_cylinder: cylinder,
+            sample_ratio_cone: cone,
+            normalised_sample_ratio_cylinder: analysis::normalised_sample_ratio(cylinder, r.beta),
+            normalised_sample_ratio_cone: analysis::normalised_sample_ratio(cone, r.beta),
+            cylinder_hits_cap_band: r.hits[0],
+            cone_hits_cap_band: r.hits[1],
+            rsd_average_tablet: r.rsd_average_tablet,
+            rsd_cap_band: r.rsd_cap_band,
+            inter_tablet_cov: r.inter_tablet_cov,
+            mean_intra_tablet_rsd: rsds.iter().sum::<f64>() / rsds.len() as f64,
+            coating_volume_m3: r.coating_volume_m3,
+            mean_visits_per_tablet: visits as f64 / members.len() as f64,
+            mean_time_per_visit_s: frames as f64 * dt_s / visits as f64,
+        }
     }
 
     fn tablet_rsd(&self, scene: &Scene, tablet: usize) -> f64 {
@@ -597,7 +626,7 @@ impl SetupState {
     fn nozzle_clearance(&self) -> NozzleClearance {
         NozzleClearance::summarise(
             &self.series.frame_clearance,
-            (self.setup.image_projection == Projection::Orthographic)
+            (self.setup.image_projection == RayKind::Cylinder)
                 .then_some(&self.series.frame_pixels_behind_nozzle_plane[..]),
             self.grid.pixels_in_zone,
         )
@@ -658,10 +687,10 @@ impl SetupState {
             counts[k % 4] += 1;
         }
         let half = |a: usize, b: usize| -> Vec<f64> {
-            let n = (counts[a] + counts[b]).max(1) as f64;
-            (0..triangles)
-                .map(|j| (quarters[a][j] + quarters[b][j]) / n)
-                .collect()
+            let sums: Vec<f64> = (0..triangles)
+                .map(|j| quarters[a][j] + quarters[b][j])
+                .collect();
+            analysis::average_tablet(&sums, counts[a] + counts[b])
         };
         let (areas, is_cap) = (&model.triangle_areas_m2, &model.is_cap);
         let (even, odd) = (half(0, 2), half(1, 3));
@@ -693,7 +722,7 @@ impl SetupState {
         let scene = &coater.scene;
         let dt = coater.options.frame_interval_s;
         let per_shape: Vec<ShapeSummary> = (0..scene.shapes.len())
-            .map(|s| self.summary(scene, s, coater.shape_tablet_counts[s], Some(dt)))
+            .map(|s| self.summary(scene, s, coater.shape_tablet_counts[s], dt))
             .collect();
         let main = per_shape[coater.main_shape].clone();
         let main_model = &scene.shapes[coater.main_shape];
@@ -735,10 +764,10 @@ impl SetupState {
                     shape: scene.tablet_shapes[t],
                     volume_m3: self.tablet_volume_m3[t],
                     intra_rsd: self.tablet_rsd(scene, t),
-                    visits: self.tablet_visits[t],
-                    time_in_zone_s: self.tablet_frames_in_zone[t] as f64 * dt,
-                    time_per_visit_s: self.tablet_frames_in_zone[t] as f64 * dt
-                        / self.tablet_visits[t] as f64,
+                    visits: self.visits.visits(t),
+                    time_in_zone_s: self.visits.frames_in_zone(t) as f64 * dt,
+                    time_per_visit_s: self.visits.frames_in_zone(t) as f64 * dt
+                        / self.visits.visits(t) as f64,
                 })
                 .collect(),
         }

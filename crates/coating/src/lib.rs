@@ -34,6 +34,7 @@ pub mod clearance;
 pub mod coater;
 pub mod colour;
 mod error;
+pub mod id_png;
 pub mod image;
 pub mod model;
 pub mod occlusion;
@@ -55,6 +56,6 @@ pub use results::{
     TimeSeries, Uncertainty,
 };
 pub use scene::Scene;
-pub use setup::{Projection, SprayGeometry, SpraySetup, SpraySide, ZoneAxis};
+pub use setup::{RayKind, SprayGeometry, SpraySetup, SpraySide, ZoneAxis};
 pub use view::View;
 pub use zone::ZoneGrid;

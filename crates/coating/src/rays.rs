@@ -16,14 +16,7 @@ use crate::rng::SplitMix64;
 use crate::scene::Scene;
 use crate::view::View;
 
-/// Which spray a ray belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RayKind {
-    /// Parallel to the spray axis (elliptic cylinder).
-    Cylinder,
-    /// From the nozzle (elliptic cone).
-    Cone,
-}
+pub use crate::setup::RayKind;
 
 /// The first thing a ray met.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -19,6 +19,24 @@ pub enum SpraySide {
     Falling,
 }
 
+impl SpraySide {
+    /// Both sides.
+    pub const ALL: [SpraySide; 2] = [SpraySide::Rising, SpraySide::Falling];
+
+    /// Its name in configs and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpraySide::Rising => "rising",
+            SpraySide::Falling => "falling",
+        }
+    }
+
+    /// The side of a name (see [`SpraySide::name`]).
+    pub fn from_name(name: &str) -> Option<SpraySide> {
+        SpraySide::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
 /// How the zone's major axis lies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -30,17 +48,36 @@ pub enum ZoneAxis {
     CrossSection,
 }
 
-/// How the image method projects the bed.
+/// The two sprays of the study's Fig. 4, for the ray sampler and for the
+/// image method alike: rays parallel to the spray direction through the
+/// zone (the elliptic cylinder; the image method then projects the bed
+/// orthographically), or from the nozzle through the zone placed on the bed
+/// (the elliptic cone; a perspective projection). In configs and in
+/// `coating.json` an image method's kind is written `orthographic` or
+/// `perspective`; `cylinder` and `cone` are read as well.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Projection {
-    /// Parallel rays along the spray direction (the study's image method; the
-    /// elliptic cylinder of Fig. 4).
+pub enum RayKind {
+    /// Parallel to the spray axis (elliptic cylinder): the study's image
+    /// method.
     #[default]
-    Orthographic,
-    /// Rays from the nozzle through the pixels of the zone placed on the bed
-    /// (the elliptic cone of Fig. 4).
-    Perspective,
+    #[serde(rename = "orthographic", alias = "cylinder")]
+    Cylinder,
+    /// From the nozzle (elliptic cone).
+    #[serde(rename = "perspective", alias = "cone")]
+    Cone,
+}
+
+impl RayKind {
+    /// Both kinds, cylinder first (the order of every per-kind array).
+    pub const ALL: [RayKind; 2] = [RayKind::Cylinder, RayKind::Cone];
+
+    /// The kind's name: `cylinder` or `cone`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RayKind::Cylinder => "cylinder",
+            RayKind::Cone => "cone",
+        }
+    }
 }
 
 /// One spray set-up, in config units. Every default is the study's.
@@ -71,8 +108,9 @@ pub struct SpraySetup {
     pub rays_per_frame: u32,
     /// Seed of the ray sampler. Default 0.
     pub seed: u64,
-    /// Projection of the image method. Default orthographic (the study's).
-    pub image_projection: Projection,
+    /// The rays of the image method: the elliptic cylinder (orthographic,
+    /// the study's; the default) or the cone (perspective).
+    pub image_projection: RayKind,
     /// Distance from the nozzle to the bed along the spray axis, mm, where the
     /// cone's ellipse is placed. Default none: found per frame as the first
     /// tablet hit by the spray axis (see [`crate::bed`]).
@@ -96,7 +134,7 @@ impl Default for SpraySetup {
             volume_rate_per_pixel_m3_s: 1e-13,
             rays_per_frame: 6,
             seed: 0,
-            image_projection: Projection::Orthographic,
+            image_projection: RayKind::Cylinder,
             bed_distance_mm: None,
             nozzle_clearance_mm: 0.0,
         }
@@ -318,4 +356,29 @@ pub fn distance_to_pan_wall(origin: DVec3, direction: DVec3, pan: &PanRecord) ->
     }
     let t = (-b + disc.sqrt()) / a;
     (t > 0.0).then_some(t)
+}
+
+#[cfg(test)]
+mod names {
+    use super::*;
+
+    #[test]
+    fn sides_and_ray_kinds_read_and_write_their_config_names() {
+        for side in SpraySide::ALL {
+            let json = serde_json::to_string(&side).expect("serialises");
+            assert_eq!(json, format!("\"{}\"", side.name()));
+            assert_eq!(SpraySide::from_name(side.name()), Some(side));
+        }
+        // The image method's kind keeps its written names; the ray names
+        // are read too.
+        let written = RayKind::ALL.map(|k| serde_json::to_string(&k).expect("serialises"));
+        assert_eq!(written, ["\"orthographic\"", "\"perspective\""]);
+        for (text, kind) in [
+            ("\"cylinder\"", RayKind::Cylinder),
+            ("\"cone\"", RayKind::Cone),
+            ("\"perspective\"", RayKind::Cone),
+        ] {
+            assert_eq!(serde_json::from_str::<RayKind>(text).expect("reads"), kind);
+        }
+    }
 }

@@ -18,9 +18,8 @@ fn eq8_and_eq9_on_two_regions() {
 
 #[test]
 fn eq19_to_eq21_average_tablet_and_cap_band_means() {
-    let tablets = [vec![1.0, 2.0, 4.0], vec![3.0, 2.0, 0.0]];
-    let average = average_tablet(tablets.iter().map(|t| t.as_slice()));
-    assert_eq!(average, vec![2.0, 2.0, 2.0]);
+    // Two tablets, [1, 2, 4] and [3, 2, 0]: summed per triangle [4, 4, 4].
+    assert_eq!(average_tablet(&[4.0, 4.0, 4.0], 2), vec![2.0, 2.0, 2.0]);
     let (cap, band) = cap_band_means(&[1.0, 3.0, 5.0], &[1.0, 3.0, 2.0], &[true, true, false]);
     assert!((cap - 2.5).abs() < 1e-15 && (band - 5.0).abs() < 1e-15);
     assert!((thickness_ratio(cap, band) - 0.5).abs() < 1e-15);
@@ -36,12 +35,15 @@ fn eq6_and_eq7_sample_ratios() {
 #[test]
 fn inter_tablet_cov_and_visits() {
     assert!((coefficient_of_variation(&[1.0, 3.0]) - 0.5).abs() < 1e-15);
-    assert_eq!(
-        visits(&[false, true, true, false, true]),
-        vec![(1, 2), (4, 1)]
-    );
-    assert_eq!(visits(&[true, true, true]), vec![(0, 3)]);
-    assert!(visits(&[false, false]).is_empty());
+    // Tablet 0 in the zone in frames 1, 2 and 4: two visits, three frames;
+    // tablet 1 in every frame: one visit; tablet 2 never.
+    let mut tally = VisitTally::new(3);
+    for coated in [&[1][..], &[0, 1], &[1, 0], &[1], &[0, 1]] {
+        tally.record_frame(coated);
+    }
+    assert_eq!((tally.visits(0), tally.frames_in_zone(0)), (2, 3));
+    assert_eq!((tally.visits(1), tally.frames_in_zone(1)), (1, 5));
+    assert_eq!((tally.visits(2), tally.frames_in_zone(2)), (0, 0));
 }
 
 #[test]
@@ -159,4 +161,68 @@ fn batch_means_standard_errors() {
     let expected = (4.0 * 2.0 * 0.1f64.powi(2) / 7.0 / 8.0).sqrt();
     assert!((block_ratio_stderr(&noisy, &band, 2.0, 8) - expected).abs() < 1e-12);
     assert!(block_ratio_stderr(&cap[..4], &band[..4], 2.0, 8).is_nan());
+}
+
+#[test]
+fn power_law_fit_recovers_exponent_and_prefactor() {
+    let points: Vec<(f64, f64)> = (1..50)
+        .map(|i| (i as f64, 0.7 * (i as f64).powf(-0.5)))
+        .collect();
+    let fit = fit_power_law(&points).expect("fits");
+    assert!((fit.exponent + 0.5).abs() < 1e-12 && (fit.prefactor - 0.7).abs() < 1e-12);
+    assert!(fit_power_law(&points[..2]).is_none());
+    // Points at t <= 0 or y <= 0 are left out, not fitted.
+    let mut with_zeros = points.clone();
+    with_zeros.push((0.0, 1.0));
+    with_zeros.push((3.0, 0.0));
+    assert_eq!(fit_power_law(&with_zeros), Some(fit));
+}
+
+#[test]
+fn crossing_of_a_linear_ratio_is_found_with_propagated_uncertainty() {
+    // ratio = 0.8 + 0.005 (theta - 20): crosses 1 at 60 degrees.
+    let points: Vec<RatioPoint> = (0..11)
+        .map(|k| 20.0 + 5.0 * k as f64)
+        .map(|x| RatioPoint {
+            x,
+            ratio: 0.8 + 0.005 * (x - 20.0),
+            stderr: 0.01,
+        })
+        .collect();
+    let found = unit_crossings(&points);
+    assert_eq!(found.len(), 1);
+    assert!((found[0].x - 60.0).abs() < 1e-9);
+    // At a grid point the uncertainty is one standard error over the slope.
+    assert!((found[0].x_stderr - 0.01 / 0.005).abs() < 1e-9);
+    assert!(unit_crossings(&points[..3]).is_empty());
+    // Half-way between two points, the interpolated ratio's standard error
+    // is sqrt(0.25 + 0.25) of theirs.
+    let two = [
+        RatioPoint {
+            x: 0.0,
+            ratio: 0.9,
+            stderr: 0.02,
+        },
+        RatioPoint {
+            x: 10.0,
+            ratio: 1.1,
+            stderr: 0.02,
+        },
+    ];
+    let found = unit_crossings(&two);
+    assert!((found[0].x - 5.0).abs() < 1e-12);
+    assert!((found[0].x_stderr - 0.5f64.sqrt() * 0.02 / 0.02).abs() < 1e-12);
+}
+
+#[test]
+fn iso_rsd_alphas_of_eq12_at_beta_one() {
+    // At beta = 1, Eq. 12 reduces to |alpha - 1| / (alpha + 1): the level L
+    // is reached at alpha = (1 + L) / (1 - L) above and (1 - L) / (1 + L) below.
+    let level = 0.1;
+    let above = alpha_at_rsd(1.0, level, true).expect("reached above");
+    let below = alpha_at_rsd(1.0, level, false).expect("reached below");
+    assert!((above - 1.1 / 0.9).abs() < 1e-12, "{above}");
+    assert!((below - 0.9 / 1.1).abs() < 1e-12, "{below}");
+    // RSD 0.9 would need alpha = 19: outside the plotted range.
+    assert_eq!(alpha_at_rsd(1.0, 0.9, true), None);
 }

@@ -6,11 +6,11 @@ mod common;
 
 use common::*;
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{Projection, SpraySetup};
+use pancoat_coating::{RayKind, SpraySetup};
 
 /// Largest difference between the image's and the rays' cap and band
 /// fractions, in binomial standard errors of the rays, and the fractions.
-fn disagreement(pixels: u32, rays: u32, projection: Projection, frames: usize) -> (f64, f64) {
+fn disagreement(pixels: u32, rays: u32, projection: RayKind, frames: usize) -> (f64, f64) {
     let setup = SpraySetup {
         pixels_across: pixels,
         rays_per_frame: rays,
@@ -30,8 +30,8 @@ fn disagreement(pixels: u32, rays: u32, projection: Projection, frames: usize) -
     image[0] = result.series.frame_cap_pixels.iter().sum();
     image[1] = result.series.frame_band_pixels.iter().sum();
     let hits = match projection {
-        Projection::Orthographic => result.main.cylinder_hits_cap_band,
-        Projection::Perspective => result.main.cone_hits_cap_band,
+        RayKind::Cylinder => result.main.cylinder_hits_cap_band,
+        RayKind::Cone => result.main.cone_hits_cap_band,
     };
     let cast = (rays as usize * frames) as f64;
     let pixels_total = (result.pixels_in_zone as usize * frames) as f64;
@@ -52,7 +52,7 @@ fn disagreement(pixels: u32, rays: u32, projection: Projection, frames: usize) -
 /// the gap is larger in absolute terms.
 #[test]
 fn image_method_and_rays_agree_as_both_grow() {
-    for projection in [Projection::Orthographic, Projection::Perspective] {
+    for projection in [RayKind::Cylinder, RayKind::Cone] {
         let (sigmas, fine_gap) = disagreement(800, 100_000, projection, 3);
         assert!(
             sigmas < 4.0,

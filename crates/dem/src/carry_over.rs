@@ -91,17 +91,15 @@ impl Simulation {
     /// Refuses a set-up whose tablets or pan differ from this bed's.
     fn check_same_bed(&self, setup: &SimulationSetup) -> Result<(), DemError> {
         if !self.pending.is_empty() {
-            return Err(DemError::Setup(format!(
-                "the bed is not filled yet ({} tablets still to insert); save it after settling",
-                self.pending.len()
-            )));
+            return Err(DemError::BedNotFilled {
+                pending: self.pending.len(),
+            });
         }
         if setup.tablet_shapes.len() != self.tablets.len() {
-            return Err(DemError::Setup(format!(
-                "the bed holds {} tablets but the config asks for `tablets.count` = {}; use the bed's count",
-                self.tablets.len(),
-                setup.tablet_shapes.len()
-            )));
+            return Err(DemError::BedCountDiffers {
+                bed: self.tablets.len(),
+                config: setup.tablet_shapes.len(),
+            });
         }
         let same_shapes = setup.shapes.len() == self.shapes.len()
             && setup.shapes.iter().zip(&self.shapes).all(|(a, b)| {
@@ -111,19 +109,16 @@ impl Simulation {
                     && a.principal_moments == b.principal_moments
             });
         if !same_shapes {
-            return Err(DemError::Setup(
-                "the bed's tablets differ from the config's (shape, clump or density); use the `[tablets]` and `materials.tablet.density_kg_m3` the bed was made with".into(),
-            ));
+            return Err(DemError::BedTabletsDiffer);
         }
         let pan = crate::pan::Pan::from_config(&setup.pan);
         if pan.radius_m != self.pan.radius_m || pan.length_m != self.pan.length_m {
-            return Err(DemError::Setup(format!(
-                "the bed was made in a pan of {} x {} mm but the config's is {} x {} mm; use the bed's `pan.radius_mm` and `pan.length_mm`",
-                self.pan.radius_m * 1e3,
-                self.pan.length_m * 1e3,
-                setup.pan.radius_mm,
-                setup.pan.length_mm
-            )));
+            return Err(DemError::BedPanDiffers {
+                bed_radius_mm: self.pan.radius_m * 1e3,
+                bed_length_mm: self.pan.length_m * 1e3,
+                radius_mm: setup.pan.radius_mm,
+                length_mm: setup.pan.length_mm,
+            });
         }
         Ok(())
     }

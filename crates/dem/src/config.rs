@@ -66,6 +66,18 @@ pub struct MaterialsConfig {
     pub tablet_pan: PairCoefficients,
 }
 
+impl MaterialsConfig {
+    /// The tablet and pan materials with both Young's moduli times `scale`
+    /// (shear moduli scale alike, Poisson's ratios unchanged).
+    pub fn scaled(&self, scale: f64) -> (Material, Material) {
+        let scaled = |m: &Material| Material {
+            youngs_modulus_pa: m.youngs_modulus_pa * scale,
+            ..*m
+        };
+        (scaled(&self.tablet), scaled(&self.pan))
+    }
+}
+
 impl Default for MaterialsConfig {
     fn default() -> Self {
         MaterialsConfig {
@@ -91,6 +103,14 @@ pub enum Preset {
 }
 
 impl Preset {
+    /// Every preset.
+    pub const ALL: [Preset; 2] = [Preset::Quick, Preset::Paper];
+
+    /// The preset of a name (see [`Preset::name`]).
+    pub fn from_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
+    }
+
     /// The factor on both Young's moduli in the quick preset.
     pub const QUICK_STIFFNESS_SCALE: f64 = 1e-3;
 
@@ -230,5 +250,20 @@ impl DemConfig {
     pub fn stiffness(&self) -> f64 {
         self.stiffness_scale
             .unwrap_or(self.preset.stiffness_scale())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preset_names_are_their_config_names() {
+        for preset in Preset::ALL {
+            let json = serde_json::to_string(&preset).expect("serialises");
+            assert_eq!(json, format!("\"{}\"", preset.name()));
+            assert_eq!(Preset::from_name(preset.name()), Some(preset));
+        }
+        assert_eq!(Preset::from_name("fast"), None);
     }
 }

@@ -98,16 +98,6 @@ pub fn effective_mass(mass_a_kg: f64, mass_b_kg: f64) -> f64 {
     effective_radius(mass_a_kg, mass_b_kg)
 }
 
-/// Hertz normal stiffness `k_n = 4/3 E* sqrt(R* delta)`, N/m.
-pub fn hertz_stiffness(law: &PairLaw, radius_eff_m: f64, overlap_m: f64) -> f64 {
-    4.0 / 3.0 * law.youngs_eff_pa * (radius_eff_m * overlap_m).sqrt()
-}
-
-/// The elastic Hertz force `F = 4/3 E* sqrt(R*) delta^(3/2)`, N.
-pub fn hertz_elastic_force(law: &PairLaw, radius_eff_m: f64, overlap_m: f64) -> f64 {
-    hertz_stiffness(law, radius_eff_m, overlap_m) * overlap_m
-}
-
 /// The geometry and kinematics of one contact, seen from body `i`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactKinematics {

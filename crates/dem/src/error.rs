@@ -49,7 +49,52 @@ pub enum DemError {
         /// Tablets asked for.
         count: usize,
     },
-    /// A tablet has no spheres or a sphere lies outside the pan.
-    #[error("{0}")]
-    Setup(String),
+    /// A tablet's clump has no sphere.
+    #[error("tablet `{tablet}` has no clump spheres; give `tablets.spheres` >= 1 or a `tablets.clump_file`")]
+    NoClumpSpheres {
+        /// The tablet's name.
+        tablet: String,
+    },
+    /// A set-up without a tablet shape.
+    #[error("no tablet shape given")]
+    NoShapes,
+    /// A tablet names a shape the set-up does not have.
+    #[error("tablet shape index {index} does not exist (the set-up has {shapes} shapes)")]
+    UnknownShapeIndex {
+        /// The index given.
+        index: u32,
+        /// The shapes there are.
+        shapes: usize,
+    },
+    /// A saved bed that was not filled completely.
+    #[error(
+        "the bed is not filled yet ({pending} tablets still to insert); save it after settling"
+    )]
+    BedNotFilled {
+        /// Tablets still to insert.
+        pending: usize,
+    },
+    /// A saved bed with another tablet count than the config's.
+    #[error("the bed holds {bed} tablets but the config asks for `tablets.count` = {config}; use the bed's count")]
+    BedCountDiffers {
+        /// Tablets in the bed.
+        bed: usize,
+        /// Tablets in the config.
+        config: usize,
+    },
+    /// A saved bed of other tablets than the config's.
+    #[error("the bed's tablets differ from the config's (shape, clump or density); use the `[tablets]` and `materials.tablet.density_kg_m3` the bed was made with")]
+    BedTabletsDiffer,
+    /// A saved bed made in another pan.
+    #[error("the bed was made in a pan of {bed_radius_mm} x {bed_length_mm} mm but the config's is {radius_mm} x {length_mm} mm; use the bed's `pan.radius_mm` and `pan.length_mm`")]
+    BedPanDiffers {
+        /// The bed's pan radius, mm.
+        bed_radius_mm: f64,
+        /// The bed's pan length, mm.
+        bed_length_mm: f64,
+        /// The config's pan radius, mm.
+        radius_mm: f64,
+        /// The config's pan length, mm.
+        length_mm: f64,
+    },
 }

@@ -23,6 +23,7 @@ pub mod neighbour;
 pub mod order;
 pub mod pan;
 pub mod rigid;
+mod scratch;
 pub mod simulation;
 pub mod state;
 mod step;

@@ -10,12 +10,13 @@ use serde::{Deserialize, Serialize};
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::contact::PairLaw;
 use crate::error::DemError;
+use crate::fill;
 use crate::forces::WallHistory;
 use crate::material::{mix, Material};
 use crate::neighbour::NeighbourList;
 use crate::pan::{wall_overlap, Pan, Wall};
+use crate::scratch::StepScratch;
 use crate::state::{push_tablet, ShapeTemplate, Spheres, Tablets};
-use crate::step::StepScratch;
 use crate::timestep::TimeScales;
 use crate::validate;
 
@@ -88,22 +89,19 @@ impl SimulationSetup {
     /// The materials with both Young's moduli times the stiffness factor
     /// (shear moduli scale alike, Poisson's ratios unchanged).
     pub fn scaled_materials(&self) -> (Material, Material) {
-        self.materials_at(self.dem.stiffness())
-    }
-
-    /// The materials with both Young's moduli times `scale`.
-    pub fn materials_at(&self, scale: f64) -> (Material, Material) {
-        let scaled = |m: &Material| Material {
-            youngs_modulus_pa: m.youngs_modulus_pa * scale,
-            ..*m
-        };
-        (scaled(&self.materials.tablet), scaled(&self.materials.pan))
+        self.materials.scaled(self.dem.stiffness())
     }
 
     /// Checks every parameter (see [`crate::validate`]) and returns the
     /// set-up's time scales.
     pub fn validate(&self) -> Result<TimeScales, DemError> {
-        validate::validate(self)
+        validate::validate(validate::SetupParts {
+            shapes: &self.shapes,
+            tablet_shapes: &self.tablet_shapes,
+            pan: &self.pan,
+            materials: &self.materials,
+            dem: &self.dem,
+        })
     }
 }
 
@@ -119,7 +117,7 @@ pub struct ContactLaws {
 impl ContactLaws {
     /// The laws of `setup` with both Young's moduli times `stiffness_scale`.
     pub fn of(setup: &SimulationSetup, stiffness_scale: f64) -> Self {
-        let (tablet, pan) = setup.materials_at(stiffness_scale);
+        let (tablet, pan) = setup.materials.scaled(stiffness_scale);
         let cap = setup.dem.tangential_cap;
         ContactLaws {
             tablet_tablet: PairLaw {
@@ -403,5 +401,101 @@ impl Simulation {
             .iter()
             .map(|q: &DQuat| (q.length() - 1.0).abs())
             .fold(0.0, f64::max)
+    }
+}
+
+/// Filling and settling (see [`crate::fill`]).
+impl Simulation {
+    /// Inserts all pending tablets (see the module doc), calling
+    /// `on_interval` every output interval of the deposition.
+    pub fn fill(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<(), DemError> {
+        self.stage = Stage::Fill;
+        let total = self.tablets.len() + self.pending.len();
+        let mut stalled = 0;
+        loop {
+            let placed = self.insert_batch();
+            self.prepare();
+            if self.pending.is_empty() {
+                return Ok(());
+            }
+            stalled = if placed == 0 { stalled + 1 } else { 0 };
+            if stalled >= fill::STALLED_BATCHES {
+                return Err(DemError::FillingStalled {
+                    placed: self.tablets.len(),
+                    count: total,
+                });
+            }
+            let steps = (self.dem.settle.batch_fall_time_s / self.dt_s).ceil() as u64;
+            self.run_observed(steps, on_interval);
+        }
+    }
+
+    /// Lets the bed come to rest (see the module doc), checking the
+    /// criterion after every output interval (so at least one interval
+    /// runs); returns whether it was met.
+    pub fn settle(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> bool {
+        self.stage = Stage::Settle;
+        let max_intervals = (self.dem.settle.max_time_s / self.dem.output_interval_s).ceil() as u64;
+        let per_interval = self.steps_per_output();
+        for _ in 0..max_intervals {
+            self.run_observed(per_interval, on_interval);
+            if self.is_settled() {
+                return true;
+            }
+        }
+        self.is_settled()
+    }
+
+    /// Whether the mean kinetic energy per tablet is below the criterion.
+    pub fn is_settled(&self) -> bool {
+        let n = self.tablets.len().max(1) as f64;
+        let mean_mass = self.tablets.mass.iter().sum::<f64>() / n;
+        let limit = 0.5 * mean_mass * self.dem.settle.speed_m_s.powi(2);
+        self.kinetic_energy() / n < limit
+    }
+
+    /// Runs `steps` steps, calling `on_interval` whenever the step count is
+    /// a multiple of the output interval.
+    pub fn run_observed(&mut self, steps: u64, on_interval: &mut dyn FnMut(&Simulation)) {
+        let per_interval = self.steps_per_output();
+        let mut left = steps;
+        while left > 0 {
+            let to_output = per_interval - self.step_count % per_interval;
+            let chunk = to_output.min(left);
+            self.run_steps(chunk);
+            left -= chunk;
+            if self.step_count % per_interval == 0 {
+                on_interval(self);
+            }
+        }
+    }
+
+    /// Inserts pending tablets until [`fill::FAILURES_PER_BATCH`] attempts
+    /// in a row fail; returns how many were placed.
+    fn insert_batch(&mut self) -> usize {
+        let mut placed = 0;
+        let mut failures = 0;
+        while let Some(&shape) = self.pending.first() {
+            if failures >= fill::FAILURES_PER_BATCH {
+                break;
+            }
+            let pose = fill::random_pose(&self.pan, &mut self.rng);
+            let bed = fill::Bed {
+                pan: &self.pan,
+                shapes: &self.shapes,
+                tablets: &self.tablets,
+                spheres: &self.spheres,
+            };
+            if bed.fits(shape, &pose) {
+                self.pending.remove(0);
+                let pose = fill::mesh_pose(&self.shapes[shape as usize], pose);
+                self.add_tablet(shape, pose, DVec3::ZERO, DVec3::ZERO);
+                placed += 1;
+                failures = 0;
+            } else {
+                failures += 1;
+            }
+        }
+        placed
     }
 }

@@ -69,9 +69,9 @@ impl ShapeTemplate {
         spheres: &[ClumpSphere],
     ) -> Result<Self, DemError> {
         if spheres.is_empty() {
-            return Err(DemError::Setup(format!(
-                "tablet `{name}` has no clump spheres; give `tablets.spheres` >= 1 or a `tablets.clump_file`"
-            )));
+            return Err(DemError::NoClumpSpheres {
+                tablet: name.to_string(),
+            });
         }
         check_positive(&format!("{name}: mass_kg"), mass_kg)?;
         for k in 0..3 {

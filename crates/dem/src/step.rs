@@ -27,13 +27,13 @@ use rayon::prelude::*;
 
 use crate::contact::PairLaw;
 use crate::forces::{
-    pair_reach_sq, pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory,
-    WallOutput,
+    pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory, WallOutput,
 };
 use crate::neighbour::ContactHistory;
 use crate::neighbour::NeighbourList;
 use crate::pan::Pan;
 use crate::rigid;
+use crate::scratch::{StepScratch, PAIRS_PER_CHUNK};
 use crate::simulation::Simulation;
 use crate::state::{Spheres, Tablets};
 
@@ -51,61 +51,6 @@ const SPHERES_PER_CHUNK: usize = 512;
 
 /// Touching pairs whose contacts are computed side by side.
 const CONTACTS_PER_ROUND: usize = 4;
-
-/// Pairs per work item of the pair kernel.
-const PAIRS_PER_CHUNK: usize = 256;
-
-/// The records of the last force pass, read by the next tablet pass.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct StepScratch {
-    /// Force and torques of each listed tablet pair: the sum over its
-    /// touching sphere pairs in pair order; zero when none touches.
-    tablet_pairs: Vec<PairOutput>,
-    /// Whether each listed sphere pair touched in the last force pass.
-    touching: Vec<bool>,
-    /// `(r_i + r_j)^2` of each listed sphere pair, m^2.
-    reach_sq: Vec<f64>,
-    /// The tablet pair of each listed sphere pair.
-    tablet_pair_of: Vec<u32>,
-    /// The work items of the pair kernel: runs of whole tablet pairs of at
-    /// most [`PAIRS_PER_CHUNK`] sphere pairs (or one larger tablet pair),
-    /// as where each starts in the tablet pairs, one more than the runs.
-    chunk_start: Vec<u32>,
-    /// The walls' force and torque on each wall candidate sphere.
-    walls: Vec<WallOutput>,
-}
-
-impl StepScratch {
-    /// Zero records for a new pair list of `spheres`; a pair is marked
-    /// touching where its history is not empty, so that a history is never
-    /// kept for a pair marked apart.
-    fn reset_pairs(&mut self, list: &NeighbourList, spheres: &Spheres) {
-        self.tablet_pairs.clear();
-        self.tablet_pairs
-            .resize(list.tablet_pairs.len(), PairOutput::default());
-        self.touching.clear();
-        self.touching
-            .extend(list.history.iter().map(|h| h.shear_m != DVec3::ZERO));
-        self.reach_sq.clear();
-        self.reach_sq
-            .extend(list.pairs.iter().map(|&p| pair_reach_sq(p, spheres)));
-        self.tablet_pair_of.clear();
-        self.chunk_start.clear();
-        self.chunk_start.push(0);
-        let mut chunk_first_pair = 0;
-        for (g, range) in list.tablet_pair_start.windows(2).enumerate() {
-            let (first, end) = (range[0] as usize, range[1] as usize);
-            self.tablet_pair_of.extend((first..end).map(|_| g as u32));
-            if end - chunk_first_pair > PAIRS_PER_CHUNK && first > chunk_first_pair {
-                self.chunk_start.push(g as u32);
-                chunk_first_pair = first;
-            }
-        }
-        if list.tablet_pairs.len() > *self.chunk_start.last().unwrap_or(&0) as usize {
-            self.chunk_start.push(list.tablet_pairs.len() as u32);
-        }
-    }
-}
 
 /// Where the first half kick of a step takes its loads from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

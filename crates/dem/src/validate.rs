@@ -4,7 +4,7 @@
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::error::DemError;
 use crate::material::{mix, Material, PairCoefficients};
-use crate::simulation::SimulationSetup;
+use crate::state::ShapeTemplate;
 use crate::timestep::{time_scales, TimeScales};
 
 /// The largest share of the pan's volume the tablets' own volume may take:
@@ -140,7 +140,7 @@ pub fn capacity(pan: &PanConfig, tablet_volume_m3: f64) -> usize {
     (MAX_SOLID_FRACTION * pan.volume_m3() / tablet_volume_m3).floor() as usize
 }
 
-fn check_count(setup: &SimulationSetup) -> Result<(), DemError> {
+fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
     let density = setup.materials.tablet.density_kg_m3;
     let volume: f64 = setup
         .tablet_shapes
@@ -153,7 +153,7 @@ fn check_count(setup: &SimulationSetup) -> Result<(), DemError> {
         })
         .sum();
     let mean_volume = volume / setup.tablet_shapes.len().max(1) as f64;
-    let max = capacity(&setup.pan, mean_volume);
+    let max = capacity(setup.pan, mean_volume);
     if setup.tablet_shapes.len() > max {
         return Err(DemError::TooManyTablets {
             count: setup.tablet_shapes.len(),
@@ -165,21 +165,22 @@ fn check_count(setup: &SimulationSetup) -> Result<(), DemError> {
     Ok(())
 }
 
-fn check_shapes(setup: &SimulationSetup) -> Result<(), DemError> {
+fn check_shapes(setup: &SetupParts<'_>) -> Result<(), DemError> {
     if setup.shapes.is_empty() {
-        return Err(DemError::Setup("no tablet shape given".into()));
+        return Err(DemError::NoShapes);
     }
     if let Some(&bad) = setup
         .tablet_shapes
         .iter()
         .find(|&&s| s as usize >= setup.shapes.len())
     {
-        return Err(DemError::Setup(format!(
-            "tablet shape index {bad} does not exist"
-        )));
+        return Err(DemError::UnknownShapeIndex {
+            index: bad,
+            shapes: setup.shapes.len(),
+        });
     }
     let smallest_pan_mm = (2.0 * setup.pan.radius_mm).min(setup.pan.length_mm);
-    for shape in &setup.shapes {
+    for shape in setup.shapes {
         let size_mm = 2e3 * shape.bounding_radius_m;
         if size_mm >= smallest_pan_mm {
             return Err(invalid(
@@ -195,19 +196,34 @@ fn check_shapes(setup: &SimulationSetup) -> Result<(), DemError> {
     Ok(())
 }
 
-/// Checks `setup` (pan, materials, DEM settings, tablets, time step) and
-/// returns its time scales.
-pub fn validate(setup: &SimulationSetup) -> Result<TimeScales, DemError> {
-    check_pan(&setup.pan)?;
-    check_materials(&setup.materials)?;
-    check_dem(&setup.dem)?;
-    check_shapes(setup)?;
-    check_count(setup)?;
-    check_time_step(setup)
+/// The pieces of a simulation set-up that are checked.
+#[derive(Debug, Clone, Copy)]
+pub struct SetupParts<'a> {
+    /// The tablet shapes.
+    pub shapes: &'a [ShapeTemplate],
+    /// The shape index of every tablet.
+    pub tablet_shapes: &'a [u32],
+    /// The pan.
+    pub pan: &'a PanConfig,
+    /// Materials and pair coefficients (unscaled).
+    pub materials: &'a MaterialsConfig,
+    /// Time stepping, stiffness, output, settling.
+    pub dem: &'a DemConfig,
 }
 
-fn check_time_step(setup: &SimulationSetup) -> Result<TimeScales, DemError> {
-    let (tablet, _) = setup.scaled_materials();
+/// Checks a set-up (pan, materials, DEM settings, tablets, time step) and
+/// returns its time scales.
+pub fn validate(setup: SetupParts<'_>) -> Result<TimeScales, DemError> {
+    check_pan(setup.pan)?;
+    check_materials(setup.materials)?;
+    check_dem(setup.dem)?;
+    check_shapes(&setup)?;
+    check_count(&setup)?;
+    check_time_step(&setup)
+}
+
+fn check_time_step(setup: &SetupParts<'_>) -> Result<TimeScales, DemError> {
+    let (tablet, _) = setup.materials.scaled(setup.dem.stiffness());
     let law = mix(&tablet, &tablet, &setup.materials.tablet_tablet);
     let min_radius = setup
         .shapes

@@ -31,7 +31,8 @@ pub use mesh::{Surface, TabletMesh, TaggedAreas};
 pub use pose::{uniform_rotation, Pose};
 pub use shapes::{Resolution, TabletShape};
 pub use tablet::{
-    builtin_tablet, builtin_tablets, BuiltinTablet, Tablet, STUDY_DENSITY_KG_M3, STUDY_VOLUME_M3,
+    builtin_tablet, builtin_tablets, BuiltinTablet, ShapeName, Tablet, UnknownShapeName,
+    STUDY_DENSITY_KG_M3, STUDY_VOLUME_M3,
 };
 
 /// Everything that can go wrong building or reading a tablet.

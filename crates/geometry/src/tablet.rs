@@ -77,9 +77,135 @@ impl Tablet {
         })
     }
 
+    /// Reads a closed STL/OBJ mesh file (see [`crate::import_mesh`]) and
+    /// builds its tablet, named after the file's stem.
+    pub fn from_mesh_file(
+        path: &std::path::Path,
+        options: crate::ImportOptions,
+        density_kg_m3: f64,
+        clump: ClumpOptions,
+    ) -> Result<Self, GeometryError> {
+        let mesh = crate::import_mesh(path, options)?;
+        let name = path
+            .file_stem()
+            .map_or("tablet".into(), |s| s.to_string_lossy().to_string());
+        Tablet::from_mesh(&name, mesh, density_kg_m3, clump)
+    }
+
     /// Cap and band areas of the mesh.
     pub fn areas(&self) -> TaggedAreas {
         self.mesh.tagged_areas()
+    }
+}
+
+/// The names of the study's four tablets (Table 1), as written in configs
+/// and on the command line. The one list every message and lookup uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ShapeName {
+    /// The biconvex tablet (beta 1.94).
+    Biconvex,
+    /// The flat-faced round tablet (beta 1.323).
+    Flat,
+    /// The flat-faced elliptical tablet (beta 1.257).
+    Ellipse,
+    /// The rounded five-point star (beta 1.143).
+    Star,
+}
+
+impl ShapeName {
+    /// The four, in the study's order.
+    pub const ALL: [ShapeName; 4] = [
+        ShapeName::Biconvex,
+        ShapeName::Flat,
+        ShapeName::Ellipse,
+        ShapeName::Star,
+    ];
+
+    /// The name in configs and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ShapeName::Biconvex => "biconvex",
+            ShapeName::Flat => "flat",
+            ShapeName::Ellipse => "ellipse",
+            ShapeName::Star => "star",
+        }
+    }
+
+    /// The name, or one of its aliases (`flat-faced`, `elliptical`, `oval`,
+    /// `rounded-star`), in any case.
+    pub fn parse(text: &str) -> Option<Self> {
+        match text.to_ascii_lowercase().as_str() {
+            "biconvex" => Some(ShapeName::Biconvex),
+            "flat" | "flat-faced" | "flat_faced" => Some(ShapeName::Flat),
+            "ellipse" | "elliptical" | "oval" => Some(ShapeName::Ellipse),
+            "star" | "rounded-star" | "rounded_star" => Some(ShapeName::Star),
+            _ => None,
+        }
+    }
+
+    /// The names for messages: `biconvex, flat, ellipse, star`.
+    pub fn list() -> String {
+        ShapeName::ALL.map(ShapeName::as_str).join(", ")
+    }
+
+    /// The study's cap-to-band surface area ratio beta of this shape (Table 1
+    /// and the caption of Fig. 11).
+    pub fn study_beta(self) -> f64 {
+        match self {
+            ShapeName::Biconvex => 1.94,
+            ShapeName::Flat => 1.323,
+            ShapeName::Ellipse => 1.257,
+            ShapeName::Star => 1.143,
+        }
+    }
+
+    /// The built-in tablet of this name.
+    pub fn builtin(self) -> BuiltinTablet {
+        let (shape, spheres) = match self {
+            ShapeName::Biconvex => (TabletShape::study_biconvex(), 7),
+            ShapeName::Flat => (TabletShape::study_flat(), 7),
+            ShapeName::Ellipse => (TabletShape::study_ellipse(), 9),
+            ShapeName::Star => (TabletShape::study_star(), 11),
+        };
+        BuiltinTablet {
+            name: self.as_str(),
+            shape_name: self,
+            shape,
+            study_beta: self.study_beta(),
+            spheres,
+        }
+    }
+}
+
+impl std::fmt::Display for ShapeName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The error of a name that is no built-in tablet.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not a built-in tablet: use one of {list}", list = ShapeName::list())]
+pub struct UnknownShapeName(pub String);
+
+impl std::str::FromStr for ShapeName {
+    type Err = UnknownShapeName;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        ShapeName::parse(text).ok_or_else(|| UnknownShapeName(text.to_string()))
+    }
+}
+
+impl Serialize for ShapeName {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for ShapeName {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        text.parse().map_err(serde::de::Error::custom)
     }
 }
 
@@ -88,6 +214,8 @@ impl Tablet {
 pub struct BuiltinTablet {
     /// Name used on the command line and in configs.
     pub name: &'static str,
+    /// The same name, typed.
+    pub shape_name: ShapeName,
     /// The shape and its dimensions.
     pub shape: TabletShape,
     /// The study's cap-to-band surface area ratio beta for this shape.
@@ -98,45 +226,12 @@ pub struct BuiltinTablet {
 
 /// The four tablets of the study, of equal volume (153.8 mm^3).
 pub fn builtin_tablets() -> Vec<BuiltinTablet> {
-    vec![
-        BuiltinTablet {
-            name: "biconvex",
-            shape: TabletShape::study_biconvex(),
-            study_beta: 1.94,
-            spheres: 7,
-        },
-        BuiltinTablet {
-            name: "flat",
-            shape: TabletShape::study_flat(),
-            study_beta: 1.323,
-            spheres: 7,
-        },
-        BuiltinTablet {
-            name: "ellipse",
-            shape: TabletShape::study_ellipse(),
-            study_beta: 1.257,
-            spheres: 9,
-        },
-        BuiltinTablet {
-            name: "star",
-            shape: TabletShape::study_star(),
-            study_beta: 1.143,
-            spheres: 11,
-        },
-    ]
+    ShapeName::ALL.map(ShapeName::builtin).to_vec()
 }
 
-/// Looks a built-in tablet up by name (also `flat-faced`, `elliptical`,
-/// `rounded-star`).
+/// Looks a built-in tablet up by name or alias (see [`ShapeName::parse`]).
 pub fn builtin_tablet(name: &str) -> Option<BuiltinTablet> {
-    let canonical = match name.to_ascii_lowercase().as_str() {
-        "biconvex" => "biconvex",
-        "flat" | "flat-faced" | "flat_faced" => "flat",
-        "ellipse" | "elliptical" | "oval" => "ellipse",
-        "star" | "rounded-star" | "rounded_star" => "star",
-        _ => return None,
-    };
-    builtin_tablets().into_iter().find(|b| b.name == canonical)
+    ShapeName::parse(name).map(ShapeName::builtin)
 }
 
 impl BuiltinTablet {

@@ -86,3 +86,26 @@ fn band_normals_are_horizontal_and_cap_normals_point_away_from_the_midplane() {
         }
     }
 }
+
+#[test]
+fn shape_names_parse_their_aliases_and_name_the_built_ins() {
+    use pancoat_geometry::ShapeName;
+    for name in ShapeName::ALL {
+        assert_eq!(name.as_str().parse::<ShapeName>(), Ok(name));
+        assert_eq!(name.builtin().name, name.as_str());
+        assert_eq!(name.builtin().shape_name, name);
+    }
+    assert_eq!("Flat-Faced".parse::<ShapeName>(), Ok(ShapeName::Flat));
+    assert_eq!("oval".parse::<ShapeName>(), Ok(ShapeName::Ellipse));
+    assert_eq!("rounded_star".parse::<ShapeName>(), Ok(ShapeName::Star));
+    let error = "capsule".parse::<ShapeName>().expect_err("not a tablet");
+    assert!(
+        error.to_string().contains("biconvex, flat, ellipse, star"),
+        "{error}"
+    );
+    // Table 1 and the caption of Fig. 11.
+    assert_eq!(
+        ShapeName::ALL.map(ShapeName::study_beta),
+        [1.94, 1.323, 1.257, 1.143]
+    );
+}

@@ -1,17 +1,15 @@
 //! The study configuration (TOML): tablets, pan, materials, DEM settings and
 //! the raw spray sections for the coating stage. Every section may be left
 //! out; `StudyConfig::default()` is the study's set-up with 1000 biconvex
-//! tablets (Section 3.1, Table 2).
+//! tablets (Section 3.1, Table 2). A config is checked and built once, into
+//! a [`crate::study::Study`].
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context};
+use anyhow::Context;
 use pancoat_coating::SpraySetup;
-use pancoat_dem::{DemConfig, MaterialsConfig, PanConfig, ShapeTemplate, SimulationSetup};
-use pancoat_geometry::clump::read_template;
-use pancoat_geometry::{
-    builtin_tablet, import_mesh, ClumpOptions, ClumpSphere, ImportOptions, Tablet,
-};
+use pancoat_dem::{DemConfig, MaterialsConfig, PanConfig, Preset};
+use pancoat_geometry::ShapeName;
 use pancoat_trajectory::PanRecord;
 use serde::{Deserialize, Serialize};
 
@@ -19,8 +17,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TabletsConfig {
-    /// Built-in shape name (`biconvex`, `flat`, `ellipse`, `star`).
-    pub shape: String,
+    /// Built-in shape (`biconvex`, `flat`, `ellipse`, `star`).
+    pub shape: ShapeName,
     /// A closed STL/OBJ mesh in mm instead of a built-in shape.
     pub mesh_file: Option<PathBuf>,
     /// Number of tablets.
@@ -35,7 +33,7 @@ pub struct TabletsConfig {
 impl Default for TabletsConfig {
     fn default() -> Self {
         TabletsConfig {
-            shape: "biconvex".into(),
+            shape: ShapeName::Biconvex,
             mesh_file: None,
             count: 1000,
             spheres: None,
@@ -110,46 +108,6 @@ impl StudyConfig {
         format!("{hash:016x}")
     }
 
-    /// Builds the tablet (mesh, mass properties at the configured density,
-    /// clump).
-    pub fn build_tablet(&self) -> anyhow::Result<Tablet> {
-        let density = self.materials.tablet.density_kg_m3;
-        if let Some(file) = &self.tablets.mesh_file {
-            let mesh = import_mesh(file, ImportOptions::default())
-                .with_context(|| format!("`tablets.mesh_file` = {}", file.display()))?;
-            let name = file
-                .file_stem()
-                .map_or("tablet".into(), |s| s.to_string_lossy().to_string());
-            let clump = ClumpOptions {
-                sphere_count: self.tablets.spheres.unwrap_or(7),
-                ..ClumpOptions::default()
-            };
-            return Ok(Tablet::from_mesh(&name, mesh, density, clump)?);
-        }
-        let Some(mut builtin) = builtin_tablet(&self.tablets.shape) else {
-            bail!(
-                "`tablets.shape` = \"{}\" is not a built-in tablet: use biconvex, flat, ellipse or star, or give `tablets.mesh_file`",
-                self.tablets.shape
-            );
-        };
-        if let Some(spheres) = self.tablets.spheres {
-            if spheres == 0 {
-                bail!("`tablets.spheres` = 0 is out of range: allowed 1 or more");
-            }
-            builtin.spheres = spheres;
-        }
-        Ok(builtin.build()?)
-    }
-
-    /// The spray set-ups in force: the configured ones, or the study's two
-    /// (30 and 60 degrees, Table 2) when none is configured.
-    pub fn spray_setups(&self) -> anyhow::Result<Vec<SpraySetup>> {
-        if self.spray.is_empty() {
-            return Ok(vec![SpraySetup::at_angle(30.0), SpraySetup::at_angle(60.0)]);
-        }
-        Ok(self.spray.clone())
-    }
-
     /// The pan as recorded in trajectories (SI units).
     pub fn pan_record(&self) -> PanRecord {
         PanRecord {
@@ -159,58 +117,42 @@ impl StudyConfig {
         }
     }
 
-    /// Checks everything that can be checked before any work: the tablet
-    /// count, the DEM parameters (sizes, moduli, restitution, friction, time
-    /// step, fill) and every spray set-up against the pan. Errors name the
-    /// key, the value and the allowed range.
-    pub fn validate(&self) -> anyhow::Result<()> {
-        if self.tablets.count == 0 {
-            bail!("`tablets.count` = 0 is out of range: allowed 1 or more");
+    /// The config with the command line's overrides applied.
+    pub fn with(mut self, overrides: &StudyOverrides) -> Self {
+        if let Some(preset) = overrides.preset {
+            self.dem.preset = preset;
         }
-        if self.tablets.mesh_file.is_none() && builtin_tablet(&self.tablets.shape).is_none() {
-            bail!(
-                "`tablets.shape` = \"{}\" is not a built-in tablet: use biconvex, flat, ellipse or star, or set `tablets.mesh_file`",
-                self.tablets.shape
-            );
+        if let Some(count) = overrides.tablet_count {
+            self.tablets.count = count;
         }
-        for (k, setup) in self.spray.iter().enumerate() {
-            setup
-                .validate(Some(&self.pan_record()))
-                .with_context(|| format!("in [[spray]] number {}", k + 1))?;
+        if let Some(duration) = overrides.duration_s {
+            self.dem.duration_s = Some(duration);
         }
-        self.simulation_setup()?.validate()?;
-        Ok(())
+        if let Some(shape) = overrides.shape {
+            self.tablets.shape = shape;
+            self.tablets.mesh_file = None;
+        }
+        if let Some(seed) = overrides.seed {
+            self.seed = seed;
+        }
+        self
     }
+}
 
-    /// The DEM set-up of this config (builds the tablet and its clump).
-    pub fn simulation_setup(&self) -> anyhow::Result<SimulationSetup> {
-        let tablet = self.build_tablet()?;
-        let template = self.clump_template()?;
-        let shape = ShapeTemplate::from_tablet(
-            &tablet,
-            template.as_deref(),
-            self.materials.tablet.density_kg_m3,
-        )?;
-        Ok(SimulationSetup::single_shape(
-            shape,
-            self.tablets.count,
-            self.pan,
-            self.materials,
-            self.dem,
-            self.seed,
-        ))
-    }
-
-    /// The clump template file's spheres, when `tablets.clump_file` is set.
-    pub fn clump_template(&self) -> anyhow::Result<Option<Vec<ClumpSphere>>> {
-        let Some(file) = &self.tablets.clump_file else {
-            return Ok(None);
-        };
-        let text = std::fs::read_to_string(file)
-            .with_context(|| format!("`tablets.clump_file`: cannot read {}", file.display()))?;
-        let source = file.display().to_string();
-        Ok(Some(read_template(&text, &source)?))
-    }
+/// Values that replace a config's (the flags of `pancoat run`, `simulate`
+/// and `reproduce`); `None` keeps the config's value.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StudyOverrides {
+    /// `dem.preset`.
+    pub preset: Option<Preset>,
+    /// `tablets.count`.
+    pub tablet_count: Option<usize>,
+    /// `dem.duration_s`, s.
+    pub duration_s: Option<f64>,
+    /// `tablets.shape` (and no `tablets.mesh_file`).
+    pub shape: Option<ShapeName>,
+    /// `seed`.
+    pub seed: Option<u64>,
 }
 
 #[cfg(test)]

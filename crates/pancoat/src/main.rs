@@ -1,11 +1,11 @@
 //! `pancoat`: spray coating of tablets in a rotating pan.
 //!
 //! `main` only parses the command line and dispatches; each subcommand lives
-//! in its own module under `commands/`.
+//! in its own module under `commands/`, a thin layer over the `pancoat`
+//! library (the study's pipeline); what the commands share is in `cli/`.
 
+mod cli;
 mod commands;
-mod config;
-mod report;
 
 use std::process::ExitCode;
 

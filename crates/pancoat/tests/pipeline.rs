@@ -58,6 +58,32 @@ fn run_writes_every_output_and_the_report_holds_every_figure() {
     assert!(results["provenance"]["config_hash"]
         .as_str()
         .is_some_and(|h| h.len() == 16));
+    // coating.json holds every key of a set-up's results but the three
+    // lists that go to CSV files (and the shape's tablet count, whose key
+    // the per-tablet list shares), and names those files.
+    let coating: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("coating.json")).expect("json"))
+            .expect("parses");
+    let keys = |value: &serde_json::Value| -> std::collections::BTreeSet<String> {
+        value
+            .as_object()
+            .expect("an object")
+            .keys()
+            .cloned()
+            .collect()
+    };
+    let mut expected = keys(&setups[0]);
+    for key in ["series", "average_tablet", "tablets"] {
+        assert!(expected.remove(key), "results.json lacks {key}");
+    }
+    for key in ["series_csv", "average_tablet_csv", "tablets_csv"] {
+        expected.insert(key.to_string());
+    }
+    assert_eq!(keys(&coating["setups"][0]), expected);
+    for key in ["series_csv", "average_tablet_csv", "tablets_csv"] {
+        let file = coating["setups"][1][key].as_str().expect("a file name");
+        assert!(out.join(file).exists(), "{file} missing");
+    }
     let html = std::fs::read_to_string(out.join("report.html")).expect("html");
     let figures = html.matches("<figure class=\"fig\"").count();
     assert!(figures >= 12, "{figures} figures");
@@ -131,4 +157,30 @@ fn a_nozzle_outside_the_pan_is_refused_before_any_work() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("nozzle_mm"), "{stderr}");
     assert!(!out.exists(), "no work may start: {}", out.display());
+}
+
+#[test]
+fn progress_reaches_a_log_as_plain_lines() {
+    let out = temp("log");
+    let output = pancoat(&[
+        "simulate",
+        "--tablets",
+        "30",
+        "--duration",
+        "0.1",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    // stderr is a pipe here, not a terminal: no bar, but a line per stage.
+    for line in ["fill/settle: started", "rotate: started", "rotate: done in"] {
+        assert!(stderr.contains(line), "no `{line}` in:\n{stderr}");
+    }
+    assert!(stderr.contains("estimated DEM time"), "{stderr}");
+    assert!(
+        !stderr.contains('\r'),
+        "a bar was drawn into a log:\n{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
 }

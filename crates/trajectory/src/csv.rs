@@ -107,75 +107,108 @@ fn find_columns(header: &str, path: &str) -> Result<Columns, TrajectoryError> {
     })
 }
 
+/// The comma-separated fields of one CSV row, read by column.
+struct RowFields<'a> {
+    fields: Vec<&'a str>,
+    line: usize,
+    path: &'a str,
+}
+
+impl RowFields<'_> {
+    fn error(&self, reason: String) -> TrajectoryError {
+        TrajectoryError::Parse {
+            path: self.path.to_string(),
+            line: self.line,
+            reason,
+        }
+    }
+
+    /// Field `index` (column `name`) as a finite number.
+    fn number(&self, index: usize, name: &str) -> Result<f64, TrajectoryError> {
+        let field = self.fields.get(index).ok_or_else(|| {
+            self.error(format!(
+                "the row has {} fields; `{name}` is missing",
+                self.fields.len()
+            ))
+        })?;
+        match field.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(self.error(format!("`{name}` = `{field}` is not a finite number"))),
+        }
+    }
+
+    /// The vector of three columns, when the file has them.
+    fn vector(
+        &self,
+        columns: Option<[usize; 3]>,
+        names: [&str; 3],
+    ) -> Result<Option<DVec3>, TrajectoryError> {
+        let Some([a, b, c]) = columns else {
+            return Ok(None);
+        };
+        Ok(Some(DVec3::new(
+            self.number(a, names[0])?,
+            self.number(b, names[1])?,
+            self.number(c, names[2])?,
+        )))
+    }
+
+    /// The tablet id of column `index`: a non-negative integer.
+    fn tablet(&self, index: usize) -> Result<i64, TrajectoryError> {
+        let value = self.number(index, "tablet")?;
+        if value.fract() != 0.0 || value < 0.0 {
+            return Err(self.error(format!("`tablet` = {value} is not a non-negative integer")));
+        }
+        Ok(value as i64)
+    }
+
+    /// The pose of columns x, y, z, qw, qx, qy, qz (indices `pose_columns`);
+    /// the quaternion must have a norm within 1e-3 of one, and is normalised.
+    fn pose(&self, pose_columns: &[usize]) -> Result<Pose, TrajectoryError> {
+        let mut v = [0.0; 7];
+        for (k, value) in v.iter_mut().enumerate() {
+            *value = self.number(pose_columns[k], CSV_COLUMNS[2 + k])?;
+        }
+        let q = DQuat::from_xyzw(v[4], v[5], v[6], v[3]);
+        let norm = q.length();
+        if (norm - 1.0).abs() > 1e-3 {
+            return Err(self.error(format!(
+                "the quaternion (qw,qx,qy,qz) has norm {norm}; give a unit quaternion"
+            )));
+        }
+        let orientation = if (norm - 1.0).abs() > 1e-12 {
+            q / norm
+        } else {
+            q
+        };
+        Ok(Pose {
+            position: DVec3::new(v[0], v[1], v[2]),
+            orientation,
+        })
+    }
+}
+
 fn parse_row(
     text: &str,
     line: usize,
     columns: &Columns,
     path: &str,
 ) -> Result<Row, TrajectoryError> {
-    let error = |reason: String| TrajectoryError::Parse {
-        path: path.to_string(),
+    let row = RowFields {
+        fields: text.split(',').map(str::trim).collect(),
         line,
-        reason,
-    };
-    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-    let number = |index: usize, name: &str| -> Result<f64, TrajectoryError> {
-        let field = fields.get(index).ok_or_else(|| {
-            error(format!(
-                "the row has {} fields; `{name}` is missing",
-                fields.len()
-            ))
-        })?;
-        match field.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(error(format!(
-                "`{name}` = `{field}` is not a finite number"
-            ))),
-        }
+        path,
     };
     let c = &columns.required;
-    let tablet_value = number(c[1], "tablet")?;
-    if tablet_value.fract() != 0.0 || tablet_value < 0.0 {
-        return Err(error(format!(
-            "`tablet` = {tablet_value} is not a non-negative integer"
-        )));
-    }
-    let mut v = [0.0; 7];
-    for (k, value) in v.iter_mut().enumerate() {
-        *value = number(c[2 + k], CSV_COLUMNS[2 + k])?;
-    }
-    let q = DQuat::from_xyzw(v[4], v[5], v[6], v[3]);
-    let norm = q.length();
-    if (norm - 1.0).abs() > 1e-3 {
-        return Err(error(format!(
-            "the quaternion (qw,qx,qy,qz) has norm {norm}; give a unit quaternion"
-        )));
-    }
-    let q = if (norm - 1.0).abs() > 1e-12 {
-        q / norm
-    } else {
-        q
-    };
-    let triple = |cols: Option<[usize; 3]>, names: [&str; 3]| -> Result<_, TrajectoryError> {
-        match cols {
-            None => Ok(None),
-            Some([a, b, c]) => Ok(Some(DVec3::new(
-                number(a, names[0])?,
-                number(b, names[1])?,
-                number(c, names[2])?,
-            ))),
-        }
-    };
+    let tablet = row.tablet(c[1])?;
+    let pose = row.pose(&c[2..9])?;
     Ok(Row {
         line,
-        time_s: number(c[0], "time")?,
-        tablet: tablet_value as i64,
-        pose: Pose {
-            position: DVec3::new(v[0], v[1], v[2]),
-            orientation: q,
-        },
-        velocity: triple(columns.velocity, ["vx", "vy", "vz"])?,
-        angular_velocity: triple(columns.angular_velocity, ["wx", "wy", "wz"])?,
+        time_s: row.number(c[0], "time")?,
+        tablet,
+        pose,
+        velocity: row.vector(columns.velocity, ["vx", "vy", "vz"])?,
+        angular_velocity: row.vector(columns.angular_velocity, ["wx", "wy", "wz"])?,
     })
 }
 

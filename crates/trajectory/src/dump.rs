@@ -9,7 +9,7 @@ use glam::{DQuat, DVec3};
 use pancoat_geometry::{ClumpSphere, Pose};
 
 use crate::frame_map::FrameMap;
-use crate::kabsch::{fit_rigid, fit_rigid_unordered};
+use crate::kabsch::{fit_rigid, fit_rigid_unordered, RigidFit};
 use crate::{Frame, TrajectoryError};
 
 /// One `ITEM: TIMESTEP` block of a dump.
@@ -541,8 +541,6 @@ impl<'a> SnapshotConverter<'a> {
                 format!("the columns {names:?} are missing"),
             ));
         };
-        let v_cols = ["vx", "vy", "vz"].map(|n| snapshot.column(&[n]));
-        let w_cols = ["omegax", "omegay", "omegaz"].map(|n| snapshot.column(&[n]));
         let mut rows: Vec<&Vec<f64>> = snapshot.rows.iter().collect();
         rows.sort_by(|a, b| a[layout.id].total_cmp(&b[layout.id]));
         let these: Vec<i64> = rows.iter().map(|r| r[layout.id] as i64).collect();
@@ -550,38 +548,31 @@ impl<'a> SnapshotConverter<'a> {
         let mut poses = Vec::with_capacity(rows.len());
         for (k, row) in rows.iter().enumerate() {
             let q = DQuat::from_xyzw(row[qx], row[qy], row[qz], row[qw]);
-            let norm = q.length();
-            if !(norm - 1.0).abs().lt(&1e-3) {
-                return Err(error_at(
+            let orientation = unit_quaternion(q).ok_or_else(|| {
+                error_at(
                     path,
                     snapshot.atoms_line,
                     format!(
-                        "body id {} has a quaternion of norm {norm}; expected a unit quaternion",
-                        self.bodies[k]
+                        "body id {} has a quaternion of norm {}; expected a unit quaternion",
+                        self.bodies[k],
+                        q.length()
                     ),
-                ));
-            }
+                )
+            })?;
             let source = Pose {
                 position: position(row, &layout, &snapshot.bounds),
-                orientation: q / norm,
+                orientation,
             };
             poses.push(map.pose(&source));
         }
-        let block = |cols: [Option<usize>; 3], f: &dyn Fn(DVec3) -> DVec3| -> Option<Vec<DVec3>> {
-            let [Some(a), Some(b), Some(c)] = cols else {
-                return None;
-            };
-            Some(
-                rows.iter()
-                    .map(|r| f(DVec3::new(r[a], r[b], r[c])))
-                    .collect(),
-            )
-        };
+        let velocities = vector_columns(snapshot, &rows, ["vx", "vy", "vz"]);
+        let spins = vector_columns(snapshot, &rows, ["omegax", "omegay", "omegaz"]);
         Ok(Frame {
             time_s: snapshot_time(snapshot, &self.settings, path)?,
             poses,
-            velocities: block(v_cols, &|v| map.velocity(v)),
-            angular_velocities: block(w_cols, &|w| map.angular_velocity(w)),
+            velocities: velocities.map(|v| v.into_iter().map(|v| map.velocity(v)).collect()),
+            angular_velocities: spins
+                .map(|w| w.into_iter().map(|w| map.angular_velocity(w)).collect()),
         })
     }
 
@@ -591,49 +582,19 @@ impl<'a> SnapshotConverter<'a> {
         template_m: &[DVec3],
         mismatch_m: f64,
     ) -> Result<Frame, TrajectoryError> {
-        let (path, map) = (self.path, self.map);
-        let layout = layout(snapshot, path)?;
-        let Some(body) = snapshot.column(&["mol", "id_multisphere", "body"]) else {
-            return Err(error_at(
-                path,
-                snapshot.atoms_line,
-                "this snapshot has no body column (mol)".into(),
-            ));
-        };
-        let mut groups: BTreeMap<i64, Vec<(f64, DVec3)>> = BTreeMap::new();
-        for row in &snapshot.rows {
-            groups.entry(row[body] as i64).or_default().push((
-                row[layout.id],
-                map.point(position(row, &layout, &snapshot.bounds)),
-            ));
-        }
+        let groups = self.spheres_by_body(snapshot)?;
         self.same_bodies(groups.keys().copied().collect(), snapshot, "mol ids")?;
         let mut poses = Vec::with_capacity(groups.len());
         for (tablet, (mol, mut spheres)) in groups.into_iter().enumerate() {
             spheres.sort_by(|a, b| a.0.total_cmp(&b.0));
             if spheres.len() != template_m.len() {
-                return Err(error_at(path, snapshot.atoms_line, format!(
+                return Err(error_at(self.path, snapshot.atoms_line, format!(
                     "body (mol) {mol} has {} spheres but the template has {}; use the template the dump was made with",
                     spheres.len(), template_m.len()
                 )));
             }
             let observed: Vec<DVec3> = spheres.iter().map(|s| s.1).collect();
-            let mut fit = fit_rigid(template_m, &observed).ok_or_else(|| {
-                error_at(
-                    path,
-                    snapshot.atoms_line,
-                    "a template needs at least two spheres".into(),
-                )
-            })?;
-            if fit.rms_residual > mismatch_m {
-                // The ids are not in template order: match the spheres by position.
-                if let Some((unordered, _)) = fit_rigid_unordered(template_m, &observed) {
-                    if unordered.rms_residual < fit.rms_residual {
-                        fit = unordered;
-                        self.report.reordered_bodies += 1;
-                    }
-                }
-            }
+            let fit = self.fit_body(snapshot, template_m, &observed, mismatch_m)?;
             if fit.rms_residual > self.report.max_rms_residual_m {
                 self.report.max_rms_residual_m = fit.rms_residual;
                 self.report.worst = (self.frames, tablet);
@@ -643,10 +604,76 @@ impl<'a> SnapshotConverter<'a> {
             poses.push(fit.pose);
         }
         Ok(Frame {
-            time_s: snapshot_time(snapshot, &self.settings, path)?,
+            time_s: snapshot_time(snapshot, &self.settings, self.path)?,
             poses,
             velocities: None,
             angular_velocities: None,
         })
     }
+
+    /// The spheres of each body (`mol`) of a per-sphere snapshot, as (sphere
+    /// id, centre in pancoat's frame), bodies in id order.
+    fn spheres_by_body(
+        &self,
+        snapshot: &Snapshot,
+    ) -> Result<BTreeMap<i64, Vec<(f64, DVec3)>>, TrajectoryError> {
+        let layout = layout(snapshot, self.path)?;
+        let Some(body) = snapshot.column(&["mol", "id_multisphere", "body"]) else {
+            return Err(error_at(
+                self.path,
+                snapshot.atoms_line,
+                "this snapshot has no body column (mol)".into(),
+            ));
+        };
+        let mut groups: BTreeMap<i64, Vec<(f64, DVec3)>> = BTreeMap::new();
+        for row in &snapshot.rows {
+            groups.entry(row[body] as i64).or_default().push((
+                row[layout.id],
+                self.map.point(position(row, &layout, &snapshot.bounds)),
+            ));
+        }
+        Ok(groups)
+    }
+
+    /// The rigid fit of the template to one body's sphere centres (in id
+    /// order); when that fit is poor, the ids are taken not to be in template
+    /// order and the spheres are matched by position.
+    fn fit_body(
+        &mut self,
+        snapshot: &Snapshot,
+        template_m: &[DVec3],
+        observed: &[DVec3],
+        mismatch_m: f64,
+    ) -> Result<RigidFit, TrajectoryError> {
+        let mut fit = fit_rigid(template_m, observed).ok_or_else(|| {
+            error_at(
+                self.path,
+                snapshot.atoms_line,
+                "a template needs at least two spheres".into(),
+            )
+        })?;
+        if fit.rms_residual > mismatch_m {
+            if let Some((unordered, _)) = fit_rigid_unordered(template_m, observed) {
+                if unordered.rms_residual < fit.rms_residual {
+                    fit = unordered;
+                    self.report.reordered_bodies += 1;
+                }
+            }
+        }
+        Ok(fit)
+    }
+}
+
+/// `q` normalised, when its norm is within 1e-3 of one.
+fn unit_quaternion(q: DQuat) -> Option<DQuat> {
+    let norm = q.length();
+    (norm - 1.0).abs().lt(&1e-3).then(|| q / norm)
+}
+
+/// The vectors of three columns of `rows`, when the snapshot has all three.
+fn vector_columns(snapshot: &Snapshot, rows: &[&Vec<f64>], names: [&str; 3]) -> Option<Vec<DVec3>> {
+    let [Some(a), Some(b), Some(c)] = names.map(|n| snapshot.column(&[n])) else {
+        return None;
+    };
+    Some(rows.iter().map(|r| DVec3::new(r[a], r[b], r[c])).collect())
 }

@@ -53,17 +53,38 @@ pub fn parse_axis(text: &str) -> Result<DVec3, TrajectoryError> {
     Ok(axis * sign)
 }
 
+/// Parses `count` finite numbers separated by commas (`1.5, -2,3e-3`): the
+/// one reader of every comma list on the command line and in import
+/// settings. The error says what was found.
+pub fn parse_numbers<const N: usize>(text: &str) -> Result<[f64; N], String> {
+    let mut values = [0.0; N];
+    let mut found = 0;
+    for part in text.split(',') {
+        let part = part.trim();
+        let value = part
+            .parse::<f64>()
+            .map_err(|_| format!("`{part}` is not a number"))?;
+        if !value.is_finite() {
+            return Err(format!("`{part}` is not a finite number"));
+        }
+        if found < N {
+            values[found] = value;
+        }
+        found += 1;
+    }
+    if found != N {
+        return Err(format!("expected {N} numbers, got {found}"));
+    }
+    Ok(values)
+}
+
 /// Parses a point `X,Y,Z`.
 pub fn parse_point(text: &str) -> Result<DVec3, TrajectoryError> {
-    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
-    match values.as_deref() {
-        Ok([x, y, z]) if x.is_finite() && y.is_finite() && z.is_finite() => {
-            Ok(DVec3::new(*x, *y, *z))
-        }
-        _ => Err(TrajectoryError::InvalidOption {
-            reason: format!("pan centre `{text}` is not three finite numbers `X,Y,Z`"),
-        }),
-    }
+    parse_numbers::<3>(text)
+        .map(DVec3::from_array)
+        .map_err(|why| TrajectoryError::InvalidOption {
+            reason: format!("pan centre `{text}` is not three finite numbers `X,Y,Z`: {why}"),
+        })
 }
 
 /// The proper rotation and offset taking source coordinates to world ones.
@@ -136,6 +157,18 @@ impl FrameMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn number_lists_parse_exactly_and_refuse_what_is_not_there() {
+        assert_eq!(parse_numbers::<3>(" 1.5,-2, 3e-3 "), Ok([1.5, -2.0, 3e-3]));
+        let short = parse_numbers::<3>("1,2").expect_err("two numbers");
+        assert!(short.contains("expected 3 numbers, got 2"), "{short}");
+        assert!(parse_numbers::<2>("1,2,3").is_err());
+        let word = parse_numbers::<2>("1,x").expect_err("a word");
+        assert!(word.contains("`x` is not a number"), "{word}");
+        assert!(parse_numbers::<1>("inf").is_err());
+        assert!(parse_numbers::<2>("1,,2").is_err());
+    }
 
     #[test]
     fn liggghts_drum_frame_maps_onto_pancoat_axes() {

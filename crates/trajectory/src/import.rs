@@ -226,7 +226,10 @@ fn load_template(options: &ImportOptions) -> Result<Option<Vec<ClumpSphere>>, Tr
 /// moved to the origin.
 pub fn builtin_shape_record(name: &str) -> Result<ShapeRecord, TrajectoryError> {
     let builtin = builtin_tablet(name).ok_or_else(|| TrajectoryError::InvalidOption {
-        reason: format!("unknown tablet `{name}`: use one of biconvex, flat, ellipse, star"),
+        reason: format!(
+            "unknown tablet `{name}`: use one of {}",
+            pancoat_geometry::ShapeName::list()
+        ),
     })?;
     let mesh = builtin.shape.mesh(builtin.shape.default_resolution())?;
     Ok(ShapeRecord {

@@ -48,7 +48,7 @@ pub mod types;
 pub mod vtk;
 
 pub use error::TrajectoryError;
-pub use frame_map::{parse_axis, parse_point, FrameMap, SourceFrame};
+pub use frame_map::{parse_axis, parse_numbers, parse_point, FrameMap, SourceFrame};
 pub use import::{
     builtin_shape_record, is_dump, load_trajectory, load_trajectory_with_report, save_trajectory,
     stream_dump_to_pctraj, tablet_shape_record, ImportOptions, ImportReport, InputFormat,

@@ -395,15 +395,27 @@ pub struct TrajectoryReader {
     buffer: Vec<u8>,
 }
 
-impl TrajectoryReader {
-    /// Opens `path`, reading and checking only the preamble and header.
-    pub fn open(path: &Path) -> Result<Self, TrajectoryError> {
-        let mut file = File::open(path).map_err(|e| io_error(path, e))?;
-        let file_len = file.metadata().map_err(|e| io_error(path, e))?.len();
-        let bad = |reason: String| TrajectoryError::BadHeader {
-            path: path.display().to_string(),
-            reason,
-        };
+/// The 32-byte preamble of a `.pctraj` file, checked.
+struct Preamble {
+    storage: VelocityStorage,
+    tablets: usize,
+    json_len: u64,
+    json_crc: u32,
+}
+
+fn bad_header(path: &Path, reason: String) -> TrajectoryError {
+    TrajectoryError::BadHeader {
+        path: path.display().to_string(),
+        reason,
+    }
+}
+
+impl Preamble {
+    /// Reads and checks the preamble at the start of `file` (of `file_len`
+    /// bytes): magic, version, checksum, velocity storage, and that the JSON
+    /// header it announces fits in the file.
+    fn read(file: &mut File, path: &Path, file_len: u64) -> Result<Self, TrajectoryError> {
+        let bad = |reason: String| bad_header(path, reason);
         let mut preamble = [0u8; 32];
         file.read_exact(&mut preamble).map_err(|_| {
             bad(format!(
@@ -426,30 +438,57 @@ impl TrajectoryReader {
         }
         let storage = VelocityStorage::from_code(preamble[10])
             .ok_or_else(|| bad(format!("unknown velocity storage code {}", preamble[10])))?;
-        let tablets = le_u32(&preamble[12..16]) as usize;
         let json_len = u64::from_le_bytes(bytes8(&preamble[16..24]));
         if PREAMBLE_LEN + json_len > file_len {
             return Err(bad(format!(
                 "the JSON header of {json_len} bytes is cut off (file has {file_len} bytes)"
             )));
         }
-        let mut json = vec![0u8; json_len as usize];
+        Ok(Preamble {
+            storage,
+            tablets: le_u32(&preamble[12..16]) as usize,
+            json_len,
+            json_crc: le_u32(&preamble[24..28]),
+        })
+    }
+
+    /// Reads the JSON header that follows the preamble and checks it against
+    /// its checksum, the preamble's tablet count and itself.
+    fn read_header(
+        &self,
+        file: &mut File,
+        path: &Path,
+    ) -> Result<TrajectoryHeader, TrajectoryError> {
+        let bad = |reason: String| bad_header(path, reason);
+        let mut json = vec![0u8; self.json_len as usize];
         file.read_exact(&mut json).map_err(|e| io_error(path, e))?;
-        if crc32fast::hash(&json) != le_u32(&preamble[24..28]) {
+        if crc32fast::hash(&json) != self.json_crc {
             return Err(bad("the JSON header checksum does not match".into()));
         }
         let envelope: HeaderEnvelope = serde_json::from_slice(&json)
             .map_err(|e| bad(format!("the JSON header does not parse: {e}")))?;
         let header = envelope.header;
-        if header.tablet_count() != tablets {
+        if header.tablet_count() != self.tablets {
             return Err(bad(format!(
-                "the preamble says {tablets} tablets but the JSON header lists {}",
+                "the preamble says {} tablets but the JSON header lists {}",
+                self.tablets,
                 header.tablet_count()
             )));
         }
         validate_header(&header)?;
-        let data_start = PREAMBLE_LEN + json_len;
-        let record_len = frame_record_len(tablets, storage);
+        Ok(header)
+    }
+}
+
+impl TrajectoryReader {
+    /// Opens `path`, reading and checking only the preamble and header.
+    pub fn open(path: &Path) -> Result<Self, TrajectoryError> {
+        let mut file = File::open(path).map_err(|e| io_error(path, e))?;
+        let file_len = file.metadata().map_err(|e| io_error(path, e))?.len();
+        let preamble = Preamble::read(&mut file, path, file_len)?;
+        let header = preamble.read_header(&mut file, path)?;
+        let data_start = PREAMBLE_LEN + preamble.json_len;
+        let record_len = frame_record_len(preamble.tablets, preamble.storage);
         let data_len = file_len - data_start;
         let frame_count = (data_len / record_len) as usize;
         let partial_bytes = data_len % record_len;
@@ -463,7 +502,7 @@ impl TrajectoryReader {
             path: path.to_path_buf(),
             file,
             header,
-            storage,
+            storage: preamble.storage,
             data_start,
             record_len,
             frame_count,

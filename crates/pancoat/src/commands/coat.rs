@@ -1,34 +1,23 @@
 //! `pancoat coat`: sprays a trajectory with one or more spray set-ups (image
-//! method and ray sampler, Sections 3.2-3.3 of the study) and writes the
-//! cap-to-band analysis: `coating.json`, CSV time series, the average
-//! tablet's per-triangle thickness and per-tablet coating.
+//! method and ray sampler, Sections 3.2-3.3 of the study; see
+//! [`pancoat::study::coat`]) and writes the cap-to-band analysis:
+//! `coating.json`, CSV time series, the average tablet's per-triangle
+//! thickness and per-tablet coating.
 
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{bail, Context};
-use clap::{Args, ValueEnum};
-use pancoat_coating::image::write_id_png;
-use pancoat_coating::{
-    Coater, CoatingOptions, CoatingResults, Projection, Scene, SetupResult, ShapeModel, SpraySetup,
-    SpraySide,
+use anyhow::{anyhow, Context};
+use clap::Args;
+use pancoat::progress::Progress;
+use pancoat::study::coat::{
+    coat_frames, timing_note, write_coating_files, write_id_pngs, FrameSource,
 };
-use pancoat_geometry::io::write_atomically;
-use pancoat_trajectory::{
-    builtin_shape_record, load_trajectory_with_report, tablet_shape_record, Frame, InputFormat,
-    ShapeChoice, ShapeRecord, TrajectoryHeader, TrajectoryReader,
-};
+use pancoat_coating::{CoatingResults, RayKind, SpraySetup, SpraySide};
+use pancoat_trajectory::parse_numbers;
 
-use super::trajectory::ImportArgs;
-
-/// Which side of the pan the spray points to.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum Side {
-    /// Towards +x, where the wall carries the bed up (default).
-    Rising,
-    /// Towards -x.
-    Falling,
-}
+use crate::cli::import::ImportArgs;
+use crate::cli::side_parser;
+use crate::cli::terminal::Terminal;
 
 /// Arguments of `pancoat coat`.
 #[derive(Debug, Args)]
@@ -52,9 +41,10 @@ pub struct CoatArgs {
     /// Pixels across the zone's major axis; default 800 (~251,000 in the zone).
     #[arg(long, value_name = "N")]
     pixels: Option<u32>,
-    /// The side the spray points to.
-    #[arg(long, value_enum, default_value = "rising")]
-    side: Side,
+    /// The side the spray points to: `rising` (towards +x, where the wall
+    /// carries the bed up) or `falling`.
+    #[arg(long, value_parser = side_parser(), default_value = "rising")]
+    side: SpraySide,
     /// Nozzle position `X,Y,Z` in mm (default 0,0,0: on the axis at mid-length).
     #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z")]
     nozzle_mm: Option<String>,
@@ -92,82 +82,32 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
-    let mut source = FrameSource::open(&args.trajectory, &args.import)?;
+    let mut progress = Terminal::new(false);
+    let mut source = FrameSource::open(&args.trajectory, &args.import.options()?, &mut progress)?;
     let started = std::time::Instant::now();
+    let mut pictures = Vec::new();
     let coater = coat_frames(
         &mut source,
         &args.trajectory,
         setups,
         args.frame_interval,
+        &mut progress,
         |index, frame, coater| {
             if args.png_frame == Some(index) {
-                write_pngs(coater, frame, index, &args.out)?;
-            }
-            let count = coater.frames();
-            if index % 100 == 99 {
-                eprintln!("coated {count} frames");
+                pictures.extend(write_id_pngs(coater, frame, index, &args.out)?);
             }
             Ok(())
         },
     )?;
-    print_timing(&coater, started.elapsed().as_secs_f64());
+    progress.note(&timing_note(&coater, started.elapsed().as_secs_f64()));
     let results = coater.results();
-    write_outputs(&args, &results)?;
+    let trajectory = args.trajectory.display().to_string();
+    write_coating_files(&args.out, &trajectory, &results, &mut progress)?;
+    for picture in &pictures {
+        progress.note(&format!("wrote {}", picture.display()));
+    }
     print_summary(&results);
     Ok(())
-}
-
-/// The frame rate and where the time went (stderr).
-fn print_timing(coater: &Coater, wall_s: f64) {
-    let frames = coater.frames();
-    let t = coater.timing();
-    let setups = coater.setups().count();
-    eprintln!(
-        "coated {frames} frames x {setups} set-ups in {wall_s:.1} s ({:.1} frames/s); \
-         CPU s summed over set-ups: culling {:.2}, transform {:.2}, rasterisation {:.2}, \
-         pixel counting and deposit {:.2}, rays {:.2}, other {:.2}",
-        frames as f64 / wall_s.max(1e-9),
-        t.render.culling_s,
-        t.render.transform_s,
-        t.render.raster_s,
-        t.counting_s,
-        t.rays_s,
-        t.other_s
-    );
-}
-
-/// Sprays every frame of `source` (named `trajectory` in errors) with
-/// `setups`, one pass for all of them; `frame_interval_s` overrides the
-/// trajectory's Delta t of Eq. 18. `after_frame(index, frame, coater)` runs
-/// after each frame is sprayed (progress, snapshots, pictures).
-pub fn coat_frames(
-    source: &mut FrameSource,
-    trajectory: &Path,
-    setups: Vec<SpraySetup>,
-    frame_interval_s: Option<f64>,
-    mut after_frame: impl FnMut(usize, &Frame, &Coater) -> anyhow::Result<()>,
-) -> anyhow::Result<Coater> {
-    let header = source.header().clone();
-    let options = CoatingOptions {
-        frame_interval_s: frame_interval_s.unwrap_or(header.frame_interval_s),
-        pan: header.pan,
-    };
-    let mut coater = Coater::new(scene_of(&header)?, setups, options)?;
-    let count = source.frame_count();
-    if count == 0 {
-        bail!("{}: the trajectory holds no frames", trajectory.display());
-    }
-    for index in 0..count {
-        let frame = source.frame(index)?;
-        coater
-            .add_frame(frame.time_s, &frame.poses)
-            .with_context(|| format!("{}", trajectory.display()))?;
-        after_frame(index, &frame, &coater)?;
-    }
-    for warning in coater.nozzle_warnings() {
-        eprintln!("{warning}");
-    }
-    Ok(coater)
 }
 
 /// The set-ups from `--setups FILE` or from the flags.
@@ -207,251 +147,21 @@ fn base_setup(args: &CoatArgs) -> anyhow::Result<SpraySetup> {
         setup.volume_rate_per_pixel_m3_s = rate;
     }
     if let Some(text) = &args.nozzle_mm {
-        let values =
-            numbers(text, 3).with_context(|| format!("--nozzle-mm {text}: give X,Y,Z in mm"))?;
-        setup.nozzle_mm = [values[0], values[1], values[2]];
+        setup.nozzle_mm = parse_numbers::<3>(text)
+            .map_err(|why| anyhow!("--nozzle-mm {text}: give X,Y,Z in mm ({why})"))?;
     }
     if let Some(text) = &args.zone_mm {
-        let values = numbers(text, 2)
-            .with_context(|| format!("--zone-mm {text}: give MAJOR,MINOR in mm"))?;
-        setup.zone_major_mm = values[0];
-        setup.zone_minor_mm = values[1];
+        let [major, minor] = parse_numbers::<2>(text)
+            .map_err(|why| anyhow!("--zone-mm {text}: give MAJOR,MINOR in mm ({why})"))?;
+        setup.zone_major_mm = major;
+        setup.zone_minor_mm = minor;
     }
-    setup.side = match args.side {
-        Side::Rising => SpraySide::Rising,
-        Side::Falling => SpraySide::Falling,
-    };
+    setup.side = args.side;
     setup.seed = args.seed;
     if args.cone_image {
-        setup.image_projection = Projection::Perspective;
+        setup.image_projection = RayKind::Cone;
     }
     Ok(setup)
-}
-
-fn numbers(text: &str, count: usize) -> anyhow::Result<Vec<f64>> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|part| part.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .context("not a number")?;
-    if values.len() != count {
-        bail!("expected {count} numbers, got {}", values.len());
-    }
-    Ok(values)
-}
-
-/// Frames streamed from a `.pctraj`, or held after importing another format.
-/// Frames from a native trajectory (read on demand) or an imported one.
-pub enum FrameSource {
-    /// A `.pctraj` file, read frame by frame.
-    Native(Box<TrajectoryReader>, TrajectoryHeader),
-    /// An imported file, held in memory.
-    Loaded(TrajectoryHeader, Vec<Frame>),
-}
-
-impl FrameSource {
-    /// Opens a native `.pctraj` file, to be read frame by frame.
-    pub fn native(trajectory: &Path) -> anyhow::Result<Self> {
-        let reader = TrajectoryReader::open(trajectory)?;
-        let header = reader.header().clone();
-        Ok(FrameSource::Native(Box::new(reader), header))
-    }
-
-    /// Opens `trajectory` in any format the trajectory crate reads.
-    pub fn open(trajectory: &Path, import: &ImportArgs) -> anyhow::Result<Self> {
-        let options = import.options()?;
-        let native = options.format.is_none_or(|f| f == InputFormat::Native)
-            && TrajectoryReader::open(trajectory).is_ok();
-        if native {
-            let reader = TrajectoryReader::open(trajectory)?;
-            let mut header = reader.header().clone();
-            if let Some(choice) = &options.shape {
-                let record = shape_record(choice)?;
-                eprintln!("note: coating every tablet as `{}` (--shape)", record.name);
-                header.shapes = vec![record];
-                header.tablet_shapes.iter_mut().for_each(|s| *s = 0);
-            }
-            return Ok(FrameSource::Native(Box::new(reader), header));
-        }
-        let (header, frames, report) = load_trajectory_with_report(trajectory, &options)?;
-        eprintln!(
-            "read {} frames ({:?}); {}",
-            frames.len(),
-            report.format,
-            report.shape_note
-        );
-        Ok(FrameSource::Loaded(header, frames))
-    }
-
-    /// The trajectory's header.
-    pub fn header(&self) -> &TrajectoryHeader {
-        match self {
-            FrameSource::Native(_, header) | FrameSource::Loaded(header, _) => header,
-        }
-    }
-
-    /// Number of frames.
-    pub fn frame_count(&self) -> usize {
-        match self {
-            FrameSource::Native(reader, _) => reader.frame_count(),
-            FrameSource::Loaded(_, frames) => frames.len(),
-        }
-    }
-
-    /// Frame `index`.
-    pub fn frame(&mut self, index: usize) -> anyhow::Result<Frame> {
-        match self {
-            FrameSource::Native(reader, _) => Ok(reader.read_frame(index)?),
-            FrameSource::Loaded(_, frames) => Ok(frames[index].clone()),
-        }
-    }
-}
-
-fn shape_record(choice: &ShapeChoice) -> anyhow::Result<ShapeRecord> {
-    Ok(match choice {
-        ShapeChoice::Builtin(name) => builtin_shape_record(name)?,
-        ShapeChoice::Tablet(tablet) => tablet_shape_record(tablet),
-        ShapeChoice::Record(record) => (**record).clone(),
-    })
-}
-
-/// The coating scene of a trajectory: one shape model per recorded shape.
-pub fn scene_of(header: &TrajectoryHeader) -> anyhow::Result<Scene> {
-    let shapes = header
-        .shapes
-        .iter()
-        .map(|record| ShapeModel::new(&record.name, record.mesh.clone()))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(Scene::new(shapes, header.tablet_shapes.clone())?)
-}
-
-fn write_pngs(coater: &Coater, frame: &Frame, index: usize, out: &Path) -> anyhow::Result<()> {
-    let angles: Vec<f64> = coater.setups().map(|s| s.spray_angle_deg).collect();
-    for (setup, angle) in angles.into_iter().enumerate() {
-        let (buffer, grid) = coater.id_image(setup, &frame.poses)?;
-        let path = out.join(format!("{}_frame{index}.png", stem(setup, angle)));
-        write_id_png(&path, &buffer, &grid, true)?;
-        eprintln!("wrote {}", path.display());
-    }
-    Ok(())
-}
-
-/// The file stem of set-up `index` at spray angle `angle_deg`: `setup0_theta30`.
-fn stem(index: usize, angle_deg: f64) -> String {
-    format!("setup{index}_theta{angle_deg}")
-}
-
-fn write_outputs(args: &CoatArgs, results: &CoatingResults) -> anyhow::Result<()> {
-    write_coating_files(&args.out, &args.trajectory.display().to_string(), results)
-}
-
-/// Writes `coating.json` and the per-set-up CSV files of `results` into
-/// `out`; `trajectory` names the source in the JSON.
-pub fn write_coating_files(
-    out: &Path,
-    trajectory: &str,
-    results: &CoatingResults,
-) -> anyhow::Result<()> {
-    let mut entries = Vec::new();
-    for (index, result) in results.setups.iter().enumerate() {
-        let stem = stem(index, result.spray_angle_deg);
-        let files = [
-            (format!("{stem}_series.csv"), series_csv(result)),
-            (
-                format!("{stem}_average_tablet.csv"),
-                average_tablet_csv(result),
-            ),
-            (format!("{stem}_tablets.csv"), tablets_csv(result)),
-        ];
-        for (name, text) in &files {
-            write_atomically(&out.join(name), text.as_bytes())?;
-        }
-        let mut entry = serde_json::to_value(result)?;
-        if let Some(map) = entry.as_object_mut() {
-            for key in ["series", "tablets", "average_tablet"] {
-                map.remove(key);
-            }
-            map.insert("series_csv".into(), files[0].0.clone().into());
-            map.insert("average_tablet_csv".into(), files[1].0.clone().into());
-            map.insert("tablets_csv".into(), files[2].0.clone().into());
-        }
-        entries.push(entry);
-    }
-    let document = serde_json::json!({
-        "trajectory": trajectory,
-        "frames": results.frames,
-        "frame_interval_s": results.frame_interval_s,
-        "tablets": results.tablets,
-        "setups": entries,
-    });
-    let path = out.join("coating.json");
-    write_atomically(&path, serde_json::to_string_pretty(&document)?.as_bytes())?;
-    eprintln!("wrote {}", path.display());
-    Ok(())
-}
-
-fn series_csv(result: &SetupResult) -> String {
-    let s = &result.series;
-    let mut text = String::from(
-        "time_s,thickness_ratio,projected_area_ratio,sample_ratio_cylinder,sample_ratio_cone,rsd_average_tablet,rsd_cap_band,inter_tablet_cov,deposited_volume_m3,sprayed_volume_m3,missed_volume_m3,frame_cap_pixels,frame_band_pixels,frame_tablets_in_zone,bed_distance_m,frame_tablets_at_nozzle_plane,frame_pixels_behind_nozzle_plane,frame_bed_clearance_m\n",
-    );
-    for i in 0..s.time_s.len() {
-        let bed = s.bed_distance_m[i].map_or(String::new(), |d| d.to_string());
-        let frame_clearance = &s.frame_clearance[i];
-        let clearance = frame_clearance
-            .bed_clearance_m
-            .map_or(String::new(), |d| d.to_string());
-        let _ = writeln!(
-            text,
-            "{},{},{},{},{},{},{},{},{:e},{:e},{:e},{},{},{},{bed},{},{},{clearance}",
-            s.time_s[i],
-            s.thickness_ratio[i],
-            s.projected_area_ratio[i],
-            s.sample_ratio_cylinder[i],
-            s.sample_ratio_cone[i],
-            s.rsd_average_tablet[i],
-            s.rsd_cap_band[i],
-            s.inter_tablet_cov[i],
-            s.deposited_volume_m3[i],
-            s.sprayed_volume_m3[i],
-            s.missed_volume_m3[i],
-            s.frame_cap_pixels[i],
-            s.frame_band_pixels[i],
-            s.frame_tablets_in_zone[i],
-            frame_clearance.tablets_at_nozzle_plane,
-            s.frame_pixels_behind_nozzle_plane[i],
-        );
-    }
-    text
-}
-
-fn average_tablet_csv(result: &SetupResult) -> String {
-    let average = &result.average_tablet;
-    let largest = average.thickness_m.iter().copied().fold(0.0, f64::max);
-    let mut text = String::from("triangle,surface,area_m2,thickness_m,thickness_over_max\n");
-    for (j, h) in average.thickness_m.iter().enumerate() {
-        let surface = if average.is_cap[j] { "cap" } else { "band" };
-        let relative = if largest > 0.0 { h / largest } else { 0.0 };
-        let _ = writeln!(
-            text,
-            "{j},{surface},{:e},{h:e},{relative}",
-            average.area_m2[j]
-        );
-    }
-    text
-}
-
-fn tablets_csv(result: &SetupResult) -> String {
-    let mut text =
-        String::from("tablet,shape,volume_m3,intra_rsd,visits,time_in_zone_s,time_per_visit_s\n");
-    for (i, t) in result.tablets.iter().enumerate() {
-        let _ = writeln!(
-            text,
-            "{i},{},{:e},{},{},{},{}",
-            t.shape, t.volume_m3, t.intra_rsd, t.visits, t.time_in_zone_s, t.time_per_visit_s
-        );
-    }
-    text
 }
 
 fn print_summary(results: &CoatingResults) {
@@ -486,6 +196,8 @@ mod tests {
     use clap::Parser;
     use glam::{DQuat, DVec3};
     use pancoat_geometry::Pose;
+    use pancoat_trajectory::Frame;
+    use std::path::Path;
 
     #[derive(Debug, Parser)]
     struct Cli {

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use crate::config::StudyConfig;
+use pancoat::config::StudyConfig;
+use pancoat::study::Study;
 
 /// Arguments of `pancoat config`.
 #[derive(Debug, Args)]
@@ -25,9 +26,9 @@ pub fn run(args: ConfigArgs) -> anyhow::Result<()> {
         None if args.print_default => StudyConfig::default(),
         None => anyhow::bail!("say --print-default or --check FILE"),
     };
-    config.validate()?;
+    let study = Study::try_from(config.clone())?;
     if config.spray.is_empty() {
-        config.spray = config.spray_setups()?;
+        config.spray = study.spray_setups().to_vec();
     }
     let text = toml::to_string_pretty(&config).context("writing the config as TOML")?;
     println!("# pancoat study config (keys: docs/config.md)\n{text}");

@@ -9,7 +9,7 @@ use clap::{Args, Subcommand};
 use pancoat_trajectory::vtk::{VtkSeriesWriter, VtuEncoding};
 use pancoat_trajectory::{load_trajectory_with_report, InputFormat, TrajectoryReader};
 
-use super::trajectory::ImportArgs;
+use crate::cli::import::ImportArgs;
 
 /// Arguments of `pancoat export`.
 #[derive(Debug, Args)]

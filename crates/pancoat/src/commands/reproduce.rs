@@ -1,35 +1,18 @@
-//! `pancoat reproduce --out DIR`: runs the study's four shapes (the configs
-//! of `studies/`, built in), each coated at 30 and 60 degrees, and writes a
-//! table of pancoat's numbers beside the study's values and claims, each
-//! marked as holding or not (`DIR/reproduction.md`, `DIR/reproduction.json`).
+//! `pancoat reproduce --out DIR`: the study's four shapes at 30 and 60
+//! degrees, and a table of pancoat's numbers beside the study's values and
+//! claims (see [`pancoat::study::reproduction`]).
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
-use pancoat_coating::CoatingResults;
-use pancoat_geometry::io::write_atomically;
-use serde::Serialize;
+use pancoat::config::StudyOverrides;
+use pancoat::study::reproduction::{reproduce, write_reproduction};
+use pancoat::study::RunOptions;
+use pancoat_dem::Preset;
+use pancoat_geometry::ShapeName;
 
-use super::run::run_study;
-use crate::config::StudyConfig;
-
-/// The study's configs, one per shape (also in `studies/`).
-const STUDIES: [(&str, f64, &str); 4] = [
-    (
-        "biconvex",
-        1.94,
-        include_str!("../../../../studies/biconvex.toml"),
-    ),
-    ("flat", 1.323, include_str!("../../../../studies/flat.toml")),
-    (
-        "ellipse",
-        1.257,
-        include_str!("../../../../studies/ellipse.toml"),
-    ),
-    ("star", 1.143, include_str!("../../../../studies/star.toml")),
-];
+use crate::cli::preset_parser;
+use crate::cli::terminal::Terminal;
 
 /// Arguments of `pancoat reproduce`.
 #[derive(Debug, Args)]
@@ -39,13 +22,13 @@ pub struct ReproduceArgs {
     out: PathBuf,
     /// Only these shapes (default: all four).
     #[arg(long = "shape")]
-    shapes: Vec<String>,
+    shapes: Vec<ShapeName>,
     /// Rotating time, s, for every shape (default: the preset's).
     #[arg(long, value_name = "SECONDS")]
     duration: Option<f64>,
     /// `quick` (default) or `paper`.
-    #[arg(long, value_parser = ["quick", "paper"])]
-    preset: Option<String>,
+    #[arg(long, value_parser = preset_parser())]
+    preset: Option<Preset>,
     /// Reuse trajectories already in the output folders.
     #[arg(long)]
     reuse_trajectory: bool,
@@ -54,421 +37,29 @@ pub struct ReproduceArgs {
     quiet: bool,
 }
 
-/// What pancoat's numbers say of a claim, given their uncertainty.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// Holds, beyond two standard errors.
-    Holds,
-    /// Fails, beyond two standard errors.
-    Fails,
-    /// The run is too short to tell: the two-standard-error interval
-    /// straddles the claim's limit.
-    Undecided,
-}
-
-impl Verdict {
-    /// From an interval `[low, high]` of a quantity that must stay at or
-    /// below `limit`.
-    fn at_most(low: f64, high: f64, limit: f64) -> Self {
-        if !(low.is_finite() && high.is_finite()) {
-            Verdict::Undecided
-        } else if high <= limit {
-            Verdict::Holds
-        } else if low > limit {
-            Verdict::Fails
-        } else {
-            Verdict::Undecided
-        }
-    }
-
-    /// Its word in the table.
-    pub fn word(self) -> &'static str {
-        match self {
-            Verdict::Holds => "yes",
-            Verdict::Fails => "**no**",
-            Verdict::Undecided => "undecided",
-        }
-    }
-}
-
-/// One claim of the study, checked on pancoat's numbers.
-#[derive(Debug, Clone, Serialize)]
-pub struct Check {
-    /// The shape.
-    pub shape: String,
-    /// The claim, in words.
-    pub claim: String,
-    /// pancoat's value(s), in words.
-    pub pancoat: String,
-    /// Whether it holds, fails or cannot be told at this run length.
-    pub verdict: Verdict,
-}
-
-/// One row of the table: one shape at one angle.
-#[derive(Debug, Clone, Serialize)]
-pub struct Row {
-    /// The shape.
-    pub shape: String,
-    /// Spray angle, degrees.
-    pub spray_angle_deg: f64,
-    /// The study's beta.
-    pub study_beta: f64,
-    /// pancoat's beta.
-    pub beta: f64,
-    /// alpha (Eq. 4).
-    pub alpha: f64,
-    /// mu_c / mu_b.
-    pub thickness_ratio: f64,
-    /// Normalised sample ratio, cylinder rays (Eq. 7).
-    pub normalised_sample_ratio_cylinder: f64,
-    /// Normalised sample ratio, cone rays (Eq. 7).
-    pub normalised_sample_ratio_cone: f64,
-    /// RSD of the average tablet (Eq. 9).
-    pub rsd_average_tablet: f64,
-    /// Cap-to-band RSD (Eq. 12).
-    pub rsd_cap_band: f64,
-    /// Standard error of the thickness ratio (batch means).
-    pub thickness_ratio_stderr: f64,
-    /// Standard error of the cylinder rays' normalised sample ratio.
-    pub normalised_sample_ratio_cylinder_stderr: f64,
-    /// Standard error of the cone rays' normalised sample ratio.
-    pub normalised_sample_ratio_cone_stderr: f64,
-    /// Standard error of Eq. 12.
-    pub rsd_cap_band_stderr: f64,
-    /// The within-region pattern's variance (Eq. 9^2 = Eq. 12^2 + w^2, w^2 =
-    /// pattern + noise).
-    pub within_region_pattern_variance: f64,
-    /// The pattern variance's standard error.
-    pub within_region_pattern_variance_stderr: f64,
-    /// The within-region noise, as an RSD.
-    pub within_region_noise_rsd: f64,
-    /// Eq. 9 without the noise.
-    pub rsd_average_tablet_noise_free: f64,
-}
-
-fn rows(shape: &str, study_beta: f64, results: &CoatingResults) -> Vec<Row> {
-    results
-        .setups
-        .iter()
-        .map(|s| Row {
-            shape: shape.to_string(),
-            spray_angle_deg: s.spray_angle_deg,
-            study_beta,
-            beta: s.main.cap_band_area_ratio,
-            alpha: s.main.projected_area_ratio,
-            thickness_ratio: s.main.thickness_ratio,
-            normalised_sample_ratio_cylinder: s.main.normalised_sample_ratio_cylinder,
-            normalised_sample_ratio_cone: s.main.normalised_sample_ratio_cone,
-            rsd_average_tablet: s.main.rsd_average_tablet,
-            rsd_cap_band: s.main.rsd_cap_band,
-            thickness_ratio_stderr: s.uncertainty.thickness_ratio_stderr,
-            normalised_sample_ratio_cylinder_stderr: s
-                .uncertainty
-                .normalised_sample_ratio_cylinder_stderr,
-            normalised_sample_ratio_cone_stderr: s.uncertainty.normalised_sample_ratio_cone_stderr,
-            rsd_cap_band_stderr: s.uncertainty.rsd_cap_band_stderr,
-            within_region_pattern_variance: s.average_tablet_spread.within_region_pattern_variance,
-            within_region_pattern_variance_stderr: s
-                .average_tablet_spread
-                .within_region_pattern_variance_stderr,
-            within_region_noise_rsd: s.average_tablet_spread.within_region_noise_rsd,
-            rsd_average_tablet_noise_free: s.average_tablet_spread.rsd_average_tablet_noise_free,
-        })
-        .collect()
-}
-
-/// The study's claims (Sections 3.1, 4.2, 4.3, Appendix A) checked on the
-/// rows of one shape, each with its uncertainty (two standard errors):
-/// - the thickness ratio below (above) 1: its interval below (above) 1;
-/// - a normalised sample ratio within 5 % of the thickness ratio: the
-///   interval of their relative difference (standard errors added in
-///   quadrature) inside +-5 %;
-/// - Eq. 12 within 0.02 of Eq. 9: holds when the measured difference is
-///   within 0.02; otherwise judged on Eq. 9 with the noise taken out,
-///   sqrt(Eq. 12^2 + P), over P +- 2 s_P (P the within-region pattern's
-///   variance from the even/odd split, s_P its standard error from the
-///   other pairings of quarters).
-pub fn checks(shape: &str, shape_rows: &[Row]) -> Vec<Check> {
-    let mut out = Vec::new();
-    let mut add = |claim: String, pancoat: String, verdict: Verdict| {
-        out.push(Check {
-            shape: shape.to_string(),
-            claim,
-            pancoat,
-            verdict,
-        });
-    };
-    if let Some(r) = shape_rows.first() {
-        let error = (r.beta - r.study_beta) / r.study_beta;
-        add(
-            format!("beta = {} within 1 %", r.study_beta),
-            format!("{:.4} ({:+.2} %)", r.beta, 100.0 * error),
-            Verdict::at_most(error.abs(), error.abs(), 0.01),
-        );
-    }
-    for r in shape_rows {
-        let angle = r.spray_angle_deg;
-        let (ratio, sigma) = (r.thickness_ratio, r.thickness_ratio_stderr);
-        let shown = format!("{ratio:.3} +- {sigma:.3}");
-        if (angle - 30.0).abs() < 1e-9 {
-            add(
-                "thickness ratio below 1 at 30 deg".into(),
-                shown.clone(),
-                Verdict::at_most(ratio - 2.0 * sigma, ratio + 2.0 * sigma, 1.0),
-            );
-        }
-        if (angle - 60.0).abs() < 1e-9 {
-            add(
-                "thickness ratio above 1 at 60 deg".into(),
-                shown,
-                Verdict::at_most(-ratio - 2.0 * sigma, -ratio + 2.0 * sigma, -1.0),
-            );
-        }
-        for (kind, value, value_sigma) in [
-            (
-                "cylinder",
-                r.normalised_sample_ratio_cylinder,
-                r.normalised_sample_ratio_cylinder_stderr,
-            ),
-            (
-                "cone",
-                r.normalised_sample_ratio_cone,
-                r.normalised_sample_ratio_cone_stderr,
-            ),
-        ] {
-            let error = (value - ratio) / ratio;
-            let error_sigma = value_sigma.hypot(sigma) / ratio;
-            add(
-                format!("{angle:.0} deg: normalised sample ratio ({kind}) within 5 % of the thickness ratio"),
-                format!(
-                    "{value:.3} vs {ratio:.3} ({:+.1} +- {:.1} %)",
-                    100.0 * error,
-                    100.0 * error_sigma
-                ),
-                Verdict::at_most(
-                    error.abs() - 2.0 * error_sigma,
-                    error.abs() + 2.0 * error_sigma,
-                    0.05,
-                ),
-            );
-        }
-        add(
-            format!(
-                "{angle:.0} deg: RSD of Eq. 12 within 2 % (absolute) of the average tablet's Eq. 9"
-            ),
-            format!(
-                "{:.4} vs {:.4} ({:+.4}; without noise {:.4})",
-                r.rsd_cap_band,
-                r.rsd_average_tablet,
-                r.rsd_cap_band - r.rsd_average_tablet,
-                r.rsd_average_tablet_noise_free
-            ),
-            eq12_verdict(r),
-        );
-    }
-    out
-}
-
-/// Eq. 12 against Eq. 9 (see [`checks`]).
-fn eq12_verdict(r: &Row) -> Verdict {
-    if (r.rsd_average_tablet - r.rsd_cap_band).abs() <= 0.02 {
-        return Verdict::Holds;
-    }
-    let eq12 = r.rsd_cap_band;
-    let margin = 2.0 * r.within_region_pattern_variance_stderr;
-    let gap = |pattern: f64| (eq12 * eq12 + pattern.max(0.0)).sqrt() - eq12;
-    let pattern = r.within_region_pattern_variance;
-    Verdict::at_most(gap(pattern - margin), gap(pattern + margin), 0.02)
-}
-
-fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
-    let mut text = format!(
-        "# The study reproduced\n\nMade by `{command}`. The study's values: beta (Table 1 / Fig. 11 caption) and its claims \
-         (Sections 4.2-4.3, Fig. 7-9, 11, Appendix A). An honest miss is a result.\n\n\
-         Each ratio carries its standard error (batch means over 8 blocks of frames); Eq. 9 \
-         is also given without its sampling noise (even/odd tablet split, docs/coating.md). A claim \
-         is undecided when two standard errors straddle its limit.\n\n\
-         | shape | angle (deg) | beta (study) | beta | alpha | thickness ratio | norm. sample ratio cyl | cone | RSD Eq. 9 | Eq. 9 without noise | RSD Eq. 12 |\n\
-         | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
-    );
-    for r in rows {
-        let _ = writeln!(
-            text,
-            "| {} | {:.0} | {} | {:.4} | {:.3} | {:.3} +- {:.3} | {:.3} +- {:.3} | {:.3} +- {:.3} | {:.4} | {:.4} | {:.4} +- {:.4} |",
-            r.shape,
-            r.spray_angle_deg,
-            r.study_beta,
-            r.beta,
-            r.alpha,
-            r.thickness_ratio,
-            r.thickness_ratio_stderr,
-            r.normalised_sample_ratio_cylinder,
-            r.normalised_sample_ratio_cylinder_stderr,
-            r.normalised_sample_ratio_cone,
-            r.normalised_sample_ratio_cone_stderr,
-            r.rsd_average_tablet,
-            r.rsd_average_tablet_noise_free,
-            r.rsd_cap_band,
-            r.rsd_cap_band_stderr
-        );
-    }
-    text.push_str(
-        "\n| shape | the study's claim | pancoat | verdict |\n| --- | --- | --- | --- |\n",
-    );
-    for c in checks {
-        let _ = writeln!(
-            text,
-            "| {} | {} | {} | {} |",
-            c.shape,
-            c.claim,
-            c.pancoat,
-            c.verdict.word()
-        );
-    }
-    let count = |v: Verdict| checks.iter().filter(|c| c.verdict == v).count();
-    let _ = writeln!(
-        text,
-        "\nOf {} claims: {} hold, {} fail, {} undecided at this run length.",
-        checks.len(),
-        count(Verdict::Holds),
-        count(Verdict::Fails),
-        count(Verdict::Undecided)
-    );
-    text
-}
-
 /// Runs `pancoat reproduce`.
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let mut all_rows = Vec::new();
-    let mut all_checks = Vec::new();
-    for (shape, study_beta, text) in STUDIES {
-        if !args.shapes.is_empty() && !args.shapes.iter().any(|s| s == shape) {
-            continue;
-        }
-        let mut config: StudyConfig =
-            toml::from_str(text).with_context(|| format!("built-in study {shape}"))?;
-        if let Some(duration) = args.duration {
-            config.dem.duration_s = Some(duration);
-        }
-        if let Some(preset) = &args.preset {
-            config.dem.preset = if preset == "paper" {
-                pancoat_dem::Preset::Paper
-            } else {
-                pancoat_dem::Preset::Quick
-            };
-        }
-        config.validate()?;
-        eprintln!("== {shape}");
-        let results = run_study(
-            &config,
-            &args.out.join(shape),
-            args.reuse_trajectory,
-            args.quiet,
-        )?;
-        let shape_rows = rows(shape, study_beta, &results);
-        all_checks.extend(checks(shape, &shape_rows));
-        all_rows.extend(shape_rows);
-    }
+    let shapes: Vec<ShapeName> = ShapeName::ALL
+        .into_iter()
+        .filter(|s| args.shapes.is_empty() || args.shapes.contains(s))
+        .collect();
+    let overrides = StudyOverrides {
+        preset: args.preset,
+        duration_s: args.duration,
+        ..StudyOverrides::default()
+    };
+    let options = RunOptions {
+        reuse_trajectory: args.reuse_trajectory,
+        ..RunOptions::default()
+    };
+    let mut progress = Terminal::new(args.quiet);
+    let reproduction = reproduce(&shapes, &overrides, &args.out, &options, &mut progress)?;
     let command = std::env::args().collect::<Vec<_>>().join(" ");
-    let table = markdown(&all_rows, &all_checks, &command);
-    write_atomically(&args.out.join("reproduction.md"), table.as_bytes())?;
-    let json = serde_json::json!({ "rows": all_rows, "checks": all_checks });
-    write_atomically(
-        &args.out.join("reproduction.json"),
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-    )?;
+    let table = write_reproduction(&args.out, &reproduction, &command)?;
+    for summary in &reproduction.summaries {
+        print!("{summary}");
+    }
     println!("{table}");
     eprintln!("wrote {}", args.out.join("reproduction.md").display());
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn row(angle: f64, ratio: f64, cyl: f64, rsd9: f64, rsd12: f64) -> Row {
-        Row {
-            thickness_ratio_stderr: 0.01,
-            normalised_sample_ratio_cylinder_stderr: 0.005,
-            normalised_sample_ratio_cone_stderr: 0.005,
-            rsd_cap_band_stderr: 0.001,
-            within_region_pattern_variance: rsd9 * rsd9 - rsd12 * rsd12 - 1e-6,
-            within_region_pattern_variance_stderr: 1e-6,
-            within_region_noise_rsd: 1e-3,
-            rsd_average_tablet_noise_free: rsd9,
-            shape: "flat".into(),
-            spray_angle_deg: angle,
-            study_beta: 1.323,
-            beta: 1.321,
-            alpha: ratio * 1.321,
-            thickness_ratio: ratio,
-            normalised_sample_ratio_cylinder: cyl,
-            normalised_sample_ratio_cone: cyl,
-            rsd_average_tablet: rsd9,
-            rsd_cap_band: rsd12,
-        }
-    }
-
-    #[test]
-    fn claims_are_judged_on_the_numbers() {
-        let rows = [
-            row(30.0, 0.81, 0.82, 0.10, 0.09),
-            row(60.0, 0.99, 1.10, 0.05, 0.001),
-        ];
-        let found = checks("flat", &rows);
-        let verdict = |needle: &str| {
-            found
-                .iter()
-                .filter(|c| c.claim.contains(needle))
-                .map(|c| c.verdict)
-                .collect::<Vec<_>>()
-        };
-        use Verdict::{Fails, Holds, Undecided};
-        assert_eq!(verdict("beta"), [Holds]);
-        assert_eq!(verdict("below 1 at 30"), [Holds]);
-        // 0.99 +- 0.01: two standard errors straddle 1.
-        assert_eq!(verdict("above 1 at 60"), [Undecided]);
-        assert_eq!(
-            verdict("30 deg: normalised sample ratio (cylinder)"),
-            [Holds]
-        );
-        assert_eq!(
-            verdict("60 deg: normalised sample ratio (cylinder)"),
-            [Fails]
-        );
-        assert_eq!(verdict("30 deg: RSD"), [Holds]);
-        assert_eq!(verdict("60 deg: RSD"), [Fails]);
-    }
-
-    #[test]
-    fn an_uncertain_pattern_leaves_eq12_undecided() {
-        // Eq. 9 0.06 vs Eq. 12 0.02, and a noise of 0.05 in Eq. 9: the
-        // pattern's variance is 0.0007; with the noise gone the gap would be
-        // 0.0123, within 0.02.
-        let mut r = row(30.0, 0.9, 0.9, 0.06, 0.02);
-        r.within_region_noise_rsd = 0.05;
-        r.within_region_pattern_variance = 0.06f64.powi(2) - 0.02f64.powi(2) - 0.05f64.powi(2);
-        r.within_region_pattern_variance_stderr = 1e-5;
-        assert_eq!(eq12_verdict(&r), Verdict::Holds);
-        // The same estimate, but so uncertain that a gap over 0.02 is possible.
-        r.within_region_pattern_variance_stderr = 5e-4;
-        assert_eq!(eq12_verdict(&r), Verdict::Undecided);
-        // No noise: the pattern alone puts them 0.04 apart.
-        r.within_region_noise_rsd = 1e-4;
-        r.within_region_pattern_variance = 0.06f64.powi(2) - 0.02f64.powi(2);
-        r.within_region_pattern_variance_stderr = 1e-5;
-        assert_eq!(eq12_verdict(&r), Verdict::Fails);
-    }
-
-    #[test]
-    fn built_in_studies_parse() {
-        for (shape, _, text) in STUDIES {
-            let config: StudyConfig = toml::from_str(text).expect("valid study");
-            assert_eq!(config.tablets.shape, shape);
-            assert_eq!(config.spray.len(), 2);
-        }
-    }
 }

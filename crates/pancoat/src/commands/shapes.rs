@@ -5,12 +5,15 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
+use pancoat::report::ShapeRow;
+use pancoat::study::IMPORTED_TABLET_SPHERES;
 use pancoat_geometry::clump::write_template;
 use pancoat_geometry::{
-    builtin_tablet, builtin_tablets, export_mesh, import_mesh, ClumpOptions, ImportOptions,
-    MeshFormat, Tablet, STUDY_DENSITY_KG_M3,
+    builtin_tablet, builtin_tablets, export_mesh, ClumpOptions, MeshFormat, ShapeName, Tablet,
+    STUDY_DENSITY_KG_M3,
 };
-use serde::Serialize;
+
+use crate::cli::import::mesh_file_tablet;
 
 /// Arguments of `pancoat shapes`.
 #[derive(Debug, Args)]
@@ -23,7 +26,7 @@ pub struct ShapesArgs {
     #[arg(long = "tablet", value_name = "FILE")]
     tablets: Vec<PathBuf>,
     /// Spheres in the clump of imported tablets.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = IMPORTED_TABLET_SPHERES)]
     spheres: usize,
     /// Cap/band threshold for imported tablets: a triangle whose normal is
     /// within this angle of the tablet axis is cap.
@@ -61,47 +64,6 @@ struct ExportArgs {
     spheres: Option<usize>,
 }
 
-/// A tablet's summary: one row of the table, the JSON object of
-/// `--json`, and the `tablet` entry of a run's `results.json`.
-#[derive(Debug, Serialize)]
-pub struct ShapeRow {
-    name: String,
-    dimensions_mm: String,
-    triangles: usize,
-    spheres: usize,
-    volume_mm3: f64,
-    mass_mg: f64,
-    cap_area_mm2: f64,
-    band_area_mm2: f64,
-    cap_band_area_ratio: f64,
-    clump_volume_error: f64,
-    clump_coverage: f64,
-}
-
-impl ShapeRow {
-    /// The summary of `tablet`, in mm, mg and mm^2.
-    pub fn of(tablet: &Tablet) -> Self {
-        let areas = tablet.areas();
-        ShapeRow {
-            name: tablet.name.clone(),
-            dimensions_mm: tablet
-                .shape
-                .as_ref()
-                .map(|s| s.dimensions())
-                .unwrap_or_else(|| "imported".into()),
-            triangles: tablet.mesh.triangle_count(),
-            spheres: tablet.clump.spheres.len(),
-            volume_mm3: tablet.mass.volume_m3 * 1e9,
-            mass_mg: tablet.mass.mass_kg * 1e6,
-            cap_area_mm2: areas.cap_m2 * 1e6,
-            band_area_mm2: areas.band_m2 * 1e6,
-            cap_band_area_ratio: areas.cap_band_ratio(),
-            clump_volume_error: tablet.clump.volume_error,
-            clump_coverage: tablet.clump.coverage,
-        }
-    }
-}
-
 /// Runs `pancoat shapes`.
 pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
     if let Some(ShapesAction::Export(export)) = args.action {
@@ -116,7 +78,7 @@ pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
         );
     }
     for path in &args.tablets {
-        tablets.push(load_file_tablet(path, args.spheres, args.cap_angle)?);
+        tablets.push(mesh_file_tablet(path, args.spheres, args.cap_angle)?);
     }
     let rows: Vec<ShapeRow> = tablets.iter().map(ShapeRow::of).collect();
     if args.json {
@@ -125,31 +87,6 @@ pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
         print_table(&rows);
     }
     Ok(())
-}
-
-/// Loads a tablet from a closed mesh file in millimetres.
-pub fn load_file_tablet(
-    path: &std::path::Path,
-    spheres: usize,
-    cap_angle_deg: f64,
-) -> anyhow::Result<Tablet> {
-    if !(0.0..=90.0).contains(&cap_angle_deg) {
-        bail!("--cap-angle {cap_angle_deg} is out of range: allowed 0 to 90 degrees");
-    }
-    let options = ImportOptions {
-        cap_angle_deg,
-        ..ImportOptions::default()
-    };
-    let mesh = import_mesh(path, options)?;
-    let name = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("tablet");
-    let clump = ClumpOptions {
-        sphere_count: spheres,
-        ..ClumpOptions::default()
-    };
-    Ok(Tablet::from_mesh(name, mesh, STUDY_DENSITY_KG_M3, clump)?)
 }
 
 fn print_table(rows: &[ShapeRow]) {
@@ -193,15 +130,21 @@ fn run_export(args: ExportArgs) -> anyhow::Result<()> {
                 shape.clone(),
                 shape.default_resolution(),
                 STUDY_DENSITY_KG_M3,
-                ClumpOptions { sphere_count: spheres, ..ClumpOptions::default() },
+                ClumpOptions {
+                    sphere_count: spheres,
+                    ..ClumpOptions::default()
+                },
             )?
         }
-        None if std::path::Path::new(&args.name).exists() => {
-            load_file_tablet(std::path::Path::new(&args.name), args.spheres.unwrap_or(7), 60.0)?
-        }
+        None if std::path::Path::new(&args.name).exists() => mesh_file_tablet(
+            std::path::Path::new(&args.name),
+            args.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),
+            60.0,
+        )?,
         None => bail!(
-            "unknown tablet `{}`: use one of biconvex, flat, ellipse, star, or the path of an STL/OBJ file",
-            args.name
+            "unknown tablet `{}`: use one of {}, or the path of an STL/OBJ file",
+            args.name,
+            ShapeName::list()
         ),
     };
     if args.clump {

@@ -1,19 +1,22 @@
 //! The report: `results.json` with every number, and a self-contained
 //! `report.html` (figures inline as SVG and PNG, opens offline).
 
-pub mod figures;
+mod charts;
+mod figure;
+mod page;
+mod pictures;
 pub mod plots;
 pub mod render;
+mod tables;
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use pancoat_coating::CoatingResults;
+use pancoat_geometry::io::write_atomically;
 use pancoat_geometry::{Pose, Tablet};
-use pancoat_trajectory::PanRecord;
 use serde::Serialize;
 
-use crate::commands::shapes::ShapeRow;
+use crate::study::RunResults;
 
 /// Where the numbers came from.
 #[derive(Debug, Clone, Serialize)]
@@ -58,119 +61,74 @@ pub struct RayCountPoint {
     pub normalised_sample_ratio_cone: f64,
 }
 
-/// A power law `y = a t^b` fitted in log-log space.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct PowerLaw {
-    /// Prefactor a.
-    pub prefactor: f64,
-    /// Exponent b (about -0.5 for random coating trials).
-    pub exponent: f64,
+/// A tablet's summary: one row of `pancoat shapes`, its JSON object with
+/// `--json`, and the `tablet` entry of a run's `results.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ShapeRow {
+    /// The tablet's name.
+    pub name: String,
+    /// Its dimensions in words, or `imported`.
+    pub dimensions_mm: String,
+    /// Triangles of its mesh.
+    pub triangles: usize,
+    /// Spheres of its clump.
+    pub spheres: usize,
+    /// Volume, mm^3.
+    pub volume_mm3: f64,
+    /// Mass, mg.
+    pub mass_mg: f64,
+    /// Cap area, mm^2.
+    pub cap_area_mm2: f64,
+    /// Band area, mm^2.
+    pub band_area_mm2: f64,
+    /// beta (Eq. 11).
+    pub cap_band_area_ratio: f64,
+    /// The clump's volume error relative to the mesh's.
+    pub clump_volume_error: f64,
+    /// The fraction of the mesh's volume the clump covers.
+    pub clump_coverage: f64,
+}
+
+impl ShapeRow {
+    /// The summary of `tablet`, in mm, mg and mm^2.
+    pub fn of(tablet: &Tablet) -> Self {
+        let areas = tablet.areas();
+        ShapeRow {
+            name: tablet.name.clone(),
+            dimensions_mm: tablet
+                .shape
+                .as_ref()
+                .map(|s| s.dimensions())
+                .unwrap_or_else(|| "imported".into()),
+            triangles: tablet.mesh.triangle_count(),
+            spheres: tablet.clump.spheres.len(),
+            volume_mm3: tablet.mass.volume_m3 * 1e9,
+            mass_mg: tablet.mass.mass_kg * 1e6,
+            cap_area_mm2: areas.cap_m2 * 1e6,
+            band_area_mm2: areas.band_m2 * 1e6,
+            cap_band_area_ratio: areas.cap_band_ratio(),
+            clump_volume_error: tablet.clump.volume_error,
+            clump_coverage: tablet.clump.coverage,
+        }
+    }
 }
 
 /// Everything the report shows.
 #[derive(Debug)]
 pub struct ReportInput<'a> {
-    /// Provenance.
-    pub provenance: Provenance,
-    /// The tablet.
+    /// The numbers of `results.json`.
+    pub results: &'a RunResults,
+    /// The tablet (its mesh is drawn).
     pub tablet: &'a Tablet,
-    /// The pan.
-    pub pan: PanRecord,
-    /// The coating results, one per configured spray set-up.
-    pub coating: &'a CoatingResults,
     /// Bed snapshots at a few times.
-    pub snapshots: Vec<BedSnapshot>,
-    /// The ray-count study.
-    pub ray_study: Vec<RayCountPoint>,
-}
-
-/// Fits `y = a t^b` to the points with positive t and y (least squares on
-/// logarithms); `None` with fewer than three such points.
-pub fn fit_power_law(points: &[(f64, f64)]) -> Option<PowerLaw> {
-    let logs: Vec<(f64, f64)> = points
-        .iter()
-        .filter(|(t, y)| *t > 0.0 && *y > 0.0 && t.is_finite() && y.is_finite())
-        .map(|(t, y)| (t.ln(), y.ln()))
-        .collect();
-    if logs.len() < 3 {
-        return None;
-    }
-    let n = logs.len() as f64;
-    let (sx, sy) = logs
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
-    let (mx, my) = (sx / n, sy / n);
-    let sxx: f64 = logs.iter().map(|(x, _)| (x - mx).powi(2)).sum();
-    let sxy: f64 = logs.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let exponent = sxy / sxx;
-    Some(PowerLaw {
-        prefactor: (my - exponent * mx).exp(),
-        exponent,
-    })
-}
-
-/// The machine-readable results (`results.json`).
-#[derive(Debug, Serialize)]
-struct ResultsJson<'a> {
-    provenance: &'a Provenance,
-    tablet: ShapeRow,
-    pan: PanRecord,
-    coating: &'a CoatingResults,
-    ray_study: &'a [RayCountPoint],
-    inter_tablet_cov_fit: Vec<Option<PowerLaw>>,
-}
-
-/// The inter-tablet CoV fit of each set-up (over t >= 1 s).
-pub fn cov_fits(coating: &CoatingResults) -> Vec<Option<PowerLaw>> {
-    coating
-        .setups
-        .iter()
-        .map(|s| {
-            let points: Vec<(f64, f64)> = s
-                .series
-                .time_s
-                .iter()
-                .zip(&s.series.inter_tablet_cov)
-                .filter(|(t, _)| **t >= 1.0)
-                .map(|(t, c)| (*t, *c))
-                .collect();
-            fit_power_law(&points)
-        })
-        .collect()
+    pub snapshots: &'a [BedSnapshot],
 }
 
 /// Writes `results.json` and `report.html` into `dir`.
 pub fn write_report(dir: &Path, input: &ReportInput<'_>) -> Result<()> {
-    let fits = cov_fits(input.coating);
-    let json = ResultsJson {
-        provenance: &input.provenance,
-        tablet: ShapeRow::of(input.tablet),
-        pan: input.pan,
-        coating: input.coating,
-        ray_study: &input.ray_study,
-        inter_tablet_cov_fit: fits.clone(),
-    };
-    let text = serde_json::to_string_pretty(&json).context("serialising results.json")?;
-    pancoat_geometry::io::write_atomically(&dir.join("results.json"), text.as_bytes())?;
-    let html = figures::html(input, &fits)?;
-    pancoat_geometry::io::write_atomically(&dir.join("report.html"), html.as_bytes())?;
+    let text = serde_json::to_string_pretty(input.results).context("serialising results.json")?;
+    write_atomically(&dir.join("results.json"), text.as_bytes())?;
+    let html = page::html(input)?;
+    write_atomically(&dir.join("report.html"), html.as_bytes())?;
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn power_law_fit_recovers_exponent_and_prefactor() {
-        let points: Vec<(f64, f64)> = (1..50)
-            .map(|i| (i as f64, 0.7 * (i as f64).powf(-0.5)))
-            .collect();
-        let fit = fit_power_law(&points).expect("fits");
-        assert!((fit.exponent + 0.5).abs() < 1e-12 && (fit.prefactor - 0.7).abs() < 1e-12);
-        assert!(fit_power_law(&points[..2]).is_none());
-    }
 }

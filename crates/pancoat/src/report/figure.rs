@@ -1,0 +1,55 @@
+//! One figure of the report: its heading, body and caption, made from a
+//! chart (inline SVG) or from pictures (inline PNG).
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use pancoat_coating::SetupResult;
+
+use super::plots::{Chart, Series};
+
+/// One figure of the page: its heading, its body (inline SVG or images)
+/// and its caption.
+pub(super) struct Figure {
+    pub(super) title: String,
+    pub(super) caption: String,
+    pub(super) body: String,
+}
+
+pub(super) fn svg_figure(title: &str, caption: &str, chart: &Chart) -> Result<Figure> {
+    Ok(Figure {
+        title: title.into(),
+        caption: caption.into(),
+        body: chart.to_svg(720, 420)?,
+    })
+}
+
+pub(super) fn image_figure(title: &str, caption: &str, uris: &[(String, String)]) -> Figure {
+    let mut body = String::from("<div class=\"row\">");
+    for (label, uri) in uris {
+        let _ = write!(
+            body,
+            "<div class=\"pic\"><img alt=\"{label}\" src=\"{uri}\"><div>{label}</div></div>"
+        );
+    }
+    body.push_str("</div>");
+    Figure {
+        title: title.into(),
+        caption: caption.into(),
+        body,
+    }
+}
+
+pub(super) fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart {
+    Chart {
+        title: title.into(),
+        x_label: x.into(),
+        y_label: y.into(),
+        series,
+        log_x: false,
+    }
+}
+
+pub(super) fn label(setup: &SetupResult) -> String {
+    format!("{:.0} deg", setup.spray_angle_deg)
+}

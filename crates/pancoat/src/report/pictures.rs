@@ -1,0 +1,127 @@
+//! The report's pictures: the tablet's cap and band, the bed coloured by
+//! coating at a few times (Fig. 5), and the average tablet's thickness.
+
+use anyhow::Result;
+use glam::DVec3;
+use pancoat_geometry::{Surface, Tablet};
+
+use super::figure::{image_figure, label, Figure};
+use super::render::{coating_colour, render, tag_colour, Camera, ColouredTriangle};
+use super::ReportInput;
+
+fn tablet_triangles(tablet: &Tablet, colour: impl Fn(usize) -> [u8; 3]) -> Vec<ColouredTriangle> {
+    (0..tablet.mesh.triangle_count())
+        .map(|t| ColouredTriangle {
+            corners: tablet.mesh.corners(t),
+            colour: colour(t),
+        })
+        .collect()
+}
+
+fn tablet_views() -> [(&'static str, Camera); 2] {
+    let oblique = Camera {
+        view: DVec3::new(-0.5, -0.8, -1.0),
+        up: DVec3::Z,
+    };
+    let side = Camera {
+        view: DVec3::new(0.0, -1.0, -0.15),
+        up: DVec3::Z,
+    };
+    [("from above", oblique), ("from the side", side)]
+}
+
+pub(super) fn tablet_figure(input: &ReportInput<'_>) -> Result<Figure> {
+    let triangles = tablet_triangles(input.tablet, |t| {
+        tag_colour(input.tablet.mesh.tags[t] == Surface::Cap)
+    });
+    let mut uris = Vec::new();
+    for (name, camera) in tablet_views() {
+        uris.push((
+            name.to_string(),
+            render(&triangles, camera, 320).to_data_uri()?,
+        ));
+    }
+    let areas = input.tablet.areas();
+    let caption = format!(
+        "The {} tablet: cap (red) {:.2} mm2, band (blue) {:.2} mm2, beta = {:.4}; {} triangles, a clump of {} spheres.",
+        input.tablet.name,
+        areas.cap_m2 * 1e6,
+        areas.band_m2 * 1e6,
+        areas.cap_band_ratio(),
+        input.tablet.mesh.triangle_count(),
+        input.tablet.clump.spheres.len()
+    );
+    Ok(image_figure("The tablet", &caption, &uris))
+}
+
+pub(super) fn bed_figure(input: &ReportInput<'_>, setup_index: usize) -> Result<Figure> {
+    let setup = &input.results.coating.setups[setup_index];
+    let direction = setup.setup.geometry().direction;
+    let camera = Camera {
+        view: direction,
+        up: direction.cross(DVec3::Z).normalize_or(DVec3::Y),
+    };
+    let per_tablet = input.tablet.mesh.triangle_count();
+    let scale = input
+        .snapshots
+        .last()
+        .and_then(|s| s.thickness_m.get(setup_index))
+        .map(|h| h.iter().copied().fold(0.0, f64::max))
+        .unwrap_or(0.0)
+        .max(f64::MIN_POSITIVE);
+    let mut uris = Vec::new();
+    for snapshot in input.snapshots {
+        let Some(thickness) = snapshot.thickness_m.get(setup_index) else {
+            continue;
+        };
+        let mut triangles = Vec::with_capacity(snapshot.poses.len() * per_tablet);
+        for (i, pose) in snapshot.poses.iter().enumerate() {
+            for t in 0..per_tablet {
+                let corners = input
+                    .tablet
+                    .mesh
+                    .corners(t)
+                    .map(|c| pose.transform_point(c));
+                let h = thickness.get(i * per_tablet + t).copied().unwrap_or(0.0);
+                triangles.push(ColouredTriangle {
+                    corners,
+                    colour: coating_colour((h / scale).sqrt()),
+                });
+            }
+        }
+        let uri = render(&triangles, camera, 360).to_data_uri()?;
+        uris.push((format!("t = {:.2} s", snapshot.time_s), uri));
+    }
+    let caption = format!(
+        "The bed seen along the spray direction at {}, coloured by coating thickness (darker blue = thicker; \
+         square-root scale, normalised to the thickest triangle at the last time shown), as the study's Fig. 5.",
+        label(setup)
+    );
+    Ok(image_figure(
+        &format!("Fig. 5: the bed at {}", label(setup)),
+        &caption,
+        &uris,
+    ))
+}
+
+pub(super) fn average_tablet_figure(input: &ReportInput<'_>) -> Result<Figure> {
+    let mut uris = Vec::new();
+    for setup in &input.results.coating.setups {
+        let h = &setup.average_tablet.thickness_m;
+        if h.len() != input.tablet.mesh.triangle_count() {
+            continue;
+        }
+        let max = h.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let triangles = tablet_triangles(input.tablet, |t| coating_colour(h[t] / max));
+        for (name, camera) in tablet_views() {
+            uris.push((
+                format!("{} {name}", label(setup)),
+                render(&triangles, camera, 260).to_data_uri()?,
+            ));
+        }
+    }
+    let caption =
+        "Coating thickness on the average tablet (Eq. 19), normalised by its thickest triangle, \
+                   as the study's Fig. 6.";
+    Ok(image_figure("Fig. 6: the average tablet", caption, &uris))
+}

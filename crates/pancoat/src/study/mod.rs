@@ -1,0 +1,228 @@
+//! The study as a pipeline: a [`Study`] is a config checked and built once
+//! (tablet, clump, DEM set-up, spray set-ups); its stages are functions with
+//! typed inputs and outputs that report to a [`Progress`]:
+//!
+//! - [`simulate`]: fill, settle and rotate the pan (DEM) into a trajectory;
+//! - [`coat`]: spray the frames of a trajectory with every set-up
+//!   ([`coat::coat_frames`]) and write `coating.json` and its CSV files;
+//! - [`run`]: the whole study, simulate -> coat -> analyse -> report, into
+//!   [`RunResults`] (`results.json`) and `report.html`;
+//! - [`sweep`]: one trajectory at many spray angles, and where cap and band
+//!   coat equally;
+//! - [`reproduction`]: the study's four shapes against its published values.
+//!
+//! ```no_run
+//! use pancoat::study::{RunOptions, Study};
+//! use pancoat::{config::StudyConfig, progress::Silent};
+//!
+//! let mut config = StudyConfig::default();
+//! config.tablets.count = 100;
+//! config.dem.duration_s = Some(1.0);
+//! let study = Study::try_from(config)?;
+//! let results = study.run("out".as_ref(), &RunOptions::default(), &mut Silent)?;
+//! println!("{}", results.coating.setups[0].main.thickness_ratio);
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+
+pub mod coat;
+pub mod reproduction;
+pub mod run;
+pub mod simulate;
+pub mod sweep;
+
+use std::path::Path;
+
+use anyhow::{bail, Context};
+use pancoat_coating::SpraySetup;
+use pancoat_dem::{ShapeTemplate, SimulationSetup};
+use pancoat_geometry::clump::read_template;
+use pancoat_geometry::{ClumpOptions, ClumpSphere, ImportOptions, Tablet};
+use pancoat_trajectory::PanRecord;
+
+use crate::config::StudyConfig;
+use crate::progress::Progress;
+
+pub use coat::{CoatingFile, FrameSource};
+pub use run::{RunOptions, RunResults};
+pub use simulate::{BedFiles, SimulationOutcome};
+
+/// Spheres of the clump fitted to an imported mesh when `tablets.spheres` is
+/// not set (Table 1's biconvex and flat tablets use 7).
+pub const IMPORTED_TABLET_SPHERES: usize = 7;
+
+/// A study whose config has been checked and whose tablet, clump and DEM
+/// set-up have been built, once; made with `Study::try_from(config)`.
+#[derive(Debug, Clone)]
+pub struct Study {
+    config: StudyConfig,
+    tablet: Tablet,
+    dem: SimulationSetup,
+    spray: Vec<SpraySetup>,
+}
+
+impl TryFrom<StudyConfig> for Study {
+    type Error = anyhow::Error;
+
+    /// Checks everything that can be checked before any work (the tablet
+    /// count and shape, the DEM parameters: sizes, moduli, restitution,
+    /// friction, time step, fill; then every spray set-up against the pan);
+    /// errors name the key, the value and the allowed range.
+    fn try_from(config: StudyConfig) -> anyhow::Result<Self> {
+        if config.tablets.count == 0 {
+            bail!("`tablets.count` = 0 is out of range: allowed 1 or more");
+        }
+        let tablet = build_tablet(&config)?;
+        let template = clump_template(&config)?;
+        let shape = ShapeTemplate::from_tablet(
+            &tablet,
+            template.as_deref(),
+            config.materials.tablet.density_kg_m3,
+        )?;
+        let dem = SimulationSetup::single_shape(
+            shape,
+            config.tablets.count,
+            config.pan,
+            config.materials,
+            config.dem,
+            config.seed,
+        );
+        dem.validate()?;
+        let spray = spray_setups(&config, &config.pan_record())?;
+        Ok(Study {
+            config,
+            tablet,
+            dem,
+            spray,
+        })
+    }
+}
+
+impl Study {
+    /// Reads, checks and builds the study of a TOML config file.
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        Study::try_from(StudyConfig::load(path)?)
+    }
+
+    /// The config as given.
+    pub fn config(&self) -> &StudyConfig {
+        &self.config
+    }
+
+    /// The tablet: mesh, mass properties and clump.
+    pub fn tablet(&self) -> &Tablet {
+        &self.tablet
+    }
+
+    /// The DEM set-up: shapes, tablet count, pan, materials, time stepping.
+    pub fn dem_setup(&self) -> &SimulationSetup {
+        &self.dem
+    }
+
+    /// The spray set-ups in force: the configured ones, or the study's two
+    /// (30 and 60 degrees, Table 2) when none is configured.
+    pub fn spray_setups(&self) -> &[SpraySetup] {
+        &self.spray
+    }
+
+    /// The pan as recorded in trajectories (SI units).
+    pub fn pan_record(&self) -> PanRecord {
+        self.config.pan_record()
+    }
+
+    /// Stage 1, the DEM: see [`simulate::simulate`].
+    pub fn simulate(
+        &self,
+        out: &Path,
+        bed: &BedFiles,
+        progress: &mut dyn Progress,
+    ) -> anyhow::Result<SimulationOutcome> {
+        simulate::simulate(self, out, bed, progress)
+    }
+
+    /// The whole study: see [`run::run`].
+    pub fn run(
+        &self,
+        out: &Path,
+        options: &RunOptions,
+        progress: &mut dyn Progress,
+    ) -> anyhow::Result<RunResults> {
+        run::run(self, out, options, progress)
+    }
+}
+
+/// The configured spray set-ups, or the study's two; each checked against
+/// the pan.
+fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<SpraySetup>> {
+    if config.spray.is_empty() {
+        let setups = vec![SpraySetup::at_angle(30.0), SpraySetup::at_angle(60.0)];
+        for setup in &setups {
+            setup.validate(Some(pan)).with_context(|| {
+                format!(
+                    "the study's spray set-up at {} deg (no [[spray]] configured)",
+                    setup.spray_angle_deg
+                )
+            })?;
+        }
+        return Ok(setups);
+    }
+    for (k, setup) in config.spray.iter().enumerate() {
+        setup
+            .validate(Some(pan))
+            .with_context(|| format!("in [[spray]] number {}", k + 1))?;
+    }
+    Ok(config.spray.clone())
+}
+
+/// Builds the tablet (mesh, mass properties, clump) of `config.tablets`.
+fn build_tablet(config: &StudyConfig) -> anyhow::Result<Tablet> {
+    let tablets = &config.tablets;
+    if tablets.spheres == Some(0) {
+        bail!("`tablets.spheres` = 0 is out of range: allowed 1 or more");
+    }
+    if let Some(file) = &tablets.mesh_file {
+        let clump = ClumpOptions {
+            sphere_count: tablets.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),
+            ..ClumpOptions::default()
+        };
+        let density = config.materials.tablet.density_kg_m3;
+        return Tablet::from_mesh_file(file, ImportOptions::default(), density, clump)
+            .with_context(|| format!("`tablets.mesh_file` = {}", file.display()));
+    }
+    let mut builtin = tablets.shape.builtin();
+    if let Some(spheres) = tablets.spheres {
+        builtin.spheres = spheres;
+    }
+    Ok(builtin.build()?)
+}
+
+/// The clump template file's spheres, when `tablets.clump_file` is set.
+fn clump_template(config: &StudyConfig) -> anyhow::Result<Option<Vec<ClumpSphere>>> {
+    let Some(file) = &config.tablets.clump_file else {
+        return Ok(None);
+    };
+    let text = std::fs::read_to_string(file)
+        .with_context(|| format!("`tablets.clump_file`: cannot read {}", file.display()))?;
+    let source = file.display().to_string();
+    Ok(Some(read_template(&text, &source)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_study_is_checked_when_built() {
+        let mut config = StudyConfig::default();
+        config.tablets.count = 0;
+        let error = Study::try_from(config).expect_err("no tablets");
+        assert!(error.to_string().contains("tablets.count"), "{error}");
+        let mut config = StudyConfig::default();
+        config.tablets.spheres = Some(0);
+        let error = Study::try_from(config).expect_err("no spheres");
+        assert!(error.to_string().contains("tablets.spheres"), "{error}");
+        let study = Study::try_from(StudyConfig::default()).expect("the default study");
+        assert_eq!(study.spray_setups().len(), 2);
+        assert_eq!(study.dem_setup().tablet_shapes.len(), 1000);
+        assert_eq!(study.tablet().name, "biconvex");
+    }
+}

@@ -1,0 +1,278 @@
+//! The whole study, `pancoat run`: simulate (unless a trajectory is
+//! reused), coat with every spray set-up and the cheap extra set-ups of the
+//! ray-count study (Fig. A1), analyse, and write `coating.json`,
+//! `results.json` ([`RunResults`]) and `report.html`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Context;
+use pancoat_coating::analysis::{fit_power_law, PowerLaw};
+use pancoat_coating::{CoatingResults, SpraySetup};
+use pancoat_trajectory::PanRecord;
+use serde::Serialize;
+
+use super::coat::{coat_frames, write_coating_files, FrameSource};
+use super::{BedFiles, SimulationOutcome, Study};
+use crate::progress::Progress;
+use crate::report::{write_report, BedSnapshot, Provenance, RayCountPoint, ReportInput, ShapeRow};
+
+/// Rays per frame of the Fig. A1 study (on cheap extra set-ups).
+const RAY_STUDY_COUNTS: [u32; 5] = [6, 20, 60, 200, 600];
+
+/// Pixels across of the ray-study set-ups (their image is not used).
+const RAY_STUDY_PIXELS: u32 = 40;
+
+/// The inter-tablet CoV is fitted from this rotating time on, s (Fig. 8).
+const COV_FIT_FROM_S: f64 = 1.0;
+
+/// How to run a study.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Coat `out/trajectory.pctraj` when it exists instead of simulating.
+    pub reuse_trajectory: bool,
+    /// Where the settled bed comes from and goes to.
+    pub bed: BedFiles,
+}
+
+/// What a run produced: the numbers of `results.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResults {
+    /// Where the numbers came from.
+    pub provenance: Provenance,
+    /// The tablet's summary.
+    pub tablet: ShapeRow,
+    /// The pan.
+    pub pan: PanRecord,
+    /// The coating of every configured spray set-up.
+    pub coating: CoatingResults,
+    /// Normalised sample ratio against rays per frame (Fig. A1).
+    pub ray_study: Vec<RayCountPoint>,
+    /// The fit `CoV = a t^b` of each set-up's inter-tablet CoV (Fig. 8),
+    /// over t >= 1 s.
+    pub inter_tablet_cov_fit: Vec<Option<PowerLaw>>,
+}
+
+/// The whole pipeline of `study` into `out`: DEM (unless
+/// `options.reuse_trajectory` finds a trajectory there), coating,
+/// `coating.json`, `results.json`, `report.html`.
+pub fn run(
+    study: &Study,
+    out: &Path,
+    options: &RunOptions,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<RunResults> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let mut stage_wall_s = Vec::new();
+    let existing = out.join("trajectory.pctraj");
+    let outcome = if options.reuse_trajectory && existing.exists() {
+        progress.warn(&format!("reusing {}", existing.display()));
+        None
+    } else {
+        let t = Instant::now();
+        let outcome = study.simulate(out, &options.bed, progress)?;
+        stage_wall_s.push(("DEM".to_string(), t.elapsed().as_secs_f64()));
+        Some(outcome)
+    };
+    let trajectory = outcome.as_ref().map_or(existing, |o| o.trajectory.clone());
+    let t = Instant::now();
+    let coated = coat(&trajectory, study.spray_setups(), progress)?;
+    stage_wall_s.push(("coating".to_string(), t.elapsed().as_secs_f64()));
+    write_coating_files(
+        out,
+        &trajectory.display().to_string(),
+        &coated.main,
+        progress,
+    )?;
+    let t = Instant::now();
+    let results = RunResults {
+        provenance: provenance(study, outcome.as_ref(), &coated.main, stage_wall_s),
+        tablet: ShapeRow::of(study.tablet()),
+        pan: study.pan_record(),
+        inter_tablet_cov_fit: cov_fits(&coated.main),
+        coating: coated.main,
+        ray_study: coated.ray_study,
+    };
+    let input = ReportInput {
+        results: &results,
+        tablet: study.tablet(),
+        snapshots: &coated.snapshots,
+    };
+    write_report(out, &input)?;
+    progress.note(&format!(
+        "report written in {:.1} s",
+        t.elapsed().as_secs_f64()
+    ));
+    Ok(results)
+}
+
+/// The run in a few lines for the terminal: each set-up's ratios and RSDs,
+/// then where the outputs are, after `wall_s` seconds.
+pub fn summary(out: &Path, results: &RunResults, wall_s: f64) -> String {
+    let mut text = String::new();
+    for s in &results.coating.setups {
+        let m = &s.main;
+        let _ = writeln!(
+            text,
+            "spray {:>5.1} deg: thickness ratio {:.3}, alpha {:.3}, normalised sample ratio {:.3} (cylinder) {:.3} (cone), \
+             RSD {:.4} (Eq. 9) {:.4} (Eq. 12), inter-tablet CoV {:.3}",
+            s.spray_angle_deg,
+            m.thickness_ratio,
+            m.projected_area_ratio,
+            m.normalised_sample_ratio_cylinder,
+            m.normalised_sample_ratio_cone,
+            m.rsd_average_tablet,
+            m.rsd_cap_band,
+            m.inter_tablet_cov
+        );
+    }
+    let _ = writeln!(
+        text,
+        "done in {:.0} s: {} (report), {} (numbers), {} (trajectory)",
+        wall_s,
+        out.join("report.html").display(),
+        out.join("results.json").display(),
+        out.join("trajectory.pctraj").display()
+    );
+    text
+}
+
+/// The inter-tablet CoV fit of each set-up (over t >= 1 s).
+pub fn cov_fits(coating: &CoatingResults) -> Vec<Option<PowerLaw>> {
+    coating
+        .setups
+        .iter()
+        .map(|s| {
+            let points: Vec<(f64, f64)> = s
+                .series
+                .time_s
+                .iter()
+                .zip(&s.series.inter_tablet_cov)
+                .filter(|(t, _)| **t >= COV_FIT_FROM_S)
+                .map(|(t, c)| (*t, *c))
+                .collect();
+            fit_power_law(&points)
+        })
+        .collect()
+}
+
+/// What the coating pass produced.
+struct Coated {
+    main: CoatingResults,
+    snapshots: Vec<BedSnapshot>,
+    ray_study: Vec<RayCountPoint>,
+}
+
+/// The cheap extra set-ups of the ray-count study, one per (angle, count).
+fn ray_study_setups(setups: &[SpraySetup]) -> Vec<SpraySetup> {
+    setups
+        .iter()
+        .flat_map(|s| {
+            RAY_STUDY_COUNTS.iter().map(move |&rays| SpraySetup {
+                pixels_across: RAY_STUDY_PIXELS,
+                rays_per_frame: rays,
+                seed: s.seed.wrapping_add(u64::from(rays)),
+                ..s.clone()
+            })
+        })
+        .collect()
+}
+
+/// Frames at which the bed is pictured (Fig. 5): a quarter, half, three
+/// quarters of the way and the last.
+fn snapshot_frames(count: usize) -> Vec<usize> {
+    if count == 0 {
+        return Vec::new();
+    }
+    let mut frames: Vec<usize> = [0.25, 0.5, 0.75, 1.0]
+        .iter()
+        .map(|f| ((count as f64 * f).ceil() as usize).clamp(1, count) - 1)
+        .collect();
+    frames.dedup();
+    frames
+}
+
+fn coat(
+    trajectory: &Path,
+    setups: &[SpraySetup],
+    progress: &mut dyn Progress,
+) -> anyhow::Result<Coated> {
+    let mut source = FrameSource::native(trajectory)?;
+    let count = source.frame_count();
+    let main_count = setups.len();
+    let mut all = setups.to_vec();
+    all.extend(ray_study_setups(setups));
+    let pictured = snapshot_frames(count);
+    let mut snapshots = Vec::new();
+    let coater = coat_frames(
+        &mut source,
+        trajectory,
+        all,
+        None,
+        progress,
+        |index, frame, coater| {
+            if pictured.contains(&index) {
+                let thickness_m = (0..main_count)
+                    .map(|k| coater.thickness(k).to_vec())
+                    .collect();
+                snapshots.push(BedSnapshot {
+                    time_s: frame.time_s,
+                    poses: frame.poses.clone(),
+                    thickness_m,
+                });
+            }
+            Ok(())
+        },
+    )?;
+    let mut results = coater.results();
+    let extra = results.setups.split_off(main_count);
+    let ray_study = extra
+        .iter()
+        .map(|s| RayCountPoint {
+            spray_angle_deg: s.spray_angle_deg,
+            rays_per_frame: s.setup.rays_per_frame,
+            normalised_sample_ratio_cylinder: s.main.normalised_sample_ratio_cylinder,
+            normalised_sample_ratio_cone: s.main.normalised_sample_ratio_cone,
+        })
+        .collect();
+    Ok(Coated {
+        main: results,
+        snapshots,
+        ray_study,
+    })
+}
+
+fn provenance(
+    study: &Study,
+    outcome: Option<&SimulationOutcome>,
+    coating: &CoatingResults,
+    stage_wall_s: Vec<(String, f64)>,
+) -> Provenance {
+    let config = study.config();
+    Provenance {
+        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
+        seed: config.seed,
+        config_hash: config.hash(),
+        preset: config.dem.preset.name().to_string(),
+        dem_note: outcome
+            .map(|o| o.stiffness_note.clone())
+            .unwrap_or_else(|| "trajectory reused".into()),
+        rotating_time_s: coating.frames as f64 * coating.frame_interval_s,
+        stage_wall_s,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bed_pictures_at_quarters_of_the_run() {
+        assert_eq!(snapshot_frames(0), Vec::<usize>::new());
+        assert_eq!(snapshot_frames(1), vec![0]);
+        assert_eq!(snapshot_frames(8), vec![1, 3, 5, 7]);
+        assert_eq!(snapshot_frames(2), vec![0, 1]);
+    }
+}

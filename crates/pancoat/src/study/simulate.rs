@@ -1,0 +1,343 @@
+//! Stage 1, the DEM: fills the pan, lets the bed settle, rotates it, and
+//! writes `trajectory.pctraj` (one frame per output interval, t = 0 at the
+//! start of rotation) and `diagnostics.csv` (per interval: kinetic energy,
+//! contacts, largest overlap, speed, stage).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::Context;
+use pancoat_dem::{Simulation, SimulationSetup};
+use pancoat_geometry::io::write_atomically;
+use pancoat_trajectory::import::tablet_shape_record;
+use pancoat_trajectory::{Frame, TrajectoryHeader, TrajectoryWriter};
+
+use super::Study;
+use crate::progress::Progress;
+
+/// Where a run takes its settled bed from and where it saves it.
+#[derive(Debug, Clone, Default)]
+pub struct BedFiles {
+    /// A bed written by `--save-bed`, carried over instead of filling.
+    pub load: Option<PathBuf>,
+    /// Where to write the settled bed.
+    pub save: Option<PathBuf>,
+}
+
+/// What a DEM run reports to the rest of the pipeline.
+#[derive(Debug, Clone)]
+pub struct SimulationOutcome {
+    /// The trajectory written.
+    pub trajectory: PathBuf,
+    /// Which stiffness and time step were used, in words.
+    pub stiffness_note: String,
+}
+
+/// Fills, settles and rotates the pan of `study` (or carries over the bed of
+/// `bed.load`), writing `out/trajectory.pctraj` and `out/diagnostics.csv`.
+pub fn simulate(
+    study: &Study,
+    out: &Path,
+    bed: &BedFiles,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<SimulationOutcome> {
+    let setup = study.dem_setup();
+    let mut sim = Simulation::new(setup)?;
+    let note = summary(study, &sim);
+    progress.note(&note);
+    progress.note(&estimate(study, &sim));
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let header = header(study, &sim);
+    let mut log = DiagnosticsLog::new();
+    match &bed.load {
+        Some(path) => sim = carry_over_bed(path, setup, &mut log, progress)?,
+        None => prepare_bed(&mut sim, &mut log, progress)?,
+    }
+    if let Some(path) = &bed.save {
+        let state = serde_json::to_vec(&sim).context("cannot serialise the settled bed")?;
+        write_atomically(path, &state)?;
+    }
+    let duration_s = study.config().dem.duration();
+    rotate(&mut sim, out, &header, duration_s, &mut log, progress)?;
+    progress.finish();
+    write_atomically(&out.join("diagnostics.csv"), log.text.as_bytes())?;
+    let trajectory = out.join("trajectory.pctraj");
+    progress.note(&format!(
+        "wrote {} and diagnostics.csv ({} steps, {} tablets)",
+        trajectory.display(),
+        sim.step_count,
+        sim.tablets.len()
+    ));
+    Ok(SimulationOutcome {
+        trajectory,
+        stiffness_note: note.replace('\n', "; "),
+    })
+}
+
+/// The trajectory header of a run of `study`.
+fn header(study: &Study, sim: &Simulation) -> TrajectoryHeader {
+    let config = study.config();
+    TrajectoryHeader {
+        pancoat_version: env!("CARGO_PKG_VERSION").to_string(),
+        config_hash: config.hash(),
+        seed: config.seed,
+        shapes: vec![tablet_shape_record(study.tablet())],
+        tablet_shapes: vec![0; config.tablets.count],
+        pan: Some(study.pan_record()),
+        frame_interval_s: sim.steps_per_output() as f64 * sim.dt_s,
+        source: "pancoat simulate".into(),
+    }
+}
+
+/// The set-up in words: tablets, pan, preset, stiffness and time step.
+fn summary(study: &Study, sim: &Simulation) -> String {
+    let (config, setup) = (study.config(), study.dem_setup());
+    let (tablet, pan) = setup.scaled_materials();
+    let scales = &sim.time_scales;
+    format!(
+        "pancoat simulate: {} x {} ({} spheres each), pan {} x {} mm at {} rpm\n\
+         preset {}: stiffness x{} (tablet E {:.3e} Pa, pan E {:.3e} Pa), time step {:e} s \
+         (limit {:.3e} s = {} x Rayleigh {:.3e} s; Hertz collision {:.3e} s), rotation {} s",
+        config.tablets.count,
+        setup.shapes[0].name,
+        setup.shapes[0].sphere_radii.len(),
+        config.pan.radius_mm,
+        config.pan.length_mm,
+        config.pan.speed_rpm,
+        config.dem.preset.name(),
+        config.dem.stiffness(),
+        tablet.youngs_modulus_pa,
+        pan.youngs_modulus_pa,
+        sim.dt_s,
+        scales.max_time_step_s,
+        config.dem.max_rayleigh_fraction,
+        scales.rayleigh_s,
+        scales.hertz_s,
+        config.dem.duration(),
+    )
+}
+
+/// Throughput of `pancoat simulate` on the 2-core reference machine with
+/// 2 threads, sphere-steps per second, at the study's stiffness (time step
+/// 1e-6 s: few contacts begin or end per step, the lists are rebuilt every
+/// few thousand steps) and at the quick preset's (2.5e-5 s: softer, deeper
+/// contacts, lists rebuilt every ~20 steps). Measured in docs/performance.md
+/// (`bench/dem-vs-liggghts/run.sh`, and the default study's diagnostics).
+const REFERENCE_SPHERE_STEPS_PER_S: [(f64, f64); 2] = [(1.0, 5.1e7), (1e-3, 2.2e7)];
+
+/// The reference throughput for a stiffness factor: the measured one
+/// nearest on a log scale.
+fn reference_rate(stiffness: f64) -> f64 {
+    let distance = |reference: f64| (stiffness.max(1e-12) / reference).ln().abs();
+    REFERENCE_SPHERE_STEPS_PER_S
+        .iter()
+        .min_by(|a, b| distance(a.0).total_cmp(&distance(b.0)))
+        .map_or(REFERENCE_SPHERE_STEPS_PER_S[0].1, |&(_, rate)| rate)
+}
+
+/// The estimated wall time of the DEM, from the step count and the
+/// reference throughput (scaled by the threads available, up to 2).
+fn estimate(study: &Study, sim: &Simulation) -> String {
+    let (config, setup) = (study.config(), study.dem_setup());
+    let spheres: usize = setup
+        .tablet_shapes
+        .iter()
+        .map(|&s| setup.shapes[s as usize].sphere_radii.len())
+        .sum();
+    let simulated_s = config.dem.duration() + 0.5;
+    let steps = simulated_s / sim.dt_s;
+    let threads = rayon::current_num_threads().clamp(1, 2) as f64;
+    let rate = reference_rate(config.dem.stiffness()) * threads / 2.0;
+    let seconds = steps * spheres as f64 / rate;
+    let (value, unit) = if seconds > 7200.0 {
+        (seconds / 3600.0, "hours")
+    } else if seconds > 120.0 {
+        (seconds / 60.0, "minutes")
+    } else {
+        (seconds, "seconds")
+    };
+    format!(
+        "estimated DEM time: about {value:.1} {unit} ({steps:.2e} steps x {spheres} spheres at ~{rate:.1e} sphere-steps/s)"
+    )
+}
+
+/// The diagnostics rows, with the wall-clock speed between rows.
+struct DiagnosticsLog {
+    text: String,
+    last_wall: Instant,
+    last_steps: u64,
+    steps_per_s: f64,
+}
+
+impl DiagnosticsLog {
+    fn new() -> Self {
+        DiagnosticsLog {
+            text: "run_time_s,rotation_time_s,stage,tablets,kinetic_energy_j,contacts,max_overlap_ratio,steps,steps_per_s\n".into(),
+            last_wall: Instant::now(),
+            last_steps: 0,
+            steps_per_s: 0.0,
+        }
+    }
+
+    fn record(&mut self, sim: &Simulation) {
+        let elapsed = self.last_wall.elapsed().as_secs_f64();
+        if elapsed > 0.0 {
+            self.steps_per_s = (sim.step_count - self.last_steps) as f64 / elapsed;
+        }
+        self.last_wall = Instant::now();
+        self.last_steps = sim.step_count;
+        let d = sim.diagnostics();
+        let rotation = d
+            .rotation_time_s
+            .map_or(String::new(), |t| format!("{t:.6}"));
+        let _ = writeln!(
+            self.text,
+            "{:.6},{rotation},{},{},{:.6e},{},{:.6e},{},{:.1}",
+            d.run_time_s,
+            d.stage.name(),
+            d.tablets,
+            d.kinetic_energy_j,
+            d.contacts,
+            d.max_overlap_ratio,
+            d.steps,
+            self.steps_per_s
+        );
+    }
+}
+
+/// Fills the pan and lets the bed settle, logging every interval.
+fn prepare_bed(
+    sim: &mut Simulation,
+    log: &mut DiagnosticsLog,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<()> {
+    progress.stage("fill/settle", None);
+    let mut observe = |s: &Simulation| {
+        log.record(s);
+        let status = format!(
+            "{} tablets, t = {:.2} s, {:.0} steps/s",
+            s.tablets.len(),
+            s.time_s,
+            log.steps_per_s
+        );
+        progress.advance(0, &status);
+    };
+    sim.fill(&mut observe)?;
+    let settled = sim.settle(&mut observe);
+    if !settled {
+        progress.warn(&format!(
+            "warning: the bed did not meet the settling criterion within dem.settle.max_time_s = {} s; rotating anyway",
+            sim.dem.settle.max_time_s
+        ));
+    }
+    Ok(())
+}
+
+/// Reads a settled bed written by `--save-bed` and carries it over to
+/// `setup` (see `pancoat_dem::Simulation::carry_over`).
+fn carry_over_bed(
+    path: &Path,
+    setup: &SimulationSetup,
+    log: &mut DiagnosticsLog,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<Simulation> {
+    let text = std::fs::read(path)
+        .with_context(|| format!("cannot read the bed file {}", path.display()))?;
+    let mut sim: Simulation = serde_json::from_slice(&text).with_context(|| {
+        format!(
+            "{} is not a bed written by `pancoat simulate --save-bed`",
+            path.display()
+        )
+    })?;
+    progress.stage("carry over", None);
+    sim.carry_over(setup, &mut |s: &Simulation| {
+        log.record(s);
+        progress.advance(0, &format!("t = {:.3} s, dt {:e} s", s.time_s, s.dt_s));
+    })
+    .with_context(|| format!("cannot start from the bed {}", path.display()))?;
+    Ok(sim)
+}
+
+/// Rotates the pan for `duration_s`, writing a frame every output interval.
+fn rotate(
+    sim: &mut Simulation,
+    out: &Path,
+    header: &TrajectoryHeader,
+    duration_s: f64,
+    log: &mut DiagnosticsLog,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<()> {
+    let path = out.join("trajectory.pctraj");
+    let mut writer = TrajectoryWriter::create(&path, header)?;
+    sim.start_rotation();
+    let per_frame = sim.steps_per_output();
+    let frames = (duration_s / (per_frame as f64 * sim.dt_s)).round() as u64;
+    progress.stage("rotate", Some(frames.max(1)));
+    writer.append(&frame(sim))?;
+    log.record(sim);
+    for k in 1..=frames {
+        sim.run_steps(per_frame);
+        writer.append(&frame(sim))?;
+        log.record(sim);
+        let status = format!(
+            "t = {:.2} / {duration_s} s, {:.0} steps/s",
+            sim.rotation_time_s().unwrap_or(0.0),
+            log.steps_per_s
+        );
+        progress.advance(k, &status);
+    }
+    writer.finish()?;
+    Ok(())
+}
+
+/// The frame of the current state: mesh-frame poses and velocities.
+fn frame(sim: &Simulation) -> Frame {
+    Frame {
+        time_s: sim.rotation_time_s().unwrap_or(0.0),
+        poses: sim.poses(),
+        velocities: Some(sim.tablets.velocity.clone()),
+        angular_velocities: Some(sim.tablets.angular_velocity.clone()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::StudyConfig;
+    use crate::progress::Silent;
+    use pancoat_geometry::ShapeName;
+    use pancoat_trajectory::TrajectoryReader;
+
+    #[test]
+    fn simulate_writes_frames_from_the_start_of_rotation() {
+        let out =
+            std::env::temp_dir().join(format!("pancoat-simulate-test-{}", std::process::id()));
+        let mut config = StudyConfig::default();
+        config.tablets.count = 30;
+        config.tablets.shape = ShapeName::Flat;
+        config.dem.duration_s = Some(0.1);
+        config.seed = 4;
+        let study = Study::try_from(config).expect("valid study");
+        simulate(&study, &out, &BedFiles::default(), &mut Silent).expect("simulate runs");
+        let mut reader = TrajectoryReader::open(&out.join("trajectory.pctraj")).expect("readable");
+        assert_eq!(reader.header().tablet_count(), 30);
+        let frames = reader.read_all().expect("frames");
+        let times: Vec<f64> = frames.iter().map(|f| f.time_s).collect();
+        assert_eq!(times.len(), 3, "{times:?}");
+        assert!(
+            times[0] == 0.0 && (times[2] - 0.1).abs() < 1e-9,
+            "{times:?}"
+        );
+        let radius = 0.0358;
+        for pose in &frames[2].poses {
+            assert!(pose.position.x.hypot(pose.position.y) < radius);
+            assert!((pose.orientation.length() - 1.0).abs() < 1e-9);
+        }
+        let csv = std::fs::read_to_string(out.join("diagnostics.csv")).expect("diagnostics");
+        assert!(csv.lines().any(|l| l.contains(",settle,")));
+        assert!(csv.lines().any(|l| l.contains(",rotate,")));
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}

@@ -1,0 +1,204 @@
+//! `pancoat sweep`: one trajectory coated at many spray angles in one pass,
+//! and the angle at which the cap-to-band thickness ratio crosses 1 (the
+//! study's open question of an "optimum spray angle", Section 4.2), with its
+//! statistical uncertainty.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+use pancoat_coating::analysis::{block_ratio_stderr, unit_crossings, RatioPoint};
+use pancoat_coating::{SetupResult, SpraySetup};
+use pancoat_geometry::io::write_atomically;
+use serde::Serialize;
+
+use super::coat::{coat_frames, FrameSource};
+use crate::progress::Progress;
+
+/// How to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Spray angles, degrees, in increasing order.
+    pub spray_angles_deg: Vec<f64>,
+    /// Pixels across the zone's major axis.
+    pub pixels_across: u32,
+    /// Rays per frame of each type.
+    pub rays_per_frame: u32,
+    /// Blocks of frames for the standard error of each ratio (batch means).
+    pub blocks: usize,
+}
+
+/// One angle of the sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// Spray angle theta, degrees.
+    pub spray_angle_deg: f64,
+    /// mu_c / mu_b of the average tablet (Eqs. 19-21).
+    pub thickness_ratio: f64,
+    /// Standard error of the ratio from batch means over blocks of frames.
+    pub thickness_ratio_stderr: f64,
+    /// Normalised sample ratio of the cylinder rays (Eq. 7).
+    pub normalised_sample_ratio_cylinder: f64,
+    /// Cap-to-band RSD (Eq. 12).
+    pub rsd_cap_band: f64,
+}
+
+/// Where the ratio crosses 1.
+#[derive(Debug, Clone, Serialize)]
+pub struct Crossing {
+    /// Interpolated angle, degrees.
+    pub spray_angle_deg: f64,
+    /// Its standard uncertainty, degrees (from the two ratios' standard errors).
+    pub uncertainty_deg: f64,
+}
+
+/// The sweep's result for the trajectory's main shape.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepResult {
+    /// The shape.
+    pub shape: String,
+    /// beta of the shape.
+    pub cap_band_area_ratio: f64,
+    /// Frames coated.
+    pub frames: usize,
+    /// Every angle.
+    pub points: Vec<SweepPoint>,
+    /// Every crossing of 1 (usually one), in angle order.
+    pub crossings: Vec<Crossing>,
+}
+
+/// Coats every frame of `source` (named `trajectory` in errors) at each
+/// angle of `options` and finds where the thickness ratio crosses 1.
+pub fn sweep(
+    source: &mut FrameSource,
+    trajectory: &Path,
+    options: &SweepOptions,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<SweepResult> {
+    let setups: Vec<SpraySetup> = options
+        .spray_angles_deg
+        .iter()
+        .map(|&a| SpraySetup {
+            pixels_across: options.pixels_across,
+            rays_per_frame: options.rays_per_frame,
+            ..SpraySetup::at_angle(a)
+        })
+        .collect();
+    let coater = coat_frames(source, trajectory, setups, None, progress, |_, _, _| Ok(()))?;
+    let count = coater.frames();
+    let results = coater.results();
+    let points: Vec<SweepPoint> = results
+        .setups
+        .iter()
+        .map(|r| point(r, options.blocks))
+        .collect();
+    let first = &results
+        .setups
+        .first()
+        .context("a sweep needs at least one spray angle")?
+        .main;
+    Ok(SweepResult {
+        shape: first.shape.clone(),
+        cap_band_area_ratio: first.cap_band_area_ratio,
+        frames: count,
+        crossings: crossings(&points),
+        points,
+    })
+}
+
+/// The crossings of ratio 1 between adjacent angles (see
+/// [`unit_crossings`]).
+pub fn crossings(points: &[SweepPoint]) -> Vec<Crossing> {
+    let ratios: Vec<RatioPoint> = points
+        .iter()
+        .map(|p| RatioPoint {
+            x: p.spray_angle_deg,
+            ratio: p.thickness_ratio,
+            stderr: p.thickness_ratio_stderr,
+        })
+        .collect();
+    unit_crossings(&ratios)
+        .into_iter()
+        .map(|c| Crossing {
+            spray_angle_deg: c.x,
+            uncertainty_deg: c.x_stderr,
+        })
+        .collect()
+}
+
+fn point(result: &SetupResult, blocks: usize) -> SweepPoint {
+    let s = &result.series;
+    SweepPoint {
+        spray_angle_deg: result.spray_angle_deg,
+        thickness_ratio: result.main.thickness_ratio,
+        thickness_ratio_stderr: block_ratio_stderr(
+            &s.frame_cap_pixels,
+            &s.frame_band_pixels,
+            result.main.cap_band_area_ratio,
+            blocks,
+        ),
+        normalised_sample_ratio_cylinder: result.main.normalised_sample_ratio_cylinder,
+        rsd_cap_band: result.main.rsd_cap_band,
+    }
+}
+
+/// The sweep as a table for the terminal.
+pub fn table(sweep: &SweepResult) -> String {
+    let mut text = format!(
+        "{} (beta {:.3}), {} frames\n theta_deg  mu_c/mu_b   stderr   m/beta(cyl)  rsd_eq12\n",
+        sweep.shape, sweep.cap_band_area_ratio, sweep.frames
+    );
+    for p in &sweep.points {
+        let _ = writeln!(
+            text,
+            "{:>10.1} {:>10.4} {:>8.4} {:>12.4} {:>9.4}",
+            p.spray_angle_deg,
+            p.thickness_ratio,
+            p.thickness_ratio_stderr,
+            p.normalised_sample_ratio_cylinder,
+            p.rsd_cap_band
+        );
+    }
+    if sweep.crossings.is_empty() {
+        text.push_str("the thickness ratio does not cross 1 in this range of angles\n");
+    }
+    for c in &sweep.crossings {
+        let _ = writeln!(
+            text,
+            "cap and band coat equally (ratio 1) at {:.1} +- {:.1} deg",
+            c.spray_angle_deg, c.uncertainty_deg
+        );
+    }
+    text
+}
+
+/// Writes `sweep.json` and `sweep.csv` into `out`.
+pub fn write_sweep(
+    out: &Path,
+    sweep: &SweepResult,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    write_atomically(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(sweep)?.as_bytes(),
+    )?;
+    let mut csv = String::from("spray_angle_deg,thickness_ratio,thickness_ratio_stderr,normalised_sample_ratio_cylinder,rsd_cap_band\n");
+    for p in &sweep.points {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{}",
+            p.spray_angle_deg,
+            p.thickness_ratio,
+            p.thickness_ratio_stderr,
+            p.normalised_sample_ratio_cylinder,
+            p.rsd_cap_band
+        );
+    }
+    write_atomically(&out.join("sweep.csv"), csv.as_bytes())?;
+    progress.note(&format!(
+        "wrote {} and sweep.csv",
+        out.join("sweep.json").display()
+    ));
+    Ok(())
+}
