@@ -29,7 +29,8 @@ pub(super) fn image_figure(title: &str, caption: &str, uris: &[(String, String)]
     for (label, uri) in uris {
         let _ = write!(
             body,
-            "<div class=\"pic\"><img alt=\"{label}\" src=\"{uri}\"><div>{label}</div></div>"
+            "<div class=\"pic\"><img alt=\"{label}\" src=\"{uri}\"><div>{label}</div></div>",
+            label = escape(label)
         );
     }
     body.push_str("</div>");
@@ -52,4 +53,22 @@ pub(super) fn chart(title: &str, x: &str, y: &str, series: Vec<Series>) -> Chart
 
 pub(super) fn label(setup: &SetupResult) -> String {
     format!("{:.0} deg", setup.spray_angle_deg)
+}
+
+/// `text` with the HTML special characters escaped, for text and for
+/// attribute values alike: every string that comes from the user or from a
+/// file (tablet and file names, config values) goes through it.
+pub(super) fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
 }

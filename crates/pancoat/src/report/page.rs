@@ -12,6 +12,7 @@ use super::charts::{
     cov_figure, ratio_against_sample_ratio, ratio_over_time, ray_count_figure, rsd_against_alpha,
     rsd_comparison, rsd_surface, sample_ratio_over_samples, tablet_histograms,
 };
+use super::figure::escape;
 use super::pictures::{average_tablet_figure, bed_figure, tablet_figure};
 use super::tables::{clearance_table, provenance_table, spray_table, summary_table, verdict};
 use super::ReportInput;
@@ -77,7 +78,7 @@ pub fn html(input: &ReportInput<'_>) -> Result<String> {
          <h2>Nozzle clearance</h2><p>Tablets whose bounding sphere reaches the plane of the nozzle \
          (perpendicular to the spray) are clipped by the image method, which then sees through them \
          (docs/coating.md, \"Nozzle clearance\").</p>{}<h2>Set-up and provenance</h2>{}{}",
-        input.tablet.name,
+        escape(&input.tablet.name),
         verdict(input),
         summary_table(input),
         clearance_table(input),
@@ -88,7 +89,9 @@ pub fn html(input: &ReportInput<'_>) -> Result<String> {
         let _ = write!(
             page,
             "<figure class=\"fig\" id=\"fig{k}\"><h3>{}</h3>{}<figcaption>{}</figcaption></figure>",
-            f.title, f.body, f.caption
+            escape(&f.title),
+            f.body,
+            escape(&f.caption)
         );
     }
     page.push_str(&render_check());

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use pancoat_coating::SpraySetup;
 
-use super::figure::label;
+use super::figure::{escape, label};
 use super::ReportInput;
 
 pub(super) fn summary_table(input: &ReportInput<'_>) -> String {
@@ -47,22 +47,6 @@ pub(super) fn summary_table(input: &ReportInput<'_>) -> String {
          into a pattern and sampling noise by comparing the average tablets of the even and the odd \
          tablet ids (the noise falls as the run grows; docs/coating.md).</p>",
     );
-    out
-}
-
-/// `text` with the HTML special characters escaped.
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
     out
 }
 
@@ -132,28 +116,31 @@ pub(super) fn provenance_table(input: &ReportInput<'_>) -> String {
          <tr><th>DEM</th><td>{}</td></tr><tr><th>rotating time</th><td>{:.2} s</td></tr>\
          <tr><th>pan</th><td>radius {:.1} mm, length {:.1} mm, {:.1} rpm</td></tr>\
          <tr><th>tablets</th><td>{} x {} ({})</td></tr>",
-        p.pancoat_version,
+        escape(&p.pancoat_version),
         p.seed,
-        p.config_hash,
-        p.preset,
-        p.dem_note,
+        escape(&p.config_hash),
+        escape(&p.preset),
+        escape(&p.dem_note),
         p.rotating_time_s,
         input.results.pan.radius_m * 1e3,
         input.results.pan.length_m * 1e3,
         input.results.pan.speed_rpm,
         input.results.coating.tablets,
-        input.tablet.name,
-        input
-            .tablet
-            .shape
-            .as_ref()
-            .map(|s| s.dimensions())
-            .unwrap_or_else(|| "imported mesh".into()),
+        escape(&input.tablet.name),
+        escape(
+            &input
+                .tablet
+                .shape
+                .as_ref()
+                .map(|s| s.dimensions())
+                .unwrap_or_else(|| "imported mesh".into())
+        ),
     );
     for (stage, seconds) in &p.stage_wall_s {
         let _ = write!(
             out,
-            "<tr><th>{stage} (wall)</th><td>{seconds:.1} s</td></tr>"
+            "<tr><th>{} (wall)</th><td>{seconds:.1} s</td></tr>",
+            escape(stage)
         );
     }
     out.push_str("</table>");
@@ -166,7 +153,7 @@ pub(super) fn spray_table(setups: &[SpraySetup]) -> String {
         let _ = write!(
             out,
             "<tr><td>{}</td><td>{:?}</td><td>{} x {}</td><td>{}</td><td>{}</td></tr>",
-            s.label(),
+            escape(&s.label()),
             s.nozzle_mm,
             s.zone_major_mm,
             s.zone_minor_mm,
