@@ -158,7 +158,7 @@ fn carried_over_bed(
     let mut sim = Simulation::new(setup)?;
     let started = Instant::now();
     sim.fill(&mut |_| {})?;
-    let settled = sim.settle(&mut |_| {});
+    let settled = sim.settle(&mut |_| {})?;
     sim.carry_over(timed, &mut |_| {})?;
     eprintln!(
         "filled, settled ({settled}) and carried over to stiffness x{} in {:.1} s wall, {:.2} s simulated, {} steps",

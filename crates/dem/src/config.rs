@@ -5,6 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::guard::GuardConfig;
+
 use crate::contact::TangentialCap;
 use crate::material::{Material, PairCoefficients};
 
@@ -204,6 +206,8 @@ pub struct DemConfig {
     pub tangential_cap: TangentialCap,
     /// Settling criteria.
     pub settle: SettleConfig,
+    /// The checks that stop a run whose bed has blown up.
+    pub guards: GuardConfig,
 }
 
 impl Default for DemConfig {
@@ -218,6 +222,7 @@ impl Default for DemConfig {
             skin_fraction: None,
             tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),
+            guards: GuardConfig::default(),
         }
     }
 }

@@ -49,6 +49,22 @@ pub enum DemError {
         /// Tablets asked for.
         count: usize,
     },
+    /// A guard found the bed blown up (see [`crate::guard`]).
+    #[error("the run stopped at t = {time_s:.4} s ({stage}): {violation}; likely cause: a time step too long for the stiffness (dt = {dt_s:e} s is {fraction:.2} of the Rayleigh time {rayleigh_s:.3e} s; try half of it with `dem.time_step_s`), or moduli, densities or sizes in the wrong units")]
+    Blowup {
+        /// Simulated time, s.
+        time_s: f64,
+        /// The stage (`fill`, `settle`, `rotate`).
+        stage: &'static str,
+        /// What the guard found.
+        violation: crate::guard::Violation,
+        /// The time step, s.
+        dt_s: f64,
+        /// The time step over the Rayleigh time.
+        fraction: f64,
+        /// The Rayleigh time, s.
+        rayleigh_s: f64,
+    },
     /// A tablet's clump has no sphere.
     #[error("tablet `{tablet}` has no clump spheres; give `tablets.spheres` >= 1 or a `tablets.clump_file`")]
     NoClumpSpheres {

@@ -201,9 +201,25 @@ pub struct Simulation {
     pub dem: DemConfig,
     /// The time scales of the set-up.
     pub time_scales: TimeScales,
+    /// How far filling and settling have gone, so that a state saved in the
+    /// middle of either continues exactly where it stopped.
+    #[serde(default)]
+    pub preparation: Preparation,
     /// Scratch buffers of the force pass (rebuilt on the next step).
     #[serde(skip)]
     pub(crate) scratch: StepScratch,
+}
+
+/// How far filling and settling have gone (see [`Simulation::fill`] and
+/// [`Simulation::settle`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Preparation {
+    /// Batches in a row that placed no tablet.
+    pub stalled_batches: usize,
+    /// Settling intervals begun.
+    pub settle_intervals: u64,
+    /// Steps left of the current batch's fall or settling interval.
+    pub steps_left: u64,
 }
 
 /// The Verlet skin of `dem` for tablets of `shapes`: its fraction of the
@@ -242,6 +258,7 @@ impl Simulation {
             rng: ChaCha8Rng::seed_from_u64(setup.seed),
             dem: setup.dem,
             time_scales,
+            preparation: Preparation::default(),
             scratch: StepScratch::default(),
         })
     }
@@ -407,43 +424,80 @@ impl Simulation {
 /// Filling and settling (see [`crate::fill`]).
 impl Simulation {
     /// Inserts all pending tablets (see the module doc), calling
-    /// `on_interval` every output interval of the deposition.
+    /// `on_interval` every output interval of the deposition. A state saved
+    /// at one of those calls continues the same filling when called again.
     pub fn fill(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<(), DemError> {
         self.stage = Stage::Fill;
         let total = self.tablets.len() + self.pending.len();
-        let mut stalled = 0;
         loop {
-            let placed = self.insert_batch();
-            self.prepare();
-            if self.pending.is_empty() {
-                return Ok(());
+            if self.preparation.steps_left == 0 {
+                let placed = self.insert_batch();
+                self.prepare();
+                if self.pending.is_empty() {
+                    return Ok(());
+                }
+                let stalled = &mut self.preparation.stalled_batches;
+                *stalled = if placed == 0 { *stalled + 1 } else { 0 };
+                if *stalled >= fill::STALLED_BATCHES {
+                    return Err(DemError::FillingStalled {
+                        placed: self.tablets.len(),
+                        count: total,
+                    });
+                }
+                self.preparation.steps_left =
+                    (self.dem.settle.batch_fall_time_s / self.dt_s).ceil() as u64;
             }
-            stalled = if placed == 0 { stalled + 1 } else { 0 };
-            if stalled >= fill::STALLED_BATCHES {
-                return Err(DemError::FillingStalled {
-                    placed: self.tablets.len(),
-                    count: total,
-                });
-            }
-            let steps = (self.dem.settle.batch_fall_time_s / self.dt_s).ceil() as u64;
-            self.run_observed(steps, on_interval);
+            self.run_preparation_steps(on_interval)?;
         }
     }
 
     /// Lets the bed come to rest (see the module doc), checking the
     /// criterion after every output interval (so at least one interval
-    /// runs); returns whether it was met.
-    pub fn settle(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> bool {
-        self.stage = Stage::Settle;
+    /// runs); returns whether it was met. A state saved at one of the calls
+    /// of `on_interval` continues the same settling when called again.
+    /// Fails when a guard finds the bed blown up ([`crate::guard`]).
+    pub fn settle(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<bool, DemError> {
+        if self.stage != Stage::Settle {
+            self.stage = Stage::Settle;
+            self.preparation.settle_intervals = 0;
+            self.preparation.steps_left = 0;
+        }
         let max_intervals = (self.dem.settle.max_time_s / self.dem.output_interval_s).ceil() as u64;
+        loop {
+            if self.preparation.steps_left == 0 {
+                let begun = self.preparation.settle_intervals;
+                if begun > 0 && self.is_settled() {
+                    return Ok(true);
+                }
+                if begun >= max_intervals {
+                    return Ok(self.is_settled());
+                }
+                self.preparation.settle_intervals += 1;
+                self.preparation.steps_left = self.steps_per_output();
+            }
+            self.run_preparation_steps(on_interval)?;
+        }
+    }
+
+    /// Runs the `preparation.steps_left` steps, counting them down, with a
+    /// check of the guards and a call of `on_interval` whenever the step
+    /// count is a multiple of the output interval.
+    fn run_preparation_steps(
+        &mut self,
+        on_interval: &mut dyn FnMut(&Simulation),
+    ) -> Result<(), DemError> {
         let per_interval = self.steps_per_output();
-        for _ in 0..max_intervals {
-            self.run_observed(per_interval, on_interval);
-            if self.is_settled() {
-                return true;
+        while self.preparation.steps_left > 0 {
+            let to_output = per_interval - self.step_count % per_interval;
+            let chunk = to_output.min(self.preparation.steps_left);
+            self.run_steps(chunk);
+            self.preparation.steps_left -= chunk;
+            if self.step_count % per_interval == 0 {
+                self.check_guards(None).map_err(|v| self.blowup(v))?;
+                on_interval(self);
             }
         }
-        self.is_settled()
+        Ok(())
     }
 
     /// Whether the mean kinetic energy per tablet is below the criterion.

@@ -132,7 +132,23 @@ fn check_dem(dem: &DemConfig) -> Result<(), DemError> {
         1e4,
         "0 <= time <= 1e4 s",
     )?;
-    positive("dem.settle.batch_fall_time_s", dem.settle.batch_fall_time_s)
+    positive("dem.settle.batch_fall_time_s", dem.settle.batch_fall_time_s)?;
+    if let Some(ratio) = dem.guards.max_overlap_ratio {
+        in_range(
+            "dem.guards.max_overlap_ratio",
+            ratio,
+            1e-6,
+            1.0,
+            "0 < ratio <= 1 (of a sphere radius)",
+        )?;
+    }
+    in_range(
+        "dem.guards.kinetic_energy_jump",
+        dem.guards.kinetic_energy_jump,
+        1.0,
+        1e12,
+        "a factor from 1 to 1e12",
+    )
 }
 
 /// How many tablets of this volume the pan holds.

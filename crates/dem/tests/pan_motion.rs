@@ -103,7 +103,7 @@ fn rotating_bed_leans_to_plus_x() {
     setup.dem.settle.max_time_s = 0.3;
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
-    sim.settle(&mut |_| {});
+    sim.settle(&mut |_| {}).expect("settles");
     let centre = |s: &Simulation| {
         let mass: f64 = s.tablets.mass.iter().sum();
         s.tablets

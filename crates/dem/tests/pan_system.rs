@@ -180,7 +180,7 @@ fn short_run() -> Simulation {
     setup.dem.settle.max_time_s = 0.3;
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
-    sim.settle(&mut |_| {});
+    sim.settle(&mut |_| {}).expect("settles");
     sim.start_rotation();
     sim.run_steps(2000);
     sim
@@ -217,6 +217,72 @@ fn serialised_state_resumes_bit_identically() {
         sim.neighbours == resumed.neighbours,
         "contact histories differ"
     );
+}
+
+/// Fills and settles a bed; with `stop_at`, the state serialised at that
+/// call of the interval callback (counted over filling and settling) is read
+/// back and filled and settled again from there, as `pancoat resume` does.
+fn prepared_bed(stop_at: Option<usize>) -> Simulation {
+    let mut setup = quick_setup(120, DemConfig::default());
+    setup.dem.settle.max_time_s = 0.3;
+    let mut sim = Simulation::new(&setup).expect("valid");
+    let mut calls = 0;
+    let mut saved = None;
+    let mut observe = |s: &Simulation| {
+        calls += 1;
+        if Some(calls) == stop_at {
+            saved = Some(serde_json::to_string(s).expect("serialises"));
+        }
+    };
+    sim.fill(&mut observe).expect("fills");
+    sim.settle(&mut observe).expect("settles");
+    let Some(text) = saved else {
+        return sim;
+    };
+    let mut resumed: Simulation = serde_json::from_str(&text).expect("reads back");
+    if resumed.stage == pancoat_dem::Stage::Fill {
+        resumed.fill(&mut |_| {}).expect("fills");
+    }
+    resumed.settle(&mut |_| {}).expect("settles");
+    resumed
+}
+
+#[test]
+fn filling_and_settling_continue_bit_identically_from_a_saved_state() {
+    let whole = prepared_bed(None);
+    let mut calls = 0;
+    let mut stages = Vec::new();
+    let mut setup = quick_setup(120, DemConfig::default());
+    setup.dem.settle.max_time_s = 0.3;
+    let mut count = Simulation::new(&setup).expect("valid");
+    let mut observe = |s: &Simulation| {
+        calls += 1;
+        stages.push(s.stage);
+    };
+    count.fill(&mut observe).expect("fills");
+    count.settle(&mut observe).expect("settles");
+    let first_settle = stages
+        .iter()
+        .position(|s| *s == pancoat_dem::Stage::Settle)
+        .expect("settling has intervals")
+        + 1;
+    // Mid-filling (a batch's fall cut), the last filling call, the first
+    // and a later settling call.
+    for stop in [2, first_settle - 1, first_settle, calls - 1] {
+        let resumed = prepared_bed(Some(stop));
+        assert!(
+            whole.tablets == resumed.tablets,
+            "stopped at call {stop}: tablets differ"
+        );
+        assert!(
+            whole.neighbours == resumed.neighbours,
+            "stopped at call {stop}: contact histories differ"
+        );
+        assert_eq!(
+            whole.step_count, resumed.step_count,
+            "stopped at call {stop}"
+        );
+    }
 }
 
 #[test]
@@ -297,7 +363,7 @@ fn paper_preset_time_step_is_accepted() {
 fn no_tablet_leaves_the_rotating_pan() {
     let mut sim = Simulation::new(&quick_setup(1000, DemConfig::default())).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
-    sim.settle(&mut |_| {});
+    sim.settle(&mut |_| {}).expect("settles");
     sim.start_rotation();
     let per_second = (1.0 / sim.dt_s).round() as u64;
     for second in 0..10 {
@@ -355,7 +421,10 @@ fn settled_bed_carries_over_to_a_stiffer_contact() {
     let setup = quick_setup(100, DemConfig::default());
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
-    assert!(sim.settle(&mut |_| {}), "the soft bed settles");
+    assert!(
+        sim.settle(&mut |_| {}).expect("no guard trips"),
+        "the soft bed settles"
+    );
     let soft = sim.diagnostics().max_overlap_ratio;
     let before = sim.tablets.position.clone();
 
@@ -623,5 +692,86 @@ fn steps_split_into_calls_give_the_same_state() {
     assert!(
         whole.wall_history == split.wall_history,
         "wall histories differ"
+    );
+}
+
+#[test]
+fn guards_name_a_blown_up_tablet() {
+    use pancoat_dem::guard::Violation;
+    let bed = prepared_bed(None);
+    assert_eq!(bed.check_guards(Some(bed.kinetic_energy())), Ok(()));
+    // The default limit at the quick preset: the cap, well above the 15 %
+    // the deepest filling overlaps reach.
+    assert!(
+        (bed.overlap_limit() - 0.5).abs() < 1e-12,
+        "{}",
+        bed.overlap_limit()
+    );
+
+    let mut nan = bed.clone();
+    nan.tablets.velocity[7].y = f64::NAN;
+    assert_eq!(
+        nan.check_guards(None),
+        Err(Violation::NotFinite { tablet: 7 })
+    );
+
+    let mut out = bed.clone();
+    out.tablets.position[3].x = 0.05;
+    assert!(matches!(
+        out.check_guards(None),
+        Err(Violation::OutsidePan { tablet: 3, .. })
+    ));
+
+    let mut fast = bed.clone();
+    let before = fast.kinetic_energy();
+    for v in &mut fast.tablets.velocity {
+        *v = DVec3::new(0.0, 3.0, 0.0);
+    }
+    assert!(matches!(
+        fast.check_guards(Some(before)),
+        Err(Violation::EnergyJump { .. })
+    ));
+    assert!(
+        fast.check_guards(None).is_ok(),
+        "the energy guard needs a last value"
+    );
+
+    let mut deep = bed.clone();
+    deep.dem.guards.max_overlap_ratio = Some(1e-4);
+    let found = deep.check_guards(None);
+    assert!(matches!(found, Err(Violation::Overlap { .. })), "{found:?}");
+    let message = deep.blowup(found.expect_err("overlap")).to_string();
+    assert!(
+        message.contains("overlaps by")
+            && message.contains("Rayleigh time")
+            && message.contains("t = "),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_tripped_guard_stops_settling() {
+    let mut setup = quick_setup(120, DemConfig::default());
+    setup.dem.guards.max_overlap_ratio = Some(1e-4);
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {})
+        .expect("one batch: no interval to check");
+    let mut intervals = 0;
+    let error = sim
+        .settle(&mut |_| intervals += 1)
+        .expect_err("a guard trips");
+    assert!(
+        matches!(
+            error,
+            DemError::Blowup {
+                stage: "settle",
+                ..
+            }
+        ),
+        "{error}"
+    );
+    assert_eq!(
+        intervals, 0,
+        "the guard stops the run before the interval is reported"
     );
 }

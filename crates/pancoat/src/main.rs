@@ -28,6 +28,8 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// The main job: simulate, coat, analyse and report, in one command.
     Run(commands::run::RunArgs),
+    /// Continue a stopped `run` or `simulate` from the checkpoint in its output folder.
+    Resume(commands::resume::ResumeArgs),
     /// Run the study's four shapes and compare with its values and claims.
     Reproduce(commands::reproduce::ReproduceArgs),
     /// The built-in tablets: table, JSON, mesh and clump export.
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         // commands: dispatch
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Run(args) => commands::run::run(args),
+        Command::Resume(args) => commands::resume::run(args),
         Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Shapes(args) => commands::shapes::run(args),
         Command::Trajectory(args) => commands::trajectory::run(args),

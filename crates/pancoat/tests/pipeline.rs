@@ -184,3 +184,52 @@ fn progress_reaches_a_log_as_plain_lines() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn a_tripped_guard_stops_the_run_naming_tablet_time_cause_and_checkpoint() {
+    let dir = temp("guard");
+    let config = dir.join("blowup.toml");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    std::fs::write(
+        &config,
+        "[tablets]\ncount = 30\n[dem]\nduration_s = 0.3\n[dem.settle]\nmax_time_s = 0.0\n\
+         [dem.guards]\nmax_overlap_ratio = 0.0001\n",
+    )
+    .expect("config");
+    let out = dir.join("out");
+    let output = pancoat(&[
+        "simulate",
+        config.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+        "--quiet",
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    for needle in [
+        "the run stopped at t = ",
+        "(rotate)",
+        "overlaps by",
+        "Rayleigh time",
+        "checkpoint.json",
+        "trajectory.pctraj.partial holds the",
+    ] {
+        assert!(stderr.contains(needle), "no `{needle}` in: {stderr}");
+    }
+    assert!(stderr.contains("tablet "), "{stderr}");
+    // The frames before the stop stay readable; no file claims to be whole.
+    assert!(!out.join("trajectory.pctraj").exists());
+    let info = pancoat(&[
+        "trajectory",
+        "info",
+        out.join("trajectory.pctraj.partial")
+            .to_str()
+            .expect("utf-8 path"),
+    ]);
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(
+        info.status.success() && text.contains("checksums: all"),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -513,7 +513,9 @@ pub fn stream_dump_to_pctraj(
 }
 
 /// `OUTPUT.partial`, beside `output`.
-fn partial_path(output: &Path) -> PathBuf {
+/// Where a trajectory is written until it is whole: `NAME.partial` beside
+/// `output`, renamed to `output` once the last frame is on disk.
+pub fn partial_path(output: &Path) -> PathBuf {
     let mut name = output.file_name().unwrap_or_default().to_os_string();
     name.push(".partial");
     output.with_file_name(name)

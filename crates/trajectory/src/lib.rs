@@ -50,9 +50,9 @@ pub mod vtk;
 pub use error::TrajectoryError;
 pub use frame_map::{parse_axis, parse_numbers, parse_point, FrameMap, SourceFrame};
 pub use import::{
-    builtin_shape_record, is_dump, load_trajectory, load_trajectory_with_report, save_trajectory,
-    stream_dump_to_pctraj, tablet_shape_record, ImportOptions, ImportReport, InputFormat,
-    OutputFormat, ShapeChoice,
+    builtin_shape_record, is_dump, load_trajectory, load_trajectory_with_report, partial_path,
+    save_trajectory, stream_dump_to_pctraj, tablet_shape_record, ImportOptions, ImportReport,
+    InputFormat, OutputFormat, ShapeChoice,
 };
 pub use native::{
     write_pctraj, TrajectoryReader, TrajectoryWriter, Truncation, VelocityStorage, WriterOptions,

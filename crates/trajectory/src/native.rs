@@ -216,6 +216,57 @@ impl TrajectoryWriter {
         Ok(writer)
     }
 
+    /// Reopens a `.pctraj` file this writer wrote (a run that was stopped)
+    /// to append after its first `frames` whole frames; whatever follows
+    /// them (a frame cut off by the stop, frames written after the checkpoint
+    /// a run continues from) is cut away. Refused when the file holds fewer
+    /// whole frames.
+    pub fn resume(path: &Path, frames: u64) -> Result<Self, TrajectoryError> {
+        let mut reader = TrajectoryReader::open(path)?;
+        let whole = reader.frame_count() as u64;
+        if whole < frames {
+            return Err(TrajectoryError::BadHeader {
+                path: path.display().to_string(),
+                reason: format!(
+                    "it holds {whole} whole frames but the run to continue wrote {frames}; start the run again"
+                ),
+            });
+        }
+        let last_time_s = match frames {
+            0 => f64::NEG_INFINITY,
+            n => reader.frame_time(n as usize - 1)?,
+        };
+        let header = reader.header().clone();
+        let (storage, kept_len) = (
+            reader.storage,
+            reader.data_start + frames * reader.record_len,
+        );
+        drop(reader);
+        let json = serde_json::to_vec(&HeaderEnvelope::new(&header)).map_err(|e| {
+            TrajectoryError::InvalidHeader {
+                reason: format!("cannot encode the header as JSON: {e}"),
+            }
+        })?;
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| io_error(path, e))?;
+        file.set_len(kept_len)
+            .and_then(|_| file.seek(SeekFrom::End(0)))
+            .map_err(|e| io_error(path, e))?;
+        Ok(TrajectoryWriter {
+            path: path.to_path_buf(),
+            file: BufWriter::with_capacity(1 << 20, file),
+            json,
+            tablets: header.tablet_count(),
+            storage,
+            drop_velocities: storage == VelocityStorage::None,
+            frames_written: frames,
+            last_time_s,
+            record: Vec::new(),
+        })
+    }
+
     /// Frames appended so far.
     pub fn frames_written(&self) -> u64 {
         self.frames_written
@@ -235,6 +286,16 @@ impl TrajectoryWriter {
         self.frames_written += 1;
         self.last_time_s = frame.time_s;
         Ok(())
+    }
+
+    /// Flushes the frames so far to disk (fsync), keeping the writer open:
+    /// what a checkpoint relies on.
+    pub fn sync(&mut self) -> Result<(), TrajectoryError> {
+        self.file.flush().map_err(|e| io_error(&self.path, e))?;
+        self.file
+            .get_ref()
+            .sync_all()
+            .map_err(|e| io_error(&self.path, e))
     }
 
     /// Flushes and fsyncs the file.

@@ -254,3 +254,35 @@ fn random_trajectories_survive_write_and_read() {
         assert_eq!(reader.read_all().expect("read"), frames, "case {case}");
     }
 }
+
+#[test]
+fn a_cut_file_resumed_after_its_whole_frames_equals_the_uninterrupted_one() {
+    let dir = temp_dir("resume");
+    let mut rng = Rng(7);
+    let frames = random_frames(&mut rng, 6, 8, true);
+    let whole = dir.join("whole.pctraj");
+    write(&whole, 6, &frames, VelocityStorage::Auto);
+    let bytes = std::fs::read(&whole).expect("written");
+    let frame_bytes = TrajectoryReader::open(&whole).expect("open").frame_bytes();
+    let header_len = bytes.len() as u64 - 8 * frame_bytes;
+    // A run stopped in the middle of frame 5 that had checkpointed after
+    // frame 3: resume after 3 frames, write frames 3.. again.
+    let cut = dir.join("cut.pctraj");
+    std::fs::write(
+        &cut,
+        &bytes[..(header_len + 5 * frame_bytes + frame_bytes / 2) as usize],
+    )
+    .expect("cut");
+    let mut writer = TrajectoryWriter::resume(&cut, 3).expect("resumes");
+    assert_eq!(writer.frames_written(), 3);
+    for frame in &frames[3..] {
+        writer.append(frame).expect("append");
+    }
+    writer.finish().expect("finish");
+    assert_eq!(std::fs::read(&cut).expect("resumed"), bytes);
+    // A frame earlier than the kept ones is refused, as on a fresh writer.
+    let mut writer = TrajectoryWriter::resume(&cut, 4).expect("resumes");
+    assert!(writer.append(&frames[0]).is_err());
+    // More frames than the file holds: refused.
+    assert!(TrajectoryWriter::resume(&cut, 9).is_err());
+}

@@ -19,3 +19,13 @@ pub fn side_parser() -> impl TypedValueParser<Value = SpraySide> {
     PossibleValuesParser::new(SpraySide::ALL.map(SpraySide::name))
         .try_map(|name| SpraySide::from_name(&name).ok_or("not a side"))
 }
+
+/// `--checkpoint-every SECONDS`, checked: finite and not negative.
+pub fn checkpoint_interval(seconds: f64) -> anyhow::Result<f64> {
+    if !(seconds >= 0.0 && seconds.is_finite()) {
+        anyhow::bail!(
+            "--checkpoint-every {seconds} is out of range: give the wall seconds between checkpoints, 0 or more"
+        );
+    }
+    Ok(seconds)
+}

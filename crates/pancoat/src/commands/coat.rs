@@ -12,6 +12,7 @@ use pancoat::progress::Progress;
 use pancoat::study::coat::{
     coat_frames, timing_note, write_coating_files, write_id_pngs, FrameSource,
 };
+use pancoat::study::outputs::{claim_output_folder, COAT_OUTPUTS};
 use pancoat_coating::{CoatingResults, RayKind, SpraySetup, SpraySide};
 use pancoat_trajectory::parse_numbers;
 
@@ -68,6 +69,9 @@ pub struct CoatArgs {
     /// in the study's colour code (Fig. 3).
     #[arg(long, value_name = "FRAME")]
     png_frame: Option<usize>,
+    /// Overwrite the outputs of an earlier `pancoat coat` in the output folder.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     import: ImportArgs,
 }
@@ -80,6 +84,7 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
     for setup in &setups {
         setup.validate(None)?;
     }
+    claim_output_folder(&args.out, &COAT_OUTPUTS, args.force)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     let mut progress = Terminal::new(false);

@@ -5,6 +5,7 @@ pub mod coat;
 pub mod config_cmd;
 pub mod export;
 pub mod reproduce;
+pub mod resume;
 pub mod run;
 pub mod shapes;
 pub mod simulate;

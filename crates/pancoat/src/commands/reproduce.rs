@@ -6,8 +6,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 use pancoat::config::StudyOverrides;
+use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
+use pancoat::study::outputs::{claim_output_folder, REPRODUCE_OUTPUTS, RUN_OUTPUTS};
 use pancoat::study::reproduction::{reproduce, write_reproduction};
-use pancoat::study::RunOptions;
+use pancoat::study::{DemOptions, RunOptions};
 use pancoat_dem::Preset;
 use pancoat_geometry::ShapeName;
 
@@ -32,6 +34,9 @@ pub struct ReproduceArgs {
     /// Reuse trajectories already in the output folders.
     #[arg(long)]
     reuse_trajectory: bool,
+    /// Overwrite an earlier reproduction's outputs.
+    #[arg(long)]
+    force: bool,
     /// No progress bars.
     #[arg(long)]
     quiet: bool,
@@ -48,9 +53,21 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         ..StudyOverrides::default()
     };
+    let reuse = args.reuse_trajectory;
+    claim_output_folder(&args.out, &REPRODUCE_OUTPUTS, args.force || reuse)?;
+    for shape in &shapes {
+        claim_output_folder(
+            &args.out.join(shape.as_str()),
+            &RUN_OUTPUTS,
+            args.force || reuse,
+        )?;
+    }
     let options = RunOptions {
-        reuse_trajectory: args.reuse_trajectory,
-        ..RunOptions::default()
+        reuse_trajectory: reuse,
+        dem: DemOptions {
+            checkpoint_every_s: Some(DEFAULT_CHECKPOINT_EVERY_S),
+            ..DemOptions::default()
+        },
     };
     let mut progress = Terminal::new(args.quiet);
     let reproduction = reproduce(&shapes, &overrides, &args.out, &options, &mut progress)?;

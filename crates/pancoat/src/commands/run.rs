@@ -8,12 +8,14 @@ use std::time::Instant;
 
 use clap::Args;
 use pancoat::config::{StudyConfig, StudyOverrides};
+use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
+use pancoat::study::outputs::{claim_output_folder, RUN_OUTPUTS};
 use pancoat::study::run::summary;
-use pancoat::study::{RunOptions, Study};
+use pancoat::study::{DemOptions, RunOptions, Study};
 use pancoat_dem::Preset;
 
-use crate::cli::preset_parser;
 use crate::cli::terminal::Terminal;
+use crate::cli::{checkpoint_interval, preset_parser};
 
 /// Arguments of `pancoat run`.
 #[derive(Debug, Args)]
@@ -40,6 +42,13 @@ pub struct RunArgs {
     /// Reuse `DIR/trajectory.pctraj` when it exists instead of simulating.
     #[arg(long)]
     pub reuse_trajectory: bool,
+    /// Wall seconds between checkpoints (`pancoat resume DIR` continues a
+    /// killed run from the last one); 0: at every output interval.
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_CHECKPOINT_EVERY_S)]
+    pub checkpoint_every: f64,
+    /// Overwrite the outputs of an earlier run in the output folder.
+    #[arg(long)]
+    pub force: bool,
     /// No progress bars (for scripts).
     #[arg(long)]
     pub quiet: bool,
@@ -60,9 +69,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         None => StudyConfig::default(),
     };
     let study = Study::try_from(config.with(&overrides))?;
+    let reused = args.reuse_trajectory && args.out.join("trajectory.pctraj").exists();
+    // Reusing a trajectory is consent to coating it again in its folder.
+    claim_output_folder(&args.out, &RUN_OUTPUTS, args.force || reused)?;
     let options = RunOptions {
         reuse_trajectory: args.reuse_trajectory,
-        ..RunOptions::default()
+        dem: DemOptions {
+            checkpoint_every_s: Some(checkpoint_interval(args.checkpoint_every)?),
+            ..DemOptions::default()
+        },
     };
     let results = study.run(&args.out, &options, &mut Terminal::new(args.quiet))?;
     print!(

@@ -6,12 +6,14 @@ use std::path::PathBuf;
 
 use clap::Args;
 use pancoat::config::{StudyConfig, StudyOverrides};
-use pancoat::study::{BedFiles, Study};
+use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
+use pancoat::study::outputs::{claim_output_folder, SIMULATE_OUTPUTS};
+use pancoat::study::{BedFiles, DemOptions, Study};
 use pancoat_dem::Preset;
 use pancoat_geometry::ShapeName;
 
-use crate::cli::preset_parser;
 use crate::cli::terminal::Terminal;
+use crate::cli::{checkpoint_interval, preset_parser};
 
 /// Arguments of `pancoat simulate`.
 #[derive(Debug, Args)]
@@ -45,6 +47,13 @@ pub struct SimulateArgs {
     /// 10 when stiffer), time step, speed, friction and tangential law.
     #[arg(long, value_name = "FILE")]
     pub bed: Option<PathBuf>,
+    /// Wall seconds between checkpoints (`pancoat resume DIR` continues a
+    /// killed run from the last one); 0: at every output interval.
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_CHECKPOINT_EVERY_S)]
+    pub checkpoint_every: f64,
+    /// Overwrite the outputs of an earlier run in the output folder.
+    #[arg(long)]
+    pub force: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -64,11 +73,15 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         None => StudyConfig::default(),
     };
     let study = Study::try_from(config.with(&overrides))?;
-    let bed = BedFiles {
-        load: args.bed,
-        save: args.save_bed,
+    claim_output_folder(&args.out, &SIMULATE_OUTPUTS, args.force)?;
+    let options = DemOptions {
+        bed: BedFiles {
+            load: args.bed,
+            save: args.save_bed,
+        },
+        checkpoint_every_s: Some(checkpoint_interval(args.checkpoint_every)?),
     };
-    study.simulate(&args.out, &bed, &mut Terminal::new(args.quiet))?;
+    study.simulate(&args.out, &options, &mut Terminal::new(args.quiet))?;
     Ok(())
 }
 
@@ -89,6 +102,8 @@ mod tests {
             preset: None,
             save_bed: None,
             bed: None,
+            checkpoint_every: 300.0,
+            force: false,
             quiet: true,
         };
         let error = run(args).expect_err("too many tablets");

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context};
 use clap::Args;
+use pancoat::study::outputs::{claim_output_folder, SWEEP_OUTPUTS};
 use pancoat::study::sweep::{sweep, table, write_sweep, SweepOptions};
 use pancoat::study::FrameSource;
 
@@ -34,6 +35,9 @@ pub struct SweepArgs {
     /// Blocks of frames for the standard error of each ratio (batch means).
     #[arg(long, default_value_t = 8)]
     blocks: usize,
+    /// Overwrite an earlier sweep's `sweep.json` and `sweep.csv`.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     import: ImportArgs,
 }
@@ -82,6 +86,9 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         rays_per_frame: args.rays,
         blocks: args.blocks,
     };
+    if let Some(out) = &args.out {
+        claim_output_folder(out, &SWEEP_OUTPUTS, args.force)?;
+    }
     let mut progress = Terminal::new(false);
     let mut source = FrameSource::open(&args.trajectory, &args.import.options()?, &mut progress)?;
     let result = sweep(&mut source, &args.trajectory, &options, &mut progress)?;

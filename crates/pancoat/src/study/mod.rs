@@ -24,7 +24,9 @@
 //! # Ok::<(), anyhow::Error>(())
 //! ```
 
+pub mod checkpoint;
 pub mod coat;
+pub mod outputs;
 pub mod reproduction;
 pub mod run;
 pub mod simulate;
@@ -44,7 +46,7 @@ use crate::progress::Progress;
 
 pub use coat::{CoatingFile, FrameSource};
 pub use run::{RunOptions, RunResults};
-pub use simulate::{BedFiles, SimulationOutcome};
+pub use simulate::{BedFiles, DemOptions, SimulationOutcome};
 
 /// Spheres of the clump fitted to an imported mesh when `tablets.spheres` is
 /// not set (Table 1's biconvex and flat tablets use 7).
@@ -133,10 +135,10 @@ impl Study {
     pub fn simulate(
         &self,
         out: &Path,
-        bed: &BedFiles,
+        options: &DemOptions,
         progress: &mut dyn Progress,
     ) -> anyhow::Result<SimulationOutcome> {
-        simulate::simulate(self, out, bed, progress)
+        simulate::simulate(self, out, options, progress)
     }
 
     /// The whole study: see [`run::run`].
@@ -147,6 +149,61 @@ impl Study {
         progress: &mut dyn Progress,
     ) -> anyhow::Result<RunResults> {
         run::run(self, out, options, progress)
+    }
+}
+
+/// What `pancoat resume` finished.
+#[derive(Debug)]
+pub enum Resumed {
+    /// A `pancoat simulate`.
+    Simulated(SimulationOutcome),
+    /// A `pancoat run`.
+    Ran(Box<RunResults>),
+}
+
+/// Continues the run whose checkpoint is in `dir` (see [`checkpoint`]),
+/// with checkpoints every `checkpoint_every_s` from now on; its outputs
+/// are those the run would have written had it not been stopped (but for
+/// wall-clock times).
+pub fn resume(
+    dir: &Path,
+    checkpoint_every_s: Option<f64>,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<Resumed> {
+    use checkpoint::{Checkpoint, Checkpointer, Job, Stage};
+    let saved = Checkpoint::load(dir)?;
+    if saved.stage == Stage::Finished {
+        bail!(
+            "{}: the run finished; nothing to continue (its outputs are there)",
+            dir.display()
+        );
+    }
+    let study = Study::try_from(saved.config.clone())
+        .with_context(|| format!("the config of {}", dir.display()))?;
+    let mut checkpoints =
+        Checkpointer::new(dir, &saved.config, saved.job.clone(), checkpoint_every_s);
+    checkpoints.stage_wall_s = saved.stage_wall_s.clone();
+    progress.warn(&format!(
+        "continuing the run in {} from its {} stage",
+        dir.display(),
+        saved.stage.name()
+    ));
+    match (&saved.job, saved.stage) {
+        (Job::Simulate { .. }, _) => {
+            let outcome = simulate::run_dem(&study, dir, saved.dem, &mut checkpoints, progress)?;
+            checkpoints.save(Stage::Finished, None)?;
+            Ok(Resumed::Simulated(outcome))
+        }
+        (Job::Run { .. }, Stage::Dem) => {
+            let start = run::RunStart::Dem(saved.dem.map(Box::new));
+            let results = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
+            Ok(Resumed::Ran(Box::new(results)))
+        }
+        (Job::Run { .. }, _) => {
+            let start = run::RunStart::Coating;
+            let results = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
+            Ok(Resumed::Ran(Box::new(results)))
+        }
     }
 }
 

@@ -13,8 +13,10 @@ use pancoat_coating::{CoatingResults, SpraySetup};
 use pancoat_trajectory::PanRecord;
 use serde::Serialize;
 
+use super::checkpoint::{Checkpointer, DemState, Job, Stage};
 use super::coat::{coat_frames, write_coating_files, FrameSource};
-use super::{BedFiles, SimulationOutcome, Study};
+use super::simulate::{dem_note, run_dem, DemOptions};
+use super::Study;
 use crate::progress::Progress;
 use crate::report::{write_report, BedSnapshot, Provenance, RayCountPoint, ReportInput, ShapeRow};
 
@@ -28,12 +30,12 @@ const RAY_STUDY_PIXELS: u32 = 40;
 const COV_FIT_FROM_S: f64 = 1.0;
 
 /// How to run a study.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct RunOptions {
     /// Coat `out/trajectory.pctraj` when it exists instead of simulating.
     pub reuse_trajectory: bool,
-    /// Where the settled bed comes from and goes to.
-    pub bed: BedFiles,
+    /// The DEM's bed files and checkpoints.
+    pub dem: DemOptions,
 }
 
 /// What a run produced: the numbers of `results.json`.
@@ -56,7 +58,8 @@ pub struct RunResults {
 
 /// The whole pipeline of `study` into `out`: DEM (unless
 /// `options.reuse_trajectory` finds a trajectory there), coating,
-/// `coating.json`, `results.json`, `report.html`.
+/// `coating.json`, `results.json`, `report.html`, with a checkpoint at the
+/// start, when one is due, and at the end of each stage.
 pub fn run(
     study: &Study,
     out: &Path,
@@ -65,30 +68,75 @@ pub fn run(
 ) -> anyhow::Result<RunResults> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
-    let mut stage_wall_s = Vec::new();
-    let existing = out.join("trajectory.pctraj");
-    let outcome = if options.reuse_trajectory && existing.exists() {
-        progress.warn(&format!("reusing {}", existing.display()));
-        None
-    } else {
-        let t = Instant::now();
-        let outcome = study.simulate(out, &options.bed, progress)?;
-        stage_wall_s.push(("DEM".to_string(), t.elapsed().as_secs_f64()));
-        Some(outcome)
+    let job = Job::Run {
+        bed: options.dem.bed.clone(),
     };
-    let trajectory = outcome.as_ref().map_or(existing, |o| o.trajectory.clone());
+    let mut checkpoints =
+        Checkpointer::new(out, study.config(), job, options.dem.checkpoint_every_s);
+    let existing = out.join("trajectory.pctraj");
+    let start = if options.reuse_trajectory && existing.exists() {
+        progress.warn(&format!("reusing {}", existing.display()));
+        RunStart::Reuse
+    } else {
+        checkpoints.save(Stage::Dem, None)?;
+        RunStart::Dem(None)
+    };
+    continue_run(study, out, start, &mut checkpoints, progress)
+}
+
+/// Where a run starts or continues.
+#[derive(Debug)]
+pub(crate) enum RunStart {
+    /// The DEM, from the start or from a checkpoint's state.
+    Dem(Option<Box<DemState>>),
+    /// The coating of the trajectory a finished DEM wrote.
+    Coating,
+    /// The coating of a trajectory the user asked to reuse.
+    Reuse,
+}
+
+/// The run of `study` into `out` from `start` on.
+pub(crate) fn continue_run(
+    study: &Study,
+    out: &Path,
+    start: RunStart,
+    checkpoints: &mut Checkpointer,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<RunResults> {
+    let dem_note = match start {
+        RunStart::Dem(state) => {
+            let t = Instant::now();
+            let outcome = run_dem(study, out, state.map(|s| *s), checkpoints, progress)?;
+            let wall_s = t.elapsed().as_secs_f64();
+            checkpoints.stage_wall_s.push(("DEM".to_string(), wall_s));
+            outcome.stiffness_note
+        }
+        RunStart::Coating => dem_note(study)?,
+        RunStart::Reuse => "trajectory reused".into(),
+    };
+    checkpoints.save(Stage::Coating, None)?;
+    let trajectory = out.join("trajectory.pctraj");
     let t = Instant::now();
     let coated = coat(&trajectory, study.spray_setups(), progress)?;
-    stage_wall_s.push(("coating".to_string(), t.elapsed().as_secs_f64()));
+    let wall_s = t.elapsed().as_secs_f64();
+    checkpoints
+        .stage_wall_s
+        .push(("coating".to_string(), wall_s));
     write_coating_files(
         out,
         &trajectory.display().to_string(),
         &coated.main,
         progress,
     )?;
+    checkpoints.save(Stage::Report, None)?;
     let t = Instant::now();
     let results = RunResults {
-        provenance: provenance(study, outcome.as_ref(), &coated.main, stage_wall_s),
+        provenance: provenance(
+            study,
+            dem_note,
+            &coated.main,
+            checkpoints.stage_wall_s.clone(),
+        ),
         tablet: ShapeRow::of(study.tablet()),
         pan: study.pan_record(),
         inter_tablet_cov_fit: cov_fits(&coated.main),
@@ -105,6 +153,7 @@ pub fn run(
         "report written in {:.1} s",
         t.elapsed().as_secs_f64()
     ));
+    checkpoints.save(Stage::Finished, None)?;
     Ok(results)
 }
 
@@ -246,7 +295,7 @@ fn coat(
 
 fn provenance(
     study: &Study,
-    outcome: Option<&SimulationOutcome>,
+    dem_note: String,
     coating: &CoatingResults,
     stage_wall_s: Vec<(String, f64)>,
 ) -> Provenance {
@@ -256,9 +305,7 @@ fn provenance(
         seed: config.seed,
         config_hash: config.hash(),
         preset: config.dem.preset.name().to_string(),
-        dem_note: outcome
-            .map(|o| o.stiffness_note.clone())
-            .unwrap_or_else(|| "trajectory reused".into()),
+        dem_note,
         rotating_time_s: coating.frames as f64 * coating.frame_interval_s,
         stage_wall_s,
     }

@@ -8,21 +8,32 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context;
-use pancoat_dem::{Simulation, SimulationSetup};
+use pancoat_dem::{Simulation, SimulationSetup, Stage as DemStage};
 use pancoat_geometry::io::write_atomically;
 use pancoat_trajectory::import::tablet_shape_record;
-use pancoat_trajectory::{Frame, TrajectoryHeader, TrajectoryWriter};
+use pancoat_trajectory::{partial_path, Frame, TrajectoryHeader, TrajectoryWriter};
+use serde::{Deserialize, Serialize};
 
+use super::checkpoint::{Checkpointer, DemState, DemStateRef, Job, Stage};
 use super::Study;
 use crate::progress::Progress;
 
 /// Where a run takes its settled bed from and where it saves it.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct BedFiles {
     /// A bed written by `--save-bed`, carried over instead of filling.
     pub load: Option<PathBuf>,
     /// Where to write the settled bed.
     pub save: Option<PathBuf>,
+}
+
+/// How to run the DEM.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DemOptions {
+    /// Where the settled bed comes from and goes to.
+    pub bed: BedFiles,
+    /// Wall seconds between checkpoints (`None`: none at all).
+    pub checkpoint_every_s: Option<f64>,
 }
 
 /// What a DEM run reports to the rest of the pipeline.
@@ -35,32 +46,77 @@ pub struct SimulationOutcome {
 }
 
 /// Fills, settles and rotates the pan of `study` (or carries over the bed of
-/// `bed.load`), writing `out/trajectory.pctraj` and `out/diagnostics.csv`.
+/// `options.bed.load`), writing `out/trajectory.pctraj` and
+/// `out/diagnostics.csv`, with checkpoints every
+/// `options.checkpoint_every_s`.
 pub fn simulate(
     study: &Study,
     out: &Path,
-    bed: &BedFiles,
+    options: &DemOptions,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<SimulationOutcome> {
+    let job = Job::Simulate {
+        bed: options.bed.clone(),
+    };
+    let mut checkpoints = Checkpointer::new(out, study.config(), job, options.checkpoint_every_s);
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    checkpoints.save(Stage::Dem, None)?;
+    let outcome = run_dem(study, out, None, &mut checkpoints, progress)?;
+    checkpoints.save(Stage::Finished, None)?;
+    Ok(outcome)
+}
+
+/// The DEM of `study` into `out`, from the start or from the state `resume`
+/// of a checkpoint, writing `checkpoints` as it goes (the job's bed files
+/// are theirs).
+pub(crate) fn run_dem(
+    study: &Study,
+    out: &Path,
+    resume: Option<DemState>,
+    checkpoints: &mut Checkpointer,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<SimulationOutcome> {
     let setup = study.dem_setup();
-    let mut sim = Simulation::new(setup)?;
-    let note = summary(study, &sim);
+    let fresh = Simulation::new(setup)?;
+    let note = summary(study, &fresh);
     progress.note(&note);
-    progress.note(&estimate(study, &sim));
+    progress.note(&estimate(study, &fresh));
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
-    let header = header(study, &sim);
-    let mut log = DiagnosticsLog::new();
-    match &bed.load {
-        Some(path) => sim = carry_over_bed(path, setup, &mut log, progress)?,
-        None => prepare_bed(&mut sim, &mut log, progress)?,
-    }
-    if let Some(path) = &bed.save {
-        let state = serde_json::to_vec(&sim).context("cannot serialise the settled bed")?;
-        write_atomically(path, &state)?;
+    let header = header(study, &fresh);
+    let bed = checkpoints.job().bed().clone();
+    let (mut sim, mut log, frames_written) = match resume {
+        Some(state) => {
+            progress.warn(&format!(
+                "continuing the DEM at t = {:.3} s ({}, {} frames written)",
+                state.simulation.time_s,
+                state.simulation.stage.name(),
+                state.trajectory_frames
+            ));
+            let log = DiagnosticsLog::continued(state.diagnostics, &state.simulation);
+            (state.simulation, log, state.trajectory_frames)
+        }
+        None => (fresh, DiagnosticsLog::new(), 0),
+    };
+    if sim.stage != DemStage::Rotate {
+        match &bed.load {
+            Some(path) => sim = carry_over_bed(path, setup, &mut log, progress)?,
+            None => prepare_bed(&mut sim, &mut log, checkpoints, progress)?,
+        }
+        if let Some(path) = &bed.save {
+            let state = serde_json::to_vec(&sim).context("cannot serialise the settled bed")?;
+            write_atomically(path, &state)?;
+        }
     }
     let duration_s = study.config().dem.duration();
-    rotate(&mut sim, out, &header, duration_s, &mut log, progress)?;
+    let rotation = Rotation {
+        out,
+        header: &header,
+        duration_s,
+        frames_written,
+    };
+    rotation.run(&mut sim, &mut log, checkpoints, progress)?;
     progress.finish();
     write_atomically(&out.join("diagnostics.csv"), log.text.as_bytes())?;
     let trajectory = out.join("trajectory.pctraj");
@@ -74,6 +130,13 @@ pub fn simulate(
         trajectory,
         stiffness_note: note.replace('\n', "; "),
     })
+}
+
+/// Which stiffness and time step the DEM of `study` uses, in words (the
+/// provenance's `dem_note`).
+pub(crate) fn dem_note(study: &Study) -> anyhow::Result<String> {
+    let sim = Simulation::new(study.dem_setup())?;
+    Ok(summary(study, &sim).replace('\n', "; "))
 }
 
 /// The trajectory header of a run of `study`.
@@ -181,6 +244,17 @@ impl DiagnosticsLog {
         }
     }
 
+    /// The log of a run continued from a checkpoint: its rows so far, the
+    /// speed measured from now on.
+    fn continued(text: String, sim: &Simulation) -> Self {
+        DiagnosticsLog {
+            text,
+            last_wall: Instant::now(),
+            last_steps: sim.step_count,
+            steps_per_s: 0.0,
+        }
+    }
+
     fn record(&mut self, sim: &Simulation) {
         let elapsed = self.last_wall.elapsed().as_secs_f64();
         if elapsed > 0.0 {
@@ -207,13 +281,17 @@ impl DiagnosticsLog {
     }
 }
 
-/// Fills the pan and lets the bed settle, logging every interval.
+/// Fills the pan and lets the bed settle (or goes on filling or settling a
+/// bed from a checkpoint), logging every interval and writing a checkpoint
+/// when one is due.
 fn prepare_bed(
     sim: &mut Simulation,
     log: &mut DiagnosticsLog,
+    checkpoints: &mut Checkpointer,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<()> {
     progress.stage("fill/settle", None);
+    let mut failure = None;
     let mut observe = |s: &Simulation| {
         log.record(s);
         let status = format!(
@@ -223,9 +301,26 @@ fn prepare_bed(
             log.steps_per_s
         );
         progress.advance(0, &status);
+        if failure.is_none() && checkpoints.due() {
+            let state = DemStateRef {
+                simulation: s,
+                trajectory_frames: 0,
+                diagnostics: &log.text,
+            };
+            failure = checkpoints.save(Stage::Dem, Some(state)).err();
+        }
     };
-    sim.fill(&mut observe)?;
-    let settled = sim.settle(&mut observe);
+    let mut prepared = || -> Result<bool, pancoat_dem::DemError> {
+        if sim.stage == DemStage::Fill {
+            sim.fill(&mut observe)?;
+        }
+        sim.settle(&mut observe)
+    };
+    let settled = prepared();
+    if let Some(error) = failure {
+        return Err(error.context("cannot write a checkpoint"));
+    }
+    let settled = settled.map_err(|e| stopped(e, checkpoints))?;
     if !settled {
         progress.warn(&format!(
             "warning: the bed did not meet the settling criterion within dem.settle.max_time_s = {} s; rotating anyway",
@@ -260,36 +355,88 @@ fn carry_over_bed(
     Ok(sim)
 }
 
-/// Rotates the pan for `duration_s`, writing a frame every output interval.
-fn rotate(
-    sim: &mut Simulation,
-    out: &Path,
-    header: &TrajectoryHeader,
+/// The rotating stage: a frame every output interval for `duration_s`,
+/// into `out/trajectory.pctraj.partial`, renamed `trajectory.pctraj` at the
+/// end; `frames_written` frames are already there when continuing a run.
+struct Rotation<'a> {
+    out: &'a Path,
+    header: &'a TrajectoryHeader,
     duration_s: f64,
-    log: &mut DiagnosticsLog,
-    progress: &mut dyn Progress,
-) -> anyhow::Result<()> {
-    let path = out.join("trajectory.pctraj");
-    let mut writer = TrajectoryWriter::create(&path, header)?;
-    sim.start_rotation();
-    let per_frame = sim.steps_per_output();
-    let frames = (duration_s / (per_frame as f64 * sim.dt_s)).round() as u64;
-    progress.stage("rotate", Some(frames.max(1)));
-    writer.append(&frame(sim))?;
-    log.record(sim);
-    for k in 1..=frames {
-        sim.run_steps(per_frame);
-        writer.append(&frame(sim))?;
-        log.record(sim);
-        let status = format!(
-            "t = {:.2} / {duration_s} s, {:.0} steps/s",
-            sim.rotation_time_s().unwrap_or(0.0),
-            log.steps_per_s
-        );
-        progress.advance(k, &status);
+    frames_written: u64,
+}
+
+impl Rotation<'_> {
+    fn run(
+        &self,
+        sim: &mut Simulation,
+        log: &mut DiagnosticsLog,
+        checkpoints: &mut Checkpointer,
+        progress: &mut dyn Progress,
+    ) -> anyhow::Result<()> {
+        let path = self.out.join("trajectory.pctraj");
+        let partial = partial_path(&path);
+        let per_frame = sim.steps_per_output();
+        let frames = (self.duration_s / (per_frame as f64 * sim.dt_s)).round() as u64;
+        progress.stage("rotate", Some(frames.max(1)));
+        let mut writer = if self.frames_written == 0 {
+            let mut writer = TrajectoryWriter::create(&partial, self.header)?;
+            sim.start_rotation();
+            writer.append(&frame(sim))?;
+            log.record(sim);
+            writer
+        } else {
+            TrajectoryWriter::resume(&partial, self.frames_written)?
+        };
+        for k in writer.frames_written()..=frames {
+            let energy_before = sim.kinetic_energy();
+            sim.run_steps(per_frame);
+            if let Err(violation) = sim.check_guards(Some(energy_before)) {
+                writer.finish()?;
+                let error = anyhow::anyhow!(
+                    "{}; {} holds the {k} whole frames before it (`pancoat trajectory info` reads it)",
+                    sim.blowup(violation),
+                    partial.display()
+                );
+                return Err(stopped(error, checkpoints));
+            }
+            writer.append(&frame(sim))?;
+            log.record(sim);
+            let status = format!(
+                "t = {:.2} / {} s, {:.0} steps/s",
+                sim.rotation_time_s().unwrap_or(0.0),
+                self.duration_s,
+                log.steps_per_s
+            );
+            progress.advance(k, &status);
+            if checkpoints.due() {
+                writer.sync()?;
+                let state = DemStateRef {
+                    simulation: sim,
+                    trajectory_frames: writer.frames_written(),
+                    diagnostics: &log.text,
+                };
+                checkpoints.save(Stage::Dem, Some(state))?;
+            }
+        }
+        writer.finish()?;
+        std::fs::rename(&partial, &path).with_context(|| {
+            format!("cannot rename {} to {}", partial.display(), path.display())
+        })?;
+        Ok(())
     }
-    writer.finish()?;
-    Ok(())
+}
+
+/// A run stopped by `error` (a guard): the message also names the last
+/// checkpoint to go back to.
+fn stopped(error: impl Into<anyhow::Error>, checkpoints: &Checkpointer) -> anyhow::Error {
+    let error = error.into();
+    match checkpoints.last_saved() {
+        Some(path) => anyhow::anyhow!(
+            "{error:#}; the last good checkpoint is {} (a config change needs a new run: fix it and start again with --force)",
+            path.display()
+        ),
+        None => error,
+    }
 }
 
 /// The frame of the current state: mesh-frame poses and velocities.
@@ -320,7 +467,7 @@ mod tests {
         config.dem.duration_s = Some(0.1);
         config.seed = 4;
         let study = Study::try_from(config).expect("valid study");
-        simulate(&study, &out, &BedFiles::default(), &mut Silent).expect("simulate runs");
+        simulate(&study, &out, &DemOptions::default(), &mut Silent).expect("simulate runs");
         let mut reader = TrajectoryReader::open(&out.join("trajectory.pctraj")).expect("readable");
         assert_eq!(reader.header().tablet_count(), 30);
         let frames = reader.read_all().expect("frames");

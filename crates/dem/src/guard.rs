@@ -1,0 +1,234 @@
+//! Guards: checks of the state after every output interval that stop a run
+//! whose bed has blown up (a time step too long for the stiffness, a wrong
+//! unit in a config) before it writes hours of nonsense: a non-finite
+//! position or velocity, an overlap deeper than a set fraction of a sphere's
+//! radius, a tablet outside the pan, and (while rotating) a jump of the
+//! kinetic energy by more than a set factor.
+
+use std::fmt;
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::contact::hertz_max_overlap;
+use crate::error::DemError;
+use crate::pan::{wall_overlap, Wall};
+use crate::simulation::Simulation;
+use crate::timestep::TYPICAL_IMPACT_SPEED_M_S;
+
+/// The default overlap limit is this many times the Hertz overlap of two
+/// tablets meeting at [`TYPICAL_IMPACT_SPEED_M_S`] (relative to the
+/// smallest sphere's radius): ~0.054 at the study's stiffness, the cap
+/// below at the quick preset's (whose deepest overlaps while filling are
+/// ~0.15).
+pub const OVERLAP_LIMIT_FACTOR: f64 = 4.0;
+
+/// The default overlap limit never exceeds this fraction of a radius.
+pub const MAX_OVERLAP_LIMIT: f64 = 0.5;
+
+/// The default kinetic energy jump factor between two output intervals.
+pub const DEFAULT_KINETIC_ENERGY_JUMP: f64 = 100.0;
+
+/// The guards' settings (`[dem.guards]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GuardConfig {
+    /// Largest overlap allowed, as a fraction of the smaller sphere's
+    /// radius; default from the stiffness (see [`OVERLAP_LIMIT_FACTOR`]).
+    pub max_overlap_ratio: Option<f64>,
+    /// Largest factor by which the kinetic energy may grow between two
+    /// output intervals while the pan rotates (over the larger of the last
+    /// value and that of the whole bed moving with the pan's wall).
+    pub kinetic_energy_jump: f64,
+}
+
+impl Default for GuardConfig {
+    fn default() -> Self {
+        GuardConfig {
+            max_overlap_ratio: None,
+            kinetic_energy_jump: DEFAULT_KINETIC_ENERGY_JUMP,
+        }
+    }
+}
+
+/// What a guard found.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Violation {
+    /// A tablet's position, velocity or angular velocity is not finite.
+    NotFinite {
+        /// The tablet (public index).
+        tablet: usize,
+    },
+    /// Two spheres, or a sphere and a wall, overlap too deeply.
+    Overlap {
+        /// A tablet of the contact (public index).
+        tablet: usize,
+        /// The overlap over the smaller radius.
+        ratio: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// A tablet's centre is outside the pan.
+    OutsidePan {
+        /// The tablet (public index).
+        tablet: usize,
+        /// Its centre, m.
+        position: DVec3,
+    },
+    /// The kinetic energy grew too fast.
+    EnergyJump {
+        /// The energy now, J.
+        now_j: f64,
+        /// The energy it is compared with, J.
+        before_j: f64,
+        /// The factor allowed.
+        factor: f64,
+    },
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Violation::NotFinite { tablet } => {
+                write!(f, "tablet {tablet} has a non-finite position or velocity")
+            }
+            Violation::Overlap {
+                tablet,
+                ratio,
+                limit,
+            } => write!(
+                f,
+                "tablet {tablet} overlaps by {ratio:.3} of a sphere radius (limit {limit}, `dem.guards.max_overlap_ratio`)"
+            ),
+            Violation::OutsidePan { tablet, position } => write!(
+                f,
+                "tablet {tablet} is outside the pan, at ({:.4}, {:.4}, {:.4}) m",
+                position.x, position.y, position.z
+            ),
+            Violation::EnergyJump {
+                now_j,
+                before_j,
+                factor,
+            } => write!(
+                f,
+                "the kinetic energy jumped from {before_j:.3e} J to {now_j:.3e} J in one output interval (more than x{factor}, `dem.guards.kinetic_energy_jump`)"
+            ),
+        }
+    }
+}
+
+impl Simulation {
+    /// The overlap limit in force: `dem.guards.max_overlap_ratio`, or
+    /// [`OVERLAP_LIMIT_FACTOR`] times the Hertz overlap at
+    /// [`TYPICAL_IMPACT_SPEED_M_S`] of two of the lightest tablets on their
+    /// smallest spheres, at most [`MAX_OVERLAP_LIMIT`].
+    pub fn overlap_limit(&self) -> f64 {
+        if let Some(limit) = self.dem.guards.max_overlap_ratio {
+            return limit;
+        }
+        let radius = self
+            .shapes
+            .iter()
+            .map(|s| s.min_radius_m())
+            .fold(f64::INFINITY, f64::min);
+        let mass = self
+            .shapes
+            .iter()
+            .map(|s| s.mass_kg)
+            .fold(f64::INFINITY, f64::min);
+        let youngs_eff = self.laws.tablet_tablet.youngs_eff_pa;
+        let overlap = hertz_max_overlap(
+            youngs_eff,
+            radius / 2.0,
+            mass / 2.0,
+            TYPICAL_IMPACT_SPEED_M_S,
+        );
+        (OVERLAP_LIMIT_FACTOR * overlap / radius).min(MAX_OVERLAP_LIMIT)
+    }
+
+    /// Checks the state (between runs of steps, so in the public order)
+    /// against the guards; `previous_kinetic_energy_j`, when given, also
+    /// arms the energy guard (while rotating).
+    pub fn check_guards(&self, previous_kinetic_energy_j: Option<f64>) -> Result<(), Violation> {
+        let t = &self.tablets;
+        for k in 0..t.len() {
+            let finite = t.position[k].is_finite()
+                && t.velocity[k].is_finite()
+                && t.angular_velocity[k].is_finite();
+            if !finite {
+                return Err(Violation::NotFinite { tablet: k });
+            }
+        }
+        self.check_overlaps()?;
+        for k in 0..t.len() {
+            let p = t.position[k];
+            let outside = p.x.hypot(p.y) > self.pan.radius_m || p.z.abs() > 0.5 * self.pan.length_m;
+            if outside {
+                return Err(Violation::OutsidePan {
+                    tablet: k,
+                    position: p,
+                });
+            }
+        }
+        if let Some(before) = previous_kinetic_energy_j {
+            let now = self.kinetic_energy();
+            let wall_speed = self.pan.target_omega_rad_s.abs() * self.pan.radius_m;
+            let moving_bed = 0.5 * t.mass.iter().sum::<f64>() * wall_speed * wall_speed;
+            let factor = self.dem.guards.kinetic_energy_jump;
+            let reference = before.max(moving_bed);
+            if now > factor * reference {
+                return Err(Violation::EnergyJump {
+                    now_j: now,
+                    before_j: reference,
+                    factor,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The error of a run stopped by `violation`, with the time, the stage
+    /// and the time step against the Rayleigh time.
+    pub fn blowup(&self, violation: Violation) -> DemError {
+        let rayleigh_s = self.time_scales.rayleigh_s;
+        DemError::Blowup {
+            time_s: self.time_s,
+            stage: self.stage.name(),
+            violation,
+            dt_s: self.dt_s,
+            fraction: self.dt_s / rayleigh_s,
+            rayleigh_s,
+        }
+    }
+
+    fn check_overlaps(&self) -> Result<(), Violation> {
+        let limit = self.overlap_limit();
+        let s = &self.spheres;
+        for [i, j] in self.listed_pairs() {
+            let (i, j) = (i as usize, j as usize);
+            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
+            let ratio = overlap / s.radius[i].min(s.radius[j]);
+            if ratio > limit {
+                return Err(Violation::Overlap {
+                    tablet: s.owner[i] as usize,
+                    ratio,
+                    limit,
+                });
+            }
+        }
+        for k in 0..s.len() {
+            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
+                let ratio = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m
+                    / s.radius[k];
+                if ratio > limit {
+                    return Err(Violation::Overlap {
+                        tablet: s.owner[k] as usize,
+                        ratio,
+                        limit,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
