@@ -9,7 +9,7 @@ use crate::zone::ZoneGrid;
 use crate::CoatingError;
 
 /// Writes the ID image as a PNG with the study's colour code (Eqs. 14-16,
-/// white background), top row = largest y, as in Fig. 3. With `outline`,
+/// white background), top row = largest y, as in Fig. 3, atomically. With `outline`,
 /// the pixels on the zone's boundary are drawn black.
 pub fn write_id_png(
     path: &Path,
@@ -41,17 +41,20 @@ pub fn write_id_png(
             rgb.extend_from_slice(&colour);
         }
     }
-    let file = std::fs::File::create(path).map_err(|e| png_error(e.to_string()))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), buffer.width, buffer.height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder
-        .write_header()
-        .map_err(|e| png_error(e.to_string()))?;
-    writer
-        .write_image_data(&rgb)
-        .map_err(|e| png_error(e.to_string()))?;
-    writer.finish().map_err(|e| png_error(e.to_string()))
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, buffer.width, buffer.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| png_error(e.to_string()))?;
+        writer
+            .write_image_data(&rgb)
+            .map_err(|e| png_error(e.to_string()))?;
+        writer.finish().map_err(|e| png_error(e.to_string()))?;
+    }
+    pancoat_geometry::io::write_atomically(path, &bytes).map_err(|e| png_error(e.to_string()))
 }
 
 /// Reads a PNG written by [`write_id_png`] back into (width, height, RGB bytes, top row first).

@@ -193,17 +193,25 @@ pub fn export_mesh(
     write_atomically(path, &bytes)
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it.
+/// Writes `bytes` to a temporary file beside `path`, fsyncs it and renames
+/// it to `path`; on failure (a full disk, a file-size limit) the temporary
+/// file is removed and `path` is left as it was.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), GeometryError> {
     let tmp = path.with_extension(format!(
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("out")
     ));
-    let mut file = File::create(&tmp).map_err(|e| io_error(path, e))?;
-    file.write_all(bytes)
-        .and_then(|_| file.sync_all())
-        .map_err(|e| io_error(path, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| io_error(path, e))
+    let written = File::create(&tmp)
+        .and_then(|mut file| file.write_all(bytes).and_then(|_| file.sync_all()))
+        .and_then(|_| std::fs::rename(&tmp, path));
+    written.map_err(|source| {
+        // A full disk or a file-size limit: leave no half-written file.
+        let _ = std::fs::remove_file(&tmp);
+        GeometryError::WriteFailed {
+            path: path.display().to_string(),
+            source,
+        }
+    })
 }
 
 fn obj_bytes(mesh: &TabletMesh, scale: f64) -> Vec<u8> {

@@ -110,4 +110,12 @@ pub enum GeometryError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// Writing a file failed; the file was left as it was.
+    #[error("cannot write {path} ({source}); it was left as it was: free space on the disk (or lift the file-size limit) and run again")]
+    WriteFailed {
+        /// The file.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
 }

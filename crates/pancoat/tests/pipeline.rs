@@ -233,3 +233,77 @@ fn a_tripped_guard_stops_the_run_naming_tablet_time_cause_and_checkpoint() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Runs `pancoat ARGS` with a file-size limit of `blocks` x 512 bytes (and
+/// SIGXFSZ ignored, so that a write past it fails as on a full disk).
+fn pancoat_with_file_limit(blocks: u32, args: &[&str]) -> std::process::Output {
+    Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "trap '' XFSZ; ulimit -f {blocks}; exec \"$0\" \"$@\""
+        ))
+        .arg(env!("CARGO_BIN_EXE_pancoat"))
+        .args(args)
+        .output()
+        .expect("bash runs")
+}
+
+#[test]
+fn a_full_disk_names_the_file_and_leaves_no_file_that_claims_to_be_whole() {
+    let dir = temp("full");
+    let mut failures = 0;
+    for blocks in [60, 300, 450, 700] {
+        let out = dir.join(format!("limit{blocks}"));
+        let out_str = out.to_str().expect("utf-8 path");
+        let args = [
+            "run",
+            "--tablets",
+            "30",
+            "--duration",
+            "0.3",
+            "--out",
+            out_str,
+            "--quiet",
+        ];
+        let output = pancoat_with_file_limit(blocks, &args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        if !output.status.success() {
+            failures += 1;
+            assert!(
+                stderr.contains(out_str),
+                "{blocks}: no file named in {stderr}"
+            );
+            assert!(stderr.contains("File too large"), "{blocks}: {stderr}");
+        }
+        for entry in std::fs::read_dir(&out).expect("out") {
+            let path = entry.expect("entry").path();
+            let name = path
+                .file_name()
+                .expect("name")
+                .to_string_lossy()
+                .to_string();
+            assert!(!name.ends_with(".tmp"), "{blocks}: {name} left behind");
+            if name.ends_with(".json") {
+                let text = std::fs::read_to_string(&path).expect("readable");
+                assert!(
+                    serde_json::from_str::<serde_json::Value>(&text).is_ok(),
+                    "{blocks}: {name} is not whole"
+                );
+            }
+            if name == "trajectory.pctraj" {
+                let info = pancoat(&["trajectory", "info", path.to_str().expect("utf-8")]);
+                let text = String::from_utf8_lossy(&info.stdout);
+                assert!(text.contains("cut off:   no"), "{blocks}: {text}");
+            }
+            if name == "report.html" {
+                let text = std::fs::read_to_string(&path).expect("readable");
+                assert!(
+                    text.ends_with("</html>\n"),
+                    "{blocks}: report.html is not whole"
+                );
+            }
+        }
+    }
+    assert!(failures >= 3, "the limits must stop most of the runs");
+    let _ = std::fs::remove_dir_all(&dir);
+}
