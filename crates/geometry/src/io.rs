@@ -124,7 +124,44 @@ pub fn tag_by_normals(mesh: &mut TabletMesh, cap_angle_deg: f64) {
 
 type Soup = (Vec<DVec3>, Vec<[u32; 3]>);
 
+/// Bytes of a binary STL's header and triangle count, and of each triangle.
+const STL_HEADER_BYTES: u64 = 84;
+const STL_TRIANGLE_BYTES: u64 = 50;
+
+/// Refuses a binary STL whose triangle count does not match its size
+/// before anything is read (a count of 1e9 in a 1 KB file must not make
+/// the reader try to hold 1e9 triangles).
+fn check_stl_size(path: &Path) -> Result<(), GeometryError> {
+    let parse = |reason: String| GeometryError::Parse {
+        source_name: path.display().to_string(),
+        line: 0,
+        reason,
+    };
+    let mut file = File::open(path).map_err(|e| io_error(path, e))?;
+    let length = file.metadata().map_err(|e| io_error(path, e))?.len();
+    let mut head = [0u8; STL_HEADER_BYTES as usize];
+    let read = std::io::Read::read(&mut file, &mut head).map_err(|e| io_error(path, e))?;
+    let ascii = head[..read].starts_with(b"solid");
+    if length < STL_HEADER_BYTES {
+        if ascii {
+            return Ok(());
+        }
+        return Err(parse(format!(
+            "the file has {length} bytes, too few for an STL (a binary STL needs {STL_HEADER_BYTES} bytes of header and count); export the tablet again"
+        )));
+    }
+    let count = u64::from(u32::from_le_bytes([head[80], head[81], head[82], head[83]]));
+    let expected = STL_HEADER_BYTES + STL_TRIANGLE_BYTES * count;
+    if expected != length && !ascii {
+        return Err(parse(format!(
+            "the binary STL header claims {count} triangles ({expected} bytes) but the file has {length} bytes: it is cut off or damaged; export the tablet again"
+        )));
+    }
+    Ok(())
+}
+
 fn read_stl(path: &Path) -> Result<Soup, GeometryError> {
+    check_stl_size(path)?;
     let file = File::open(path).map_err(|e| io_error(path, e))?;
     let mut reader = BufReader::new(file);
     let stl = stl_io::read_stl(&mut reader).map_err(|e| GeometryError::Parse {

@@ -85,7 +85,7 @@ pub enum GeometryError {
         reason: String,
     },
     /// A file could not be parsed.
-    #[error("{source_name}, line {line}: {reason}")]
+    #[error("{source_name}{}: {reason}", at_line(*line))]
     Parse {
         /// The file.
         source_name: String,
@@ -118,4 +118,13 @@ pub enum GeometryError {
         /// The underlying error.
         source: std::io::Error,
     },
+}
+
+/// `, line N` for a known line, nothing for 0.
+fn at_line(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(", line {line}")
+    }
 }

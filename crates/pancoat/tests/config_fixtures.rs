@@ -1,14 +1,17 @@
 //! Config fixtures: every file in `tests/configs/good` is accepted, every
-//! file in `tests/configs/bad` is refused before any work with the error its
-//! first line (`# error: ...`) names.
+//! config of the bad-input corpus (`tests/bad-input/config` at the
+//! repository root) is refused before any work with the error its first line
+//! (`# error: ...`) names.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn fixtures(kind: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/configs")
-        .join(kind);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = match kind {
+        "bad" => root.join("../../tests/bad-input/config"),
+        _ => root.join("tests/configs").join(kind),
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .expect("fixture folder")
         .map(|e| e.expect("entry").path())

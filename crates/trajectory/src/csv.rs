@@ -283,12 +283,12 @@ fn group_to_frame(
             path: path.to_string(),
             line: group[0].line,
             reason: format!(
-                "the frame at time {} s lists {} tablets, the first frame {} (missing {:?}, not in the first frame {:?}); every frame needs the same tablets",
+                "the frame at time {} s lists {} tablets, the first frame {}{}{}; every frame needs the same tablets",
                 group[0].time_s,
                 found.len(),
                 ids.len(),
-                missing,
-                extra
+                missing.map_or(String::new(), |id| format!("; tablet {id} is missing")),
+                extra.map_or(String::new(), |id| format!("; tablet {id} is not in the first frame"))
             ),
         });
     }

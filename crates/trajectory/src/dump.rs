@@ -268,9 +268,16 @@ fn read_atoms<R: std::io::BufRead>(
         let (at, text) = lines.next_line("an atom row")?;
         let values: Result<Vec<f64>, _> = text.split_whitespace().map(str::parse::<f64>).collect();
         let reason = match values {
-            Ok(v) if v.len() == width => {
+            Ok(v) if v.len() == width && v.iter().all(|x| x.is_finite()) => {
                 snapshot.rows.push(v);
                 continue;
+            }
+            Ok(v) if v.len() == width => {
+                let k = v.iter().position(|x| !x.is_finite()).unwrap_or(0);
+                format!(
+                    "`{}` = {} is not a finite number; every value of an atom row must be",
+                    snapshot.columns[k], v[k]
+                )
             }
             Ok(v) => format!(
                 "the atom row has {} values but `ITEM: ATOMS` names {width} columns",

@@ -26,7 +26,11 @@ pub fn run(args: ConfigArgs) -> anyhow::Result<()> {
         None if args.print_default => StudyConfig::default(),
         None => anyhow::bail!("say --print-default or --check FILE"),
     };
-    let study = Study::try_from(config.clone())?;
+    let study = match &args.check {
+        Some(path) => Study::try_from(config.clone())
+            .with_context(|| format!("in the config {}", path.display()))?,
+        None => Study::try_from(config.clone())?,
+    };
     if config.spray.is_empty() {
         config.spray = study.spray_setups().to_vec();
     }

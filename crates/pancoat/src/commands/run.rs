@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use pancoat::config::{StudyConfig, StudyOverrides};
+use pancoat::config::StudyOverrides;
 use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
 use pancoat::study::outputs::{claim_output_folder, RUN_OUTPUTS};
 use pancoat::study::run::summary;
@@ -64,11 +64,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         shape: None,
         seed: args.seed,
     };
-    let config = match &args.config {
-        Some(path) => StudyConfig::load(path)?,
-        None => StudyConfig::default(),
-    };
-    let study = Study::try_from(config.with(&overrides))?;
+    let study = Study::load(args.config.as_deref(), &overrides)?;
     let reused = args.reuse_trajectory && args.out.join("trajectory.pctraj").exists();
     // Reusing a trajectory is consent to coating it again in its folder.
     claim_output_folder(&args.out, &RUN_OUTPUTS, args.force || reused)?;

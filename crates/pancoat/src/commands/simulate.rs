@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use pancoat::config::{StudyConfig, StudyOverrides};
+use pancoat::config::StudyOverrides;
 use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
 use pancoat::study::outputs::{claim_output_folder, SIMULATE_OUTPUTS};
 use pancoat::study::{BedFiles, DemOptions, Study};
@@ -68,11 +68,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         shape: args.shape,
         seed: args.seed,
     };
-    let config = match &args.config {
-        Some(path) => StudyConfig::load(path)?,
-        None => StudyConfig::default(),
-    };
-    let study = Study::try_from(config.with(&overrides))?;
+    let study = Study::load(args.config.as_deref(), &overrides)?;
     claim_output_folder(&args.out, &SIMULATE_OUTPUTS, args.force)?;
     let options = DemOptions {
         bed: BedFiles {

@@ -41,7 +41,7 @@ use pancoat_geometry::clump::read_template;
 use pancoat_geometry::{ClumpOptions, ClumpSphere, ImportOptions, Tablet};
 use pancoat_trajectory::PanRecord;
 
-use crate::config::StudyConfig;
+use crate::config::{StudyConfig, StudyOverrides};
 use crate::progress::Progress;
 
 pub use coat::{CoatingFile, FrameSource};
@@ -100,9 +100,15 @@ impl TryFrom<StudyConfig> for Study {
 }
 
 impl Study {
-    /// Reads, checks and builds the study of a TOML config file.
-    pub fn load(path: &Path) -> anyhow::Result<Self> {
-        Study::try_from(StudyConfig::load(path)?)
+    /// Reads, checks and builds the study of a TOML config file (or the
+    /// default study, without one), with `overrides` applied; an error in
+    /// the config names the file.
+    pub fn load(path: Option<&Path>, overrides: &StudyOverrides) -> anyhow::Result<Self> {
+        let Some(path) = path else {
+            return Study::try_from(StudyConfig::default().with(overrides));
+        };
+        let config = StudyConfig::load(path)?.with(overrides);
+        Study::try_from(config).with_context(|| format!("in the config {}", path.display()))
     }
 
     /// The config as given.
