@@ -44,7 +44,7 @@ impl Simulation {
             stiffness = (stiffness * STIFFNESS_STEP).min(to);
             self.laws = ContactLaws::of(setup, stiffness);
             self.dt_s = setup.dem.time_step() * (to / stiffness).sqrt();
-            self.relax(on_interval);
+            self.relax(on_interval)?;
         }
         self.laws = ContactLaws::of(setup, to);
         self.dt_s = setup.dem.time_step();
@@ -53,7 +53,7 @@ impl Simulation {
         self.time_scales = time_scales;
         self.pan.target_omega_rad_s = setup.pan.omega_rad_s();
         if to < from {
-            self.relax(on_interval);
+            self.relax(on_interval)?;
         }
         self.prepare();
         Ok(())
@@ -71,8 +71,9 @@ impl Simulation {
 
     /// Settles at the current laws and time step: at least
     /// [`RELAX_TIME_S`], then until the settling criterion holds or
-    /// `dem.settle.max_time_s` has passed.
-    fn relax(&mut self, on_interval: &mut dyn FnMut(&Simulation)) {
+    /// `dem.settle.max_time_s` has passed; the guards are checked after
+    /// every check interval ([`crate::guard`]).
+    fn relax(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<(), DemError> {
         self.stage = Stage::Settle;
         self.prepare();
         let interval_steps = (RELAX_CHECK_INTERVAL_S / self.dt_s).ceil().max(1.0) as u64;
@@ -82,10 +83,12 @@ impl Simulation {
         while steps < max_steps {
             self.run_observed(interval_steps, on_interval);
             steps += interval_steps;
+            self.check_guards(None).map_err(|v| self.blowup(v))?;
             if steps >= min_steps && self.is_settled() {
                 break;
             }
         }
+        Ok(())
     }
 
     /// Refuses a set-up whose tablets or pan differ from this bed's.

@@ -206,7 +206,10 @@ pub struct DemConfig {
     pub tangential_cap: TangentialCap,
     /// Settling criteria.
     pub settle: SettleConfig,
-    /// The checks that stop a run whose bed has blown up.
+    /// The checks that stop a run whose bed has blown up (left out of a
+    /// written config while at their defaults, so that the hash of a config
+    /// that does not set them is what it was before they existed).
+    #[serde(skip_serializing_if = "GuardConfig::is_default")]
     pub guards: GuardConfig,
 }
 

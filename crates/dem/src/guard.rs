@@ -51,6 +51,13 @@ impl Default for GuardConfig {
     }
 }
 
+impl GuardConfig {
+    /// Whether every setting is its default.
+    pub fn is_default(&self) -> bool {
+        *self == GuardConfig::default()
+    }
+}
+
 /// What a guard found.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Violation {

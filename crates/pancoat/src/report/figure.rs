@@ -9,7 +9,8 @@ use pancoat_coating::SetupResult;
 use super::plots::{Chart, Series};
 
 /// One figure of the page: its heading, its body (inline SVG or images)
-/// and its caption.
+/// and its caption, all HTML (any user-supplied part escaped where the
+/// figure is made, e.g. the tablet's name in the tablet's caption).
 pub(super) struct Figure {
     pub(super) title: String,
     pub(super) caption: String,
@@ -57,7 +58,8 @@ pub(super) fn label(setup: &SetupResult) -> String {
 
 /// `text` with the HTML special characters escaped, for text and for
 /// attribute values alike: every string that comes from the user or from a
-/// file (tablet and file names, config values) goes through it.
+/// file (tablet and file names, config values) goes through it where it is
+/// put into the page.
 pub(super) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {

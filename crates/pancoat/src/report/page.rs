@@ -89,9 +89,7 @@ pub fn html(input: &ReportInput<'_>) -> Result<String> {
         let _ = write!(
             page,
             "<figure class=\"fig\" id=\"fig{k}\"><h3>{}</h3>{}<figcaption>{}</figcaption></figure>",
-            escape(&f.title),
-            f.body,
-            escape(&f.caption)
+            f.title, f.body, f.caption
         );
     }
     page.push_str(&render_check());

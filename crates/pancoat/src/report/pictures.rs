@@ -5,7 +5,7 @@ use anyhow::Result;
 use glam::DVec3;
 use pancoat_geometry::{Surface, Tablet};
 
-use super::figure::{image_figure, label, Figure};
+use super::figure::{escape, image_figure, label, Figure};
 use super::render::{coating_colour, render, tag_colour, Camera, ColouredTriangle};
 use super::ReportInput;
 
@@ -44,7 +44,7 @@ pub(super) fn tablet_figure(input: &ReportInput<'_>) -> Result<Figure> {
     let areas = input.tablet.areas();
     let caption = format!(
         "The {} tablet: cap (red) {:.2} mm2, band (blue) {:.2} mm2, beta = {:.4}; {} triangles, a clump of {} spheres.",
-        input.tablet.name,
+        escape(&input.tablet.name),
         areas.cap_m2 * 1e6,
         areas.band_m2 * 1e6,
         areas.cap_band_ratio(),
