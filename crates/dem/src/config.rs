@@ -5,8 +5,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::guard::GuardConfig;
-
 use crate::contact::TangentialCap;
 use crate::material::{Material, PairCoefficients};
 
@@ -179,6 +177,38 @@ pub const SMALL_STEP_SKIN_FRACTION: f64 = 0.2;
 pub const LARGE_STEP_SKIN_FRACTION: f64 = 0.4;
 /// The longest time step given the thin default skin, s.
 pub const SMALL_STEP_LIMIT_S: f64 = 5e-6;
+
+/// The default kinetic energy jump factor between two output intervals.
+pub const DEFAULT_KINETIC_ENERGY_JUMP: f64 = 100.0;
+
+/// The guards' settings (`[dem.guards]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GuardConfig {
+    /// Largest overlap allowed, as a fraction of the smaller sphere's
+    /// radius; default from the stiffness (see [`crate::guard::OVERLAP_LIMIT_FACTOR`]).
+    pub max_overlap_ratio: Option<f64>,
+    /// Largest factor by which the kinetic energy may grow between two
+    /// output intervals while the pan rotates (over the larger of the last
+    /// value and that of the whole bed moving with the pan's wall).
+    pub kinetic_energy_jump: f64,
+}
+
+impl Default for GuardConfig {
+    fn default() -> Self {
+        GuardConfig {
+            max_overlap_ratio: None,
+            kinetic_energy_jump: DEFAULT_KINETIC_ENERGY_JUMP,
+        }
+    }
+}
+
+impl GuardConfig {
+    /// Whether every setting is its default.
+    pub fn is_default(&self) -> bool {
+        *self == GuardConfig::default()
+    }
+}
 
 /// Time stepping and output.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,5 +1,9 @@
 //! Errors of the DEM: every one names the parameter, its value and the fix.
 
+use std::fmt;
+
+use glam::DVec3;
+
 /// Everything that can stop a DEM run.
 #[derive(Debug, thiserror::Error)]
 pub enum DemError {
@@ -57,7 +61,7 @@ pub enum DemError {
         /// The stage (`fill`, `settle`, `rotate`).
         stage: &'static str,
         /// What the guard found.
-        violation: crate::guard::Violation,
+        violation: Violation,
         /// The time step, s.
         dt_s: f64,
         /// The time step over the Rayleigh time.
@@ -113,4 +117,70 @@ pub enum DemError {
         /// The config's pan length, mm.
         length_mm: f64,
     },
+}
+
+/// What a guard found.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Violation {
+    /// A tablet's position, velocity or angular velocity is not finite.
+    NotFinite {
+        /// The tablet (public index).
+        tablet: usize,
+    },
+    /// Two spheres, or a sphere and a wall, overlap too deeply.
+    Overlap {
+        /// A tablet of the contact (public index).
+        tablet: usize,
+        /// The overlap over the smaller radius.
+        ratio: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// A tablet's centre is outside the pan.
+    OutsidePan {
+        /// The tablet (public index).
+        tablet: usize,
+        /// Its centre, m.
+        position: DVec3,
+    },
+    /// The kinetic energy grew too fast.
+    EnergyJump {
+        /// The energy now, J.
+        now_j: f64,
+        /// The energy it is compared with, J.
+        before_j: f64,
+        /// The factor allowed.
+        factor: f64,
+    },
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Violation::NotFinite { tablet } => {
+                write!(f, "tablet {tablet} has a non-finite position or velocity")
+            }
+            Violation::Overlap {
+                tablet,
+                ratio,
+                limit,
+            } => write!(
+                f,
+                "tablet {tablet} overlaps by {ratio:.3} of a sphere radius (limit {limit}, `dem.guards.max_overlap_ratio`)"
+            ),
+            Violation::OutsidePan { tablet, position } => write!(
+                f,
+                "tablet {tablet} is outside the pan, at ({:.4}, {:.4}, {:.4}) m",
+                position.x, position.y, position.z
+            ),
+            Violation::EnergyJump {
+                now_j,
+                before_j,
+                factor,
+            } => write!(
+                f,
+                "the kinetic energy jumped from {before_j:.3e} J to {now_j:.3e} J in one output interval (more than x{factor}, `dem.guards.kinetic_energy_jump`)"
+            ),
+        }
+    }
 }

@@ -5,13 +5,10 @@
 //! radius, a tablet outside the pan, and (while rotating) a jump of the
 //! kinetic energy by more than a set factor.
 
-use std::fmt;
-
-use glam::DVec3;
-use serde::{Deserialize, Serialize};
-
+pub use crate::config::{GuardConfig, DEFAULT_KINETIC_ENERGY_JUMP};
 use crate::contact::hertz_max_overlap;
 use crate::error::DemError;
+pub use crate::error::Violation;
 use crate::pan::{wall_overlap, Wall};
 use crate::simulation::Simulation;
 use crate::timestep::TYPICAL_IMPACT_SPEED_M_S;
@@ -25,104 +22,6 @@ pub const OVERLAP_LIMIT_FACTOR: f64 = 4.0;
 
 /// The default overlap limit never exceeds this fraction of a radius.
 pub const MAX_OVERLAP_LIMIT: f64 = 0.5;
-
-/// The default kinetic energy jump factor between two output intervals.
-pub const DEFAULT_KINETIC_ENERGY_JUMP: f64 = 100.0;
-
-/// The guards' settings (`[dem.guards]`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct GuardConfig {
-    /// Largest overlap allowed, as a fraction of the smaller sphere's
-    /// radius; default from the stiffness (see [`OVERLAP_LIMIT_FACTOR`]).
-    pub max_overlap_ratio: Option<f64>,
-    /// Largest factor by which the kinetic energy may grow between two
-    /// output intervals while the pan rotates (over the larger of the last
-    /// value and that of the whole bed moving with the pan's wall).
-    pub kinetic_energy_jump: f64,
-}
-
-impl Default for GuardConfig {
-    fn default() -> Self {
-        GuardConfig {
-            max_overlap_ratio: None,
-            kinetic_energy_jump: DEFAULT_KINETIC_ENERGY_JUMP,
-        }
-    }
-}
-
-impl GuardConfig {
-    /// Whether every setting is its default.
-    pub fn is_default(&self) -> bool {
-        *self == GuardConfig::default()
-    }
-}
-
-/// What a guard found.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Violation {
-    /// A tablet's position, velocity or angular velocity is not finite.
-    NotFinite {
-        /// The tablet (public index).
-        tablet: usize,
-    },
-    /// Two spheres, or a sphere and a wall, overlap too deeply.
-    Overlap {
-        /// A tablet of the contact (public index).
-        tablet: usize,
-        /// The overlap over the smaller radius.
-        ratio: f64,
-        /// The limit.
-        limit: f64,
-    },
-    /// A tablet's centre is outside the pan.
-    OutsidePan {
-        /// The tablet (public index).
-        tablet: usize,
-        /// Its centre, m.
-        position: DVec3,
-    },
-    /// The kinetic energy grew too fast.
-    EnergyJump {
-        /// The energy now, J.
-        now_j: f64,
-        /// The energy it is compared with, J.
-        before_j: f64,
-        /// The factor allowed.
-        factor: f64,
-    },
-}
-
-impl fmt::Display for Violation {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Violation::NotFinite { tablet } => {
-                write!(f, "tablet {tablet} has a non-finite position or velocity")
-            }
-            Violation::Overlap {
-                tablet,
-                ratio,
-                limit,
-            } => write!(
-                f,
-                "tablet {tablet} overlaps by {ratio:.3} of a sphere radius (limit {limit}, `dem.guards.max_overlap_ratio`)"
-            ),
-            Violation::OutsidePan { tablet, position } => write!(
-                f,
-                "tablet {tablet} is outside the pan, at ({:.4}, {:.4}, {:.4}) m",
-                position.x, position.y, position.z
-            ),
-            Violation::EnergyJump {
-                now_j,
-                before_j,
-                factor,
-            } => write!(
-                f,
-                "the kinetic energy jumped from {before_j:.3e} J to {now_j:.3e} J in one output interval (more than x{factor}, `dem.guards.kinetic_energy_jump`)"
-            ),
-        }
-    }
-}
 
 impl Simulation {
     /// The overlap limit in force: `dem.guards.max_overlap_ratio`, or

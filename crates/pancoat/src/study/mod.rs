@@ -200,13 +200,11 @@ pub fn resume(
             checkpoints.save(Stage::Finished, None)?;
             Ok(Resumed::Simulated(outcome))
         }
-        (Job::Run { .. }, Stage::Dem) => {
-            let start = run::RunStart::Dem(saved.dem.map(Box::new));
-            let results = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
-            Ok(Resumed::Ran(Box::new(results)))
-        }
-        (Job::Run { .. }, _) => {
-            let start = run::RunStart::Coating;
+        (Job::Run { .. }, stage) => {
+            let start = match stage {
+                Stage::Dem => run::RunStart::Dem(saved.dem.map(Box::new)),
+                _ => run::RunStart::Coating,
+            };
             let results = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
             Ok(Resumed::Ran(Box::new(results)))
         }
