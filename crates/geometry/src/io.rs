@@ -290,6 +290,32 @@ fn ply_bytes(mesh: &TabletMesh, scale: f64) -> Vec<u8> {
     out.into_bytes()
 }
 
+/// Writes a pan's mesh as a binary STL (atomically), scaled by
+/// `units_per_metre` (1e3 writes millimetres, as LIGGGHTS cases in mm
+/// expect; 1 writes metres).
+pub fn write_pan_stl(
+    mesh: &crate::pan::PanMesh,
+    path: &Path,
+    units_per_metre: f64,
+) -> Result<(), GeometryError> {
+    let to_vertex = |v: DVec3| {
+        let v = v * units_per_metre;
+        stl_io::Vertex::new([v.x as f32, v.y as f32, v.z as f32])
+    };
+    let triangles: Vec<stl_io::Triangle> = (0..mesh.triangles.len())
+        .map(|t| {
+            let n = mesh.normal(t);
+            stl_io::Triangle {
+                normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
+                vertices: mesh.triangles[t].map(|i| to_vertex(mesh.vertices[i as usize])),
+            }
+        })
+        .collect();
+    let mut bytes = Vec::new();
+    stl_io::write_stl(&mut bytes, triangles.iter()).map_err(|e| io_error(path, e))?;
+    write_atomically(path, &bytes)
+}
+
 fn stl_bytes(mesh: &TabletMesh, scale: f64) -> std::io::Result<Vec<u8>> {
     let to_vertex = |v: DVec3| {
         let v = v * scale;

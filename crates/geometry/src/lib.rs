@@ -19,6 +19,7 @@ pub mod io;
 pub mod mass;
 pub mod mesh;
 pub mod outline;
+pub mod pan;
 pub mod pose;
 pub mod reference;
 pub mod shapes;

@@ -36,6 +36,8 @@ enum Command {
     Shapes(commands::shapes::ShapesArgs),
     /// Trajectories: info, and conversion between .pctraj, CSV and LIGGGHTS/LAMMPS dumps.
     Trajectory(commands::trajectory::TrajectoryArgs),
+    /// Coating pans as meshes: a drum with flat, conical or dished ends and baffles (STL).
+    Pan(commands::pan::PanArgs),
     /// Export a trajectory for other tools (ParaView VTU/PVD).
     Export(commands::export::ExportArgs),
     /// Spray a trajectory (image method, ray sampler) and analyse the cap-to-band coating.
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => commands::reproduce::run(args),
         Command::Shapes(args) => commands::shapes::run(args),
         Command::Trajectory(args) => commands::trajectory::run(args),
+        Command::Pan(args) => commands::pan::run(args),
         Command::Export(args) => commands::export::run(args),
         Command::Coat(args) => commands::coat::run(args),
         Command::Sweep(args) => commands::sweep::run(args),

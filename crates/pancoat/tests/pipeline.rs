@@ -307,3 +307,58 @@ fn a_full_disk_names_the_file_and_leaves_no_file_that_claims_to_be_whole() {
     assert!(failures >= 3, "the limits must stop most of the runs");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn pan_build_writes_a_binary_stl_of_the_drum_and_its_baffles() {
+    let dir = temp("pan");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let stl = dir.join("pan.stl");
+    let output = pancoat(&[
+        "pan",
+        "build",
+        "--baffles",
+        "4",
+        "--end",
+        "conical",
+        "--segments",
+        "64",
+        "--out",
+        stl.to_str().expect("utf-8 path"),
+    ]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let triangles: u64 = stdout
+        .split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no triangle count in {stdout}"));
+    let bytes = std::fs::read(&stl).expect("written");
+    assert_eq!(bytes.len() as u64, 84 + 50 * triangles);
+    assert_eq!(
+        u64::from(u32::from_le_bytes([
+            bytes[80], bytes[81], bytes[82], bytes[83]
+        ])),
+        triangles
+    );
+    assert!(stdout.contains("4 baffles"), "{stdout}");
+    let refused = pancoat(&[
+        "pan",
+        "build",
+        "--baffles",
+        "4",
+        "--baffle-height-mm",
+        "40",
+        "--out",
+        stl.to_str().expect("utf-8"),
+    ]);
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && message.contains("baffle height"),
+        "{message}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

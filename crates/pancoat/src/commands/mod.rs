@@ -4,6 +4,7 @@
 pub mod coat;
 pub mod config_cmd;
 pub mod export;
+pub mod pan;
 pub mod reproduce;
 pub mod resume;
 pub mod run;
