@@ -20,6 +20,7 @@ mod fill;
 pub mod forces;
 pub mod guard;
 pub mod material;
+pub mod mesh_contact;
 pub mod neighbour;
 pub mod order;
 pub mod pan;

@@ -1,0 +1,204 @@
+//! Contacts of a sphere with a triangle mesh wall (a pan with baffles): the
+//! geometry the mesh-wall force kernel needs, as pure functions.
+//!
+//! For each triangle near the sphere, the closest point of the triangle to
+//! the sphere's centre and the region it lies in (the face's interior, an
+//! edge, a vertex; Ericson, *Real-Time Collision Detection*, 5.1.5). A
+//! sphere over the edge shared by two facets of one flat region, or over a
+//! convex edge or vertex, finds the same closest point on several
+//! triangles; it must feel one contact there, not one per triangle. So the
+//! candidates are taken face regions first, then edges, then vertices (and
+//! by depth, then triangle index, so the choice does not depend on the order
+//! the triangles come in), and a candidate is dropped when its closest point
+//! lies on a triangle already taken (a shared edge or vertex), or in the
+//! plane touching the sphere at a contact already taken (another facet of
+//! the same flat patch, which the sphere's disc of intersection may reach
+//! without being over it): what is left is one contact per distinct touching surface, e.g.
+//! both the wall and the baffle for a sphere in the corner between them.
+
+use glam::DVec3;
+
+/// A triangle of a mesh wall, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallTriangle {
+    /// Its corners.
+    pub corners: [DVec3; 3],
+}
+
+/// Where on a triangle its closest point to a sphere's centre lies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Region {
+    /// Inside the face.
+    Face,
+    /// On an edge (`k`: from corner k to corner k+1).
+    Edge(u8),
+    /// At a corner.
+    Vertex(u8),
+}
+
+impl Region {
+    /// Faces before edges before vertices.
+    fn rank(self) -> u8 {
+        match self {
+            Region::Face => 0,
+            Region::Edge(_) => 1,
+            Region::Vertex(_) => 2,
+        }
+    }
+}
+
+/// One contact of a sphere with a mesh wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshContact {
+    /// The triangle.
+    pub triangle: usize,
+    /// Where on it.
+    pub region: Region,
+    /// The closest point of the triangle to the sphere's centre, m.
+    pub point: DVec3,
+    /// Unit normal from the contact point towards the sphere's centre.
+    pub normal: DVec3,
+    /// Overlap `radius - distance`, m (positive).
+    pub overlap_m: f64,
+}
+
+/// The closest point of `triangle` to `p`, and its region.
+pub fn closest_point(triangle: &WallTriangle, p: DVec3) -> (DVec3, Region) {
+    let [a, b, c] = triangle.corners;
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return (a, Region::Vertex(0));
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return (b, Region::Vertex(1));
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return (a + ab * v, Region::Edge(0));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return (c, Region::Vertex(2));
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return (a + ac * w, Region::Edge(2));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (b + (c - b) * w, Region::Edge(1));
+    }
+    let denominator = 1.0 / (va + vb + vc);
+    let (v, w) = (vb * denominator, vc * denominator);
+    (a + ab * v + ac * w, Region::Face)
+}
+
+/// The contacts of a sphere (`centre`, `radius_m`) with the triangles
+/// `candidates` of `triangles`: one per distinct touching patch (see the
+/// module doc), ordered by region, depth and triangle.
+pub fn sphere_mesh_contacts(
+    centre: DVec3,
+    radius_m: f64,
+    triangles: &[WallTriangle],
+    candidates: impl IntoIterator<Item = usize>,
+) -> Vec<MeshContact> {
+    let mut found: Vec<MeshContact> = candidates
+        .into_iter()
+        .filter_map(|t| {
+            let (point, region) = closest_point(&triangles[t], centre);
+            let offset = centre - point;
+            let distance = offset.length();
+            let overlap_m = radius_m - distance;
+            (overlap_m > 0.0 && distance > 0.0).then(|| MeshContact {
+                triangle: t,
+                region,
+                point,
+                normal: offset / distance,
+                overlap_m,
+            })
+        })
+        .collect();
+    found.sort_by(|x, y| {
+        x.region
+            .rank()
+            .cmp(&y.region.rank())
+            .then(y.overlap_m.total_cmp(&x.overlap_m))
+            .then(x.triangle.cmp(&y.triangle))
+    });
+    let mut kept: Vec<MeshContact> = Vec::with_capacity(found.len());
+    for contact in found {
+        let shadowed = kept
+            .iter()
+            .any(|k| same_patch(k, &contact, triangles, radius_m));
+        if !shadowed {
+            kept.push(contact);
+        }
+    }
+    kept
+}
+
+/// Points closer than this fraction of the radius are the same point.
+pub const SAME_POINT_FRACTION: f64 = 1e-6;
+
+/// A facet whose contact point is closer than this fraction of the radius
+/// to the plane touching the sphere at a kept contact belongs to its patch (meshes written
+/// in single precision are flat to a few 1e-7 of their size).
+pub const SAME_PLANE_FRACTION: f64 = 1e-4;
+
+/// Whether `candidate` is `kept` again: its point on `kept`'s triangle, or
+/// in the plane that touches the sphere at `kept`'s point (the face's plane
+/// for a face contact; the flat patch's for an edge or vertex contact on a
+/// flat patch).
+fn same_patch(
+    kept: &MeshContact,
+    candidate: &MeshContact,
+    triangles: &[WallTriangle],
+    radius_m: f64,
+) -> bool {
+    let (nearest, _) = closest_point(&triangles[kept.triangle], candidate.point);
+    if (nearest - candidate.point).length() <= SAME_POINT_FRACTION * radius_m {
+        return true;
+    }
+    (candidate.point - kept.point).dot(kept.normal).abs() <= SAME_PLANE_FRACTION * radius_m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> WallTriangle {
+        WallTriangle {
+            corners: [a, b, c].map(DVec3::from_array),
+        }
+    }
+
+    #[test]
+    fn closest_points_in_each_region() {
+        let t = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        let at = |x: f64, y: f64, z: f64| closest_point(&t, DVec3::new(x, y, z));
+        let (p, region) = at(0.2, 0.2, 1.0);
+        assert_eq!(region, Region::Face);
+        assert!((p - DVec3::new(0.2, 0.2, 0.0)).length() < 1e-15);
+        assert_eq!(at(-1.0, -1.0, 0.5), (DVec3::ZERO, Region::Vertex(0)));
+        assert_eq!(at(2.0, -0.5, 0.0), (DVec3::X, Region::Vertex(1)));
+        assert_eq!(at(-0.5, 2.0, 0.0), (DVec3::Y, Region::Vertex(2)));
+        assert_eq!(
+            at(0.5, -1.0, 0.3),
+            (DVec3::new(0.5, 0.0, 0.0), Region::Edge(0))
+        );
+        assert_eq!(
+            at(-1.0, 0.5, 0.3),
+            (DVec3::new(0.0, 0.5, 0.0), Region::Edge(2))
+        );
+        let (p, region) = at(1.0, 1.0, 0.0);
+        assert_eq!(region, Region::Edge(1));
+        assert!((p - DVec3::new(0.5, 0.5, 0.0)).length() < 1e-15);
+    }
+}
