@@ -26,10 +26,10 @@ start="$(python3 -c "print(min(1.0, $rotation / 3.0))")"   # bed metrics from 1 
 run_case() {
   local name="$1"; shift
   local dir="$out/$shape-$name"
-  "$pancoat" simulate --shape "$shape" --tablets "$count" --duration "$rotation" --out "$dir" --quiet "$@"
+  "$pancoat" simulate --shape "$shape" --tablets "$count" --duration "$rotation" --out "$dir" --quiet --force "$@"
   "$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv"
   python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start "$start" > "$dir/bed.json"
-  "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" > "$dir/sweep.txt"
+  "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
 }
 run_case quick --save-bed "$bed"
 run_case study --preset paper --bed "$bed"

@@ -16,7 +16,7 @@ pancoat=target/release/pancoat
 template=crates/trajectory/tests/fixtures/tablet7.multisphere
 trajectory=${2:-}
 if [[ -z "$trajectory" ]]; then
-  "$pancoat" simulate --duration 6 --out "$work/sim" --quiet
+  "$pancoat" simulate --duration 6 --out "$work/sim" --quiet --force
   trajectory="$work/sim/trajectory.pctraj"
 fi
 "$pancoat" trajectory convert "$trajectory" "$work/bed.csv"
@@ -26,4 +26,4 @@ ls -l "$work/d16k.dump.gz"
   "$pancoat" trajectory convert "$work/d16k.dump.gz" "$work/t16k.pctraj" \
   --template "$template" --timestep 1e-5 --shape flat --pan 0.0358,2.4,20
 /usr/bin/time -f "coat: wall %e s, peak memory %M kB" \
-  "$pancoat" coat "$work/t16k.pctraj" --spray-angle 30 --out "$work/coat" 2>&1 | grep -v "^coated [0-9]* frames$"
+  "$pancoat" coat "$work/t16k.pctraj" --spray-angle 30 --out "$work/coat" --force
