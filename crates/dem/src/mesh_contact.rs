@@ -18,6 +18,8 @@
 
 use glam::DVec3;
 
+use crate::contact::ContactKinematics;
+
 /// A triangle of a mesh wall, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallTriangle {
@@ -169,6 +171,73 @@ fn same_patch(
     (candidate.point - kept.point).dot(kept.normal).abs() <= SAME_PLANE_FRACTION * radius_m
 }
 
+/// Previous contacts whose normal is within this angle's cosine of a new
+/// contact's hand their shear history over (about 25 degrees: a sphere
+/// crossing onto a facet bent further than that starts afresh).
+pub const HISTORY_MATCH_COS: f64 = 0.9;
+
+/// The kinematics of `contact` for the contact law, for a sphere of
+/// `radius_m` and `mass_kg` moving with `velocity` and
+/// `angular_velocity`, against a wall turning at `wall_omega_rad_s` about
+/// the z axis (its material point at the contact moves at omega x r). The
+/// wall counts as infinitely large and heavy: `R* = r`, `m* = m`.
+pub fn mesh_contact_kinematics(
+    contact: &MeshContact,
+    radius_m: f64,
+    mass_kg: f64,
+    velocity: DVec3,
+    angular_velocity: DVec3,
+    wall_omega_rad_s: f64,
+) -> ContactKinematics {
+    let n = contact.normal;
+    // The sphere's material point at the contact, and the wall's there.
+    let arm = -(radius_m - 0.5 * contact.overlap_m) * n;
+    let sphere_point_velocity = velocity + angular_velocity.cross(arm);
+    let wall_velocity = DVec3::new(0.0, 0.0, wall_omega_rad_s).cross(contact.point);
+    ContactKinematics {
+        overlap_m: contact.overlap_m,
+        normal: n,
+        relative_velocity: sphere_point_velocity - wall_velocity,
+        radius_eff_m: radius_m,
+        mass_eff_kg: mass_kg,
+    }
+}
+
+/// The shear history of each of `contacts` (a sphere's contacts with a mesh
+/// wall at this step), taken over from `previous` (its contacts at the last
+/// step, as normal and shear): each new contact, in order, takes the unused
+/// previous one whose normal is nearest, if within [`HISTORY_MATCH_COS`],
+/// turned into its tangent plane with its length kept (a sphere sliding
+/// across facets, or rolling round a convex edge, keeps its shear); a new
+/// contact without a match starts at zero.
+pub fn carry_history(previous: &[(DVec3, DVec3)], contacts: &[MeshContact]) -> Vec<DVec3> {
+    let mut used = vec![false; previous.len()];
+    contacts
+        .iter()
+        .map(|contact| {
+            let best = previous
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !used[*k])
+                .map(|(k, (normal, _))| (k, normal.dot(contact.normal)))
+                .filter(|(_, cos)| *cos >= HISTORY_MATCH_COS)
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            let Some((k, _)) = best else {
+                return DVec3::ZERO;
+            };
+            used[k] = true;
+            let shear = previous[k].1;
+            let tangent = shear - shear.dot(contact.normal) * contact.normal;
+            let length = tangent.length();
+            if length > 0.0 {
+                tangent * (shear.length() / length)
+            } else {
+                DVec3::ZERO
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,5 +269,31 @@ mod tests {
         let (p, region) = at(1.0, 1.0, 0.0);
         assert_eq!(region, Region::Edge(1));
         assert!((p - DVec3::new(0.5, 0.5, 0.0)).length() < 1e-15);
+    }
+
+    #[test]
+    fn history_follows_a_turning_normal_and_not_a_sharp_bend() {
+        let contact = |normal: DVec3| MeshContact {
+            triangle: 0,
+            region: Region::Edge(0),
+            point: DVec3::ZERO,
+            normal,
+            overlap_m: 1e-5,
+        };
+        let shear = DVec3::new(1e-6, 2e-7, 0.0);
+        let previous = [(DVec3::Z, shear)];
+        let tilted = DVec3::new(10f64.to_radians().sin(), 0.0, 10f64.to_radians().cos());
+        let carried = carry_history(&previous, &[contact(tilted)]);
+        assert!((carried[0].length() - shear.length()).abs() < 1e-18);
+        assert!(carried[0].dot(tilted).abs() < 1e-18);
+        let bent = DVec3::new(40f64.to_radians().sin(), 0.0, 40f64.to_radians().cos());
+        assert_eq!(
+            carry_history(&previous, &[contact(bent)]),
+            vec![DVec3::ZERO]
+        );
+        // One previous contact hands its history to one new contact only.
+        let twice = carry_history(&previous, &[contact(DVec3::Z), contact(tilted)]);
+        assert_eq!(twice[0], shear);
+        assert_eq!(twice[1], DVec3::ZERO);
     }
 }
