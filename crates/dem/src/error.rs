@@ -129,7 +129,7 @@ pub enum Violation {
     },
     /// Two spheres, or a sphere and a wall, overlap too deeply.
     Overlap {
-        /// A tablet of the contact (public index).
+        /// A tablet of the deepest contact (public index).
         tablet: usize,
         /// The overlap over the smaller radius.
         ratio: f64,

@@ -9,7 +9,6 @@ pub use crate::config::{GuardConfig, DEFAULT_KINETIC_ENERGY_JUMP};
 use crate::contact::hertz_max_overlap;
 use crate::error::DemError;
 pub use crate::error::Violation;
-use crate::pan::{wall_overlap, Wall};
 use crate::simulation::Simulation;
 use crate::timestep::TYPICAL_IMPACT_SPEED_M_S;
 
@@ -67,12 +66,10 @@ impl Simulation {
         }
         self.check_overlaps()?;
         for k in 0..t.len() {
-            let p = t.position[k];
-            let outside = p.x.hypot(p.y) > self.pan.radius_m || p.z.abs() > 0.5 * self.pan.length_m;
-            if outside {
+            if !self.pan.contains(t.position[k], 0.0, 0.0) {
                 return Err(Violation::OutsidePan {
                     tablet: k,
-                    position: p,
+                    position: t.position[k],
                 });
             }
         }
@@ -109,32 +106,14 @@ impl Simulation {
 
     fn check_overlaps(&self) -> Result<(), Violation> {
         let limit = self.overlap_limit();
-        let s = &self.spheres;
-        for [i, j] in self.listed_pairs() {
-            let (i, j) = (i as usize, j as usize);
-            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
-            let ratio = overlap / s.radius[i].min(s.radius[j]);
-            if ratio > limit {
-                return Err(Violation::Overlap {
-                    tablet: s.owner[i] as usize,
-                    ratio,
-                    limit,
-                });
-            }
+        let deepest = self.contact_statistics();
+        match deepest.deepest_tablet {
+            Some(tablet) if deepest.max_overlap_ratio > limit => Err(Violation::Overlap {
+                tablet,
+                ratio: deepest.max_overlap_ratio,
+                limit,
+            }),
+            _ => Ok(()),
         }
-        for k in 0..s.len() {
-            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
-                let ratio = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m
-                    / s.radius[k];
-                if ratio > limit {
-                    return Err(Violation::Overlap {
-                        tablet: s.owner[k] as usize,
-                        ratio,
-                        limit,
-                    });
-                }
-            }
-        }
-        Ok(())
     }
 }

@@ -210,6 +210,17 @@ pub struct Simulation {
     pub(crate) scratch: StepScratch,
 }
 
+/// The contacts touching at one time and the deepest of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ContactStatistics {
+    /// Touching sphere pairs and sphere-wall contacts.
+    pub contacts: usize,
+    /// The largest overlap over the smaller sphere radius (0 without contacts).
+    pub max_overlap_ratio: f64,
+    /// The tablet of the deepest contact (of its sphere `i` for a pair).
+    pub deepest_tablet: Option<usize>,
+}
+
 /// How far filling and settling have gone (see [`Simulation::fill`] and
 /// [`Simulation::settle`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -366,7 +377,11 @@ impl Simulation {
 
     /// The figures of the current state.
     pub fn diagnostics(&self) -> Diagnostics {
-        let (contacts, max_overlap_ratio) = self.contact_statistics();
+        let ContactStatistics {
+            contacts,
+            max_overlap_ratio,
+            ..
+        } = self.contact_statistics();
         Diagnostics {
             run_time_s: self.time_s,
             rotation_time_s: self.rotation_time_s(),
@@ -379,28 +394,38 @@ impl Simulation {
         }
     }
 
-    fn contact_statistics(&self) -> (usize, f64) {
+    /// The contacts touching now (listed sphere pairs and sphere-wall) and
+    /// the deepest of them, as overlap over the smaller radius.
+    pub(crate) fn contact_statistics(&self) -> ContactStatistics {
         let s = &self.spheres;
-        let mut contacts = 0;
-        let mut max_ratio: f64 = 0.0;
+        let mut found = ContactStatistics {
+            contacts: 0,
+            max_overlap_ratio: 0.0,
+            deepest_tablet: None,
+        };
+        let mut add = |ratio: f64, sphere: usize| {
+            found.contacts += 1;
+            if ratio > found.max_overlap_ratio {
+                found.max_overlap_ratio = ratio;
+                found.deepest_tablet = Some(s.owner[sphere] as usize);
+            }
+        };
         for [i, j] in self.listed_pairs() {
             let (i, j) = (i as usize, j as usize);
             let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
             if overlap > 0.0 {
-                contacts += 1;
-                max_ratio = max_ratio.max(overlap / s.radius[i].min(s.radius[j]));
+                add(overlap / s.radius[i].min(s.radius[j]), i);
             }
         }
         for k in 0..s.len() {
             for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
                 let overlap = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m;
                 if overlap > 0.0 {
-                    contacts += 1;
-                    max_ratio = max_ratio.max(overlap / s.radius[k]);
+                    add(overlap / s.radius[k], k);
                 }
             }
         }
-        (contacts, max_ratio)
+        found
     }
 
     /// Whether every sphere is inside the pan (up to `tolerance_m`).
@@ -486,13 +511,10 @@ impl Simulation {
         &mut self,
         on_interval: &mut dyn FnMut(&Simulation),
     ) -> Result<(), DemError> {
-        let per_interval = self.steps_per_output();
         while self.preparation.steps_left > 0 {
-            let to_output = per_interval - self.step_count % per_interval;
-            let chunk = to_output.min(self.preparation.steps_left);
-            self.run_steps(chunk);
-            self.preparation.steps_left -= chunk;
-            if self.step_count % per_interval == 0 {
+            let (run, at_output) = self.run_to_next_output(self.preparation.steps_left);
+            self.preparation.steps_left -= run;
+            if at_output {
                 self.check_guards(None).map_err(|v| self.blowup(v))?;
                 on_interval(self);
             }
@@ -511,17 +533,25 @@ impl Simulation {
     /// Runs `steps` steps, calling `on_interval` whenever the step count is
     /// a multiple of the output interval.
     pub fn run_observed(&mut self, steps: u64, on_interval: &mut dyn FnMut(&Simulation)) {
-        let per_interval = self.steps_per_output();
         let mut left = steps;
         while left > 0 {
-            let to_output = per_interval - self.step_count % per_interval;
-            let chunk = to_output.min(left);
-            self.run_steps(chunk);
-            left -= chunk;
-            if self.step_count % per_interval == 0 {
+            let (run, at_output) = self.run_to_next_output(left);
+            left -= run;
+            if at_output {
                 on_interval(self);
             }
         }
+    }
+
+    /// Runs up to the next output boundary or `at_most` steps, whichever
+    /// comes first; returns the steps run and whether the step count is now
+    /// at an output boundary.
+    fn run_to_next_output(&mut self, at_most: u64) -> (u64, bool) {
+        let per_interval = self.steps_per_output();
+        let to_output = per_interval - self.step_count % per_interval;
+        let run = to_output.min(at_most);
+        self.run_steps(run);
+        (run, self.step_count % per_interval == 0)
     }
 
     /// Inserts pending tablets until [`fill::FAILURES_PER_BATCH`] attempts
