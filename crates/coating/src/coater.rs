@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use pancoat_geometry::{Pose, Surface};
+use pancoat_geometry::Pose;
 use pancoat_trajectory::PanRecord;
 use rayon::prelude::*;
 
@@ -90,15 +90,11 @@ impl RayHits {
     fn tally(&mut self, scene: &Scene, kind: RayKind, hits: &[Option<TabletHit>]) {
         for hit in hits.iter().flatten() {
             let shape = scene.tablet_shapes[hit.tablet as usize] as usize;
-            let surface = if scene.shapes[shape].is_cap[hit.triangle as usize] {
-                Surface::Cap
+            let [cap, band] = &mut self.per_kind[kind as usize][shape];
+            if scene.shapes[shape].is_cap[hit.triangle as usize] {
+                *cap += 1;
             } else {
-                Surface::Band
-            };
-            let counts = &mut self.per_kind[kind as usize][shape];
-            match surface {
-                Surface::Cap => counts[0] += 1,
-                Surface::Band => counts[1] += 1,
+                *band += 1;
             }
         }
     }

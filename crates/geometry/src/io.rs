@@ -298,36 +298,32 @@ pub fn write_pan_stl(
     path: &Path,
     units_per_metre: f64,
 ) -> Result<(), GeometryError> {
-    let to_vertex = |v: DVec3| {
-        let v = v * units_per_metre;
-        stl_io::Vertex::new([v.x as f32, v.y as f32, v.z as f32])
-    };
-    let triangles: Vec<stl_io::Triangle> = (0..mesh.triangles.len())
-        .map(|t| {
-            let n = mesh.normal(t);
-            stl_io::Triangle {
-                normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
-                vertices: mesh.triangles[t].map(|i| to_vertex(mesh.vertices[i as usize])),
-            }
-        })
-        .collect();
-    let mut bytes = Vec::new();
-    stl_io::write_stl(&mut bytes, triangles.iter()).map_err(|e| io_error(path, e))?;
+    let facets = (0..mesh.triangles.len()).map(|t| {
+        let corners = mesh.triangles[t].map(|i| mesh.vertices[i as usize]);
+        (mesh.normal(t), corners)
+    });
+    let bytes = binary_stl(facets, units_per_metre).map_err(|e| io_error(path, e))?;
     write_atomically(path, &bytes)
 }
 
 fn stl_bytes(mesh: &TabletMesh, scale: f64) -> std::io::Result<Vec<u8>> {
+    let facets = (0..mesh.triangle_count()).map(|t| (mesh.triangle_normal(t), mesh.corners(t)));
+    binary_stl(facets, scale)
+}
+
+/// A binary STL of `facets` (unit normal, corners), coordinates times `scale`.
+fn binary_stl(
+    facets: impl Iterator<Item = (DVec3, [DVec3; 3])>,
+    scale: f64,
+) -> std::io::Result<Vec<u8>> {
     let to_vertex = |v: DVec3| {
         let v = v * scale;
         stl_io::Vertex::new([v.x as f32, v.y as f32, v.z as f32])
     };
-    let triangles: Vec<stl_io::Triangle> = (0..mesh.triangle_count())
-        .map(|t| {
-            let n = mesh.triangle_normal(t);
-            stl_io::Triangle {
-                normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
-                vertices: mesh.corners(t).map(to_vertex),
-            }
+    let triangles: Vec<stl_io::Triangle> = facets
+        .map(|(n, corners)| stl_io::Triangle {
+            normal: stl_io::Normal::new([n.x as f32, n.y as f32, n.z as f32]),
+            vertices: corners.map(to_vertex),
         })
         .collect();
     let mut bytes = Vec::new();

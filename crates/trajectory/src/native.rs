@@ -160,6 +160,13 @@ fn preamble_bytes(storage: VelocityStorage, tablets: usize, json: &[u8]) -> [u8;
     bytes
 }
 
+/// The JSON header block of `header`.
+fn header_json(header: &TrajectoryHeader) -> Result<Vec<u8>, TrajectoryError> {
+    serde_json::to_vec(&HeaderEnvelope::new(header)).map_err(|e| TrajectoryError::InvalidHeader {
+        reason: format!("cannot encode the header as JSON: {e}"),
+    })
+}
+
 /// Streams a trajectory to a `.pctraj` file: the header is written first,
 /// then each frame is appended as a fixed-size record with its own CRC32, so
 /// a run killed part-way leaves every whole frame readable.
@@ -190,11 +197,7 @@ impl TrajectoryWriter {
         options: WriterOptions,
     ) -> Result<Self, TrajectoryError> {
         validate_header(header)?;
-        let json = serde_json::to_vec(&HeaderEnvelope::new(header)).map_err(|e| {
-            TrajectoryError::InvalidHeader {
-                reason: format!("cannot encode the header as JSON: {e}"),
-            }
-        })?;
+        let json = header_json(header)?;
         let file = File::create(path).map_err(|e| io_error(path, e))?;
         let mut writer = TrajectoryWriter {
             path: path.to_path_buf(),
@@ -242,11 +245,7 @@ impl TrajectoryWriter {
             reader.data_start + frames * reader.record_len,
         );
         drop(reader);
-        let json = serde_json::to_vec(&HeaderEnvelope::new(&header)).map_err(|e| {
-            TrajectoryError::InvalidHeader {
-                reason: format!("cannot encode the header as JSON: {e}"),
-            }
-        })?;
+        let json = header_json(&header)?;
         let mut file = std::fs::OpenOptions::new()
             .write(true)
             .open(path)
@@ -300,11 +299,7 @@ impl TrajectoryWriter {
 
     /// Flushes and fsyncs the file.
     pub fn finish(mut self) -> Result<(), TrajectoryError> {
-        self.file.flush().map_err(|e| io_error(&self.path, e))?;
-        self.file
-            .get_ref()
-            .sync_all()
-            .map_err(|e| io_error(&self.path, e))
+        self.sync()
     }
 
     fn mismatch(&self, frame: &Frame, reason: String) -> TrajectoryError {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use pancoat::config::StudyConfig;
+use pancoat::config::StudyOverrides;
 use pancoat::study::Study;
 
 /// Arguments of `pancoat config`.
@@ -21,16 +21,11 @@ pub struct ConfigArgs {
 
 /// Runs `pancoat config`.
 pub fn run(args: ConfigArgs) -> anyhow::Result<()> {
-    let mut config = match &args.check {
-        Some(path) => StudyConfig::load(path)?,
-        None if args.print_default => StudyConfig::default(),
-        None => anyhow::bail!("say --print-default or --check FILE"),
-    };
-    let study = match &args.check {
-        Some(path) => Study::try_from(config.clone())
-            .with_context(|| format!("in the config {}", path.display()))?,
-        None => Study::try_from(config.clone())?,
-    };
+    if args.check.is_none() && !args.print_default {
+        anyhow::bail!("say --print-default or --check FILE");
+    }
+    let study = Study::load(args.check.as_deref(), &StudyOverrides::default())?;
+    let mut config = study.config().clone();
     if config.spray.is_empty() {
         config.spray = study.spray_setups().to_vec();
     }

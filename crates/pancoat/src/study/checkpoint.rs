@@ -178,6 +178,21 @@ struct VersionOnly {
     pancoat_version: String,
 }
 
+/// The stage field of a checkpoint, read without the engine's state.
+#[derive(Deserialize)]
+struct StageOnly {
+    stage: Stage,
+}
+
+/// The stage of the checkpoint in `dir`, `None` when there is none or it
+/// cannot be read (what `pancoat resume` would then say is its own).
+pub fn stage_of(dir: &Path) -> Option<Stage> {
+    let text = std::fs::read(dir.join(CHECKPOINT_FILE)).ok()?;
+    serde_json::from_slice::<StageOnly>(&text)
+        .ok()
+        .map(|s| s.stage)
+}
+
 /// Writes a run's checkpoints: when one is due, and at stage ends.
 #[derive(Debug)]
 pub struct Checkpointer {

@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::bail;
 use pancoat_trajectory::partial_path;
 
-use super::checkpoint::{Checkpoint, Stage, CHECKPOINT_FILE};
+use super::checkpoint::{stage_of, Stage, CHECKPOINT_FILE};
 
 /// The files `pancoat simulate` writes.
 pub const SIMULATE_OUTPUTS: [&str; 3] = ["trajectory.pctraj", "diagnostics.csv", CHECKPOINT_FILE];
@@ -50,15 +50,12 @@ pub fn claim_output_folder(out: &Path, names: &[&str], force: bool) -> anyhow::R
         }
         return Ok(());
     }
-    if checkpoint.exists() {
-        let unfinished = Checkpoint::load(out).map_or(true, |c| c.stage != Stage::Finished);
-        if unfinished {
-            bail!(
-                "{} holds an unfinished run ({CHECKPOINT_FILE}): continue it with `pancoat resume {}`, or give --force to start again there",
-                out.display(),
-                out.display()
-            );
-        }
+    if checkpoint.exists() && stage_of(out) != Some(Stage::Finished) {
+        bail!(
+            "{} holds an unfinished run ({CHECKPOINT_FILE}): continue it with `pancoat resume {}`, or give --force to start again there",
+            out.display(),
+            out.display()
+        );
     }
     let present: Vec<&str> = names
         .iter()

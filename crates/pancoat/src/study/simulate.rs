@@ -67,9 +67,9 @@ pub fn simulate(
     Ok(outcome)
 }
 
-/// The DEM of `study` into `out`, from the start or from the state `resume`
-/// of a checkpoint, writing `checkpoints` as it goes (the job's bed files
-/// are theirs).
+/// The DEM of `study` into the existing folder `out`, from the start or
+/// from the state `resume` of a checkpoint, writing `checkpoints` as it goes
+/// (the job's bed files are theirs).
 pub(crate) fn run_dem(
     study: &Study,
     out: &Path,
@@ -82,8 +82,6 @@ pub(crate) fn run_dem(
     let note = summary(study, &fresh);
     progress.note(&note);
     progress.note(&estimate(study, &fresh));
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let header = header(study, &fresh);
     let bed = checkpoints.job().bed().clone();
     let (mut sim, mut log, frames_written) = match resume {
