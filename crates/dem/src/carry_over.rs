@@ -114,8 +114,16 @@ impl Simulation {
         if !same_shapes {
             return Err(DemError::BedTabletsDiffer);
         }
-        let pan = crate::pan::Pan::from_config(&setup.pan);
-        if pan.radius_m != self.pan.radius_m || pan.length_m != self.pan.length_m {
+        let max_radius_m = self
+            .shapes
+            .iter()
+            .map(crate::state::ShapeTemplate::max_radius_m)
+            .fold(0.0, f64::max);
+        let pan = crate::pan::Pan::with_walls(&setup.pan, max_radius_m)?;
+        if pan.radius_m != self.pan.radius_m
+            || pan.length_m != self.pan.length_m
+            || pan.mesh != self.pan.mesh
+        {
             return Err(DemError::BedPanDiffers {
                 bed_radius_mm: self.pan.radius_m * 1e3,
                 bed_length_mm: self.pan.length_m * 1e3,

@@ -8,19 +8,162 @@ use serde::{Deserialize, Serialize};
 use crate::contact::TangentialCap;
 use crate::material::{Material, PairCoefficients};
 
-/// The pan: a horizontal cylinder along z with flat end walls.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The pan: a horizontal drum along z. Its walls are the exact cylinder
+/// with flat ends (the study's pan, the default), or a triangle mesh that
+/// turns with it: built from the settings below (ends, baffles), or read
+/// from `mesh_file`. Every mesh setting is left out of a written config
+/// while at its default, so the hash of a config that sets none is what it
+/// was before they existed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PanConfig {
     /// Inner radius, mm. Default 35.8 mm: Froude number
-    /// `omega^2 R / g = 0.016` at 20 rpm, as the study.
+    /// `omega^2 R / g = 0.016` at 20 rpm, as the study. With `mesh_file`,
+    /// the mesh's own (its largest distance from the axis) is used.
     pub radius_mm: f64,
     /// Inner length between the end walls, mm. Default 150 mm: 1000 of the
     /// study's tablets (153.8 mm^3 each) fill about 42-46 % of the
-    /// cross-section at rest (as the LIGGGHTS anchor case).
+    /// cross-section at rest (as the LIGGGHTS anchor case). With
+    /// `mesh_file`, the mesh's own extent along the axis is used.
     pub length_mm: f64,
     /// Rotation speed about +z, rpm (positive lifts the bed on the +x side).
     pub speed_rpm: f64,
+    /// `exact` (the analytic cylinder and flat ends) or `mesh`; default
+    /// `mesh` when ends, baffles or a mesh file are set, else `exact`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walls: Option<WallModel>,
+    /// A pan mesh (`.stl`, ASCII or binary, or `.obj`) whose normals face
+    /// the tablets; a relative path is taken from the config file's folder.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh_file: Option<std::path::PathBuf>,
+    /// The unit of `mesh_file`'s coordinates.
+    #[serde(skip_serializing_if = "is_default")]
+    pub mesh_units: MeshUnits,
+    /// The pan's axis in `mesh_file`'s frame (default +z).
+    #[serde(skip_serializing_if = "is_default")]
+    pub mesh_axis: MeshAxis,
+    /// The middle of the pan's axis in `mesh_file`'s frame, in its units;
+    /// default the centre of the mesh's bounding box.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh_centre: Option<[f64; 3]>,
+    /// Reverse every triangle of `mesh_file` (normals that face away from
+    /// the tablets).
+    #[serde(skip_serializing_if = "is_default")]
+    pub mesh_flip_normals: bool,
+    /// The ends of a built mesh: `flat`, `conical` or `dished`.
+    #[serde(skip_serializing_if = "is_default")]
+    pub end: EndShape,
+    /// How far conical or dished ends bulge beyond the cylinder, mm.
+    #[serde(skip_serializing_if = "is_default_end_depth")]
+    pub end_depth_mm: f64,
+    /// Straight mixing baffles of a built mesh, equally spaced (0: none).
+    #[serde(skip_serializing_if = "is_default")]
+    pub baffles: usize,
+    /// How far each baffle reaches from the wall towards the axis, mm.
+    #[serde(skip_serializing_if = "is_default_baffle_height")]
+    pub baffle_height_mm: f64,
+    /// Baffle thickness, mm.
+    #[serde(skip_serializing_if = "is_default_baffle_thickness")]
+    pub baffle_thickness_mm: f64,
+    /// Baffle angle to the pan axis, degrees (0 to 60).
+    #[serde(skip_serializing_if = "is_default")]
+    pub baffle_angle_deg: f64,
+    /// Gap between each baffle and the ends, mm.
+    #[serde(skip_serializing_if = "is_default_baffle_gap")]
+    pub baffle_end_gap_mm: f64,
+    /// Facets around the circumference of a built mesh.
+    #[serde(skip_serializing_if = "is_default_segments")]
+    pub mesh_segments: usize,
+}
+
+/// How the pan's walls are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WallModel {
+    /// The analytic cylinder and flat ends (exact and fast).
+    Exact,
+    /// A triangle mesh (built or read from `mesh_file`).
+    Mesh,
+}
+
+/// The ends of a built pan mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EndShape {
+    /// Flat discs.
+    #[default]
+    Flat,
+    /// Cones bulging outwards.
+    Conical,
+    /// Spherical caps bulging outwards.
+    Dished,
+}
+
+/// The unit of a mesh file's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshUnits {
+    /// Metres.
+    M,
+    /// Centimetres.
+    Cm,
+    /// Millimetres (the default: CAD exports).
+    #[default]
+    Mm,
+    /// Inches.
+    In,
+}
+
+impl MeshUnits {
+    /// Metres per unit.
+    pub fn metres(self) -> f64 {
+        match self {
+            MeshUnits::M => 1.0,
+            MeshUnits::Cm => 1e-2,
+            MeshUnits::Mm => 1e-3,
+            MeshUnits::In => 0.0254,
+        }
+    }
+}
+
+/// The direction of a mesh file's pan axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeshAxis(pub [f64; 3]);
+
+impl Default for MeshAxis {
+    fn default() -> Self {
+        MeshAxis([0.0, 0.0, 1.0])
+    }
+}
+
+/// The default of `end_depth_mm`.
+pub const DEFAULT_END_DEPTH_MM: f64 = 15.0;
+/// The default of `baffle_height_mm`.
+pub const DEFAULT_BAFFLE_HEIGHT_MM: f64 = 8.0;
+/// The default of `baffle_thickness_mm`.
+pub const DEFAULT_BAFFLE_THICKNESS_MM: f64 = 2.0;
+/// The default of `baffle_end_gap_mm`.
+pub const DEFAULT_BAFFLE_END_GAP_MM: f64 = 2.0;
+/// The default of `mesh_segments`.
+pub const DEFAULT_MESH_SEGMENTS: usize = 128;
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+fn is_default_end_depth(value: &f64) -> bool {
+    *value == DEFAULT_END_DEPTH_MM
+}
+fn is_default_baffle_height(value: &f64) -> bool {
+    *value == DEFAULT_BAFFLE_HEIGHT_MM
+}
+fn is_default_baffle_thickness(value: &f64) -> bool {
+    *value == DEFAULT_BAFFLE_THICKNESS_MM
+}
+fn is_default_baffle_gap(value: &f64) -> bool {
+    *value == DEFAULT_BAFFLE_END_GAP_MM
+}
+fn is_default_segments(value: &usize) -> bool {
+    *value == DEFAULT_MESH_SEGMENTS
 }
 
 impl Default for PanConfig {
@@ -29,6 +172,20 @@ impl Default for PanConfig {
             radius_mm: 35.8,
             length_mm: 150.0,
             speed_rpm: 20.0,
+            walls: None,
+            mesh_file: None,
+            mesh_units: MeshUnits::default(),
+            mesh_axis: MeshAxis::default(),
+            mesh_centre: None,
+            mesh_flip_normals: false,
+            end: EndShape::Flat,
+            end_depth_mm: DEFAULT_END_DEPTH_MM,
+            baffles: 0,
+            baffle_height_mm: DEFAULT_BAFFLE_HEIGHT_MM,
+            baffle_thickness_mm: DEFAULT_BAFFLE_THICKNESS_MM,
+            baffle_angle_deg: 0.0,
+            baffle_end_gap_mm: DEFAULT_BAFFLE_END_GAP_MM,
+            mesh_segments: DEFAULT_MESH_SEGMENTS,
         }
     }
 }
@@ -46,9 +203,19 @@ impl PanConfig {
     pub fn omega_rad_s(&self) -> f64 {
         self.speed_rpm * 2.0 * std::f64::consts::PI / 60.0
     }
-    /// Inner volume, m^3.
+    /// Inner volume of the exact cylinder, m^3.
     pub fn volume_m3(&self) -> f64 {
         std::f64::consts::PI * self.radius_m().powi(2) * self.length_m()
+    }
+    /// The wall model in force (see [`PanConfig::walls`]).
+    pub fn wall_model(&self) -> WallModel {
+        self.walls.unwrap_or(
+            if self.mesh_file.is_some() || self.baffles > 0 || self.end != EndShape::Flat {
+                WallModel::Mesh
+            } else {
+                WallModel::Exact
+            },
+        )
     }
 }
 

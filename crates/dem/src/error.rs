@@ -45,6 +45,18 @@ pub enum DemError {
         /// Pan length, mm.
         length_mm: f64,
     },
+    /// The pan's mesh could not be read or built, or is unusable.
+    #[error("the pan's mesh (`pan.mesh_file` or the pan's baffles and ends): {problem}")]
+    PanMesh {
+        /// What is wrong with it.
+        problem: pancoat_geometry::GeometryError,
+    },
+    /// The wall settings contradict each other.
+    #[error("{reason}")]
+    InvalidPanWalls {
+        /// What is wrong and the fix.
+        reason: String,
+    },
     /// Random insertion found no room for the remaining tablets.
     #[error("filling stopped with {placed} of {count} tablets placed: no free room found; use fewer tablets or a larger `pan`")]
     FillingStalled {
@@ -106,7 +118,7 @@ pub enum DemError {
     #[error("the bed's tablets differ from the config's (shape, clump or density); use the `[tablets]` and `materials.tablet.density_kg_m3` the bed was made with")]
     BedTabletsDiffer,
     /// A saved bed made in another pan.
-    #[error("the bed was made in a pan of {bed_radius_mm} x {bed_length_mm} mm but the config's is {radius_mm} x {length_mm} mm; use the bed's `pan.radius_mm` and `pan.length_mm`")]
+    #[error("the bed was made in a pan of {bed_radius_mm} x {bed_length_mm} mm but the config's is {radius_mm} x {length_mm} mm, or the walls differ (exact or mesh, its file, baffles, ends); use the bed's `[pan]` settings")]
     BedPanDiffers {
         /// The bed's pan radius, mm.
         bed_radius_mm: f64,

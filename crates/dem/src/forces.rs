@@ -8,6 +8,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::contact::{contact_force, effective_mass, effective_radius, ContactKinematics, PairLaw};
+use crate::mesh_contact::{carry_history_into, mesh_contact_kinematics, MeshContact};
 use crate::neighbour::ContactHistory;
 use crate::pan::{wall_overlap, Pan, Wall};
 use crate::state::{Spheres, Tablets};
@@ -40,6 +41,31 @@ pub struct WallHistory {
     pub low_end_shear_m: DVec3,
     /// With the end wall at `z = +L/2`, m.
     pub high_end_shear_m: DVec3,
+}
+
+/// The contacts a sphere keeps a history of with a mesh wall (a sphere in
+/// the corner of a baffle, the wall and an end touches three).
+pub const MESH_CONTACTS_KEPT: usize = 4;
+
+/// The tangential histories of one sphere with a mesh wall: one per
+/// contact of the last step, with its normal (world frame), so that the
+/// next step's contacts can take them over (see
+/// [`crate::mesh_contact::carry_history`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct MeshHistory {
+    /// Contacts recorded.
+    pub count: u8,
+    /// Their unit normals, towards the sphere.
+    pub normal: [DVec3; MESH_CONTACTS_KEPT],
+    /// Their shear displacements, m.
+    pub shear_m: [DVec3; MESH_CONTACTS_KEPT],
+}
+
+/// Scratch space of the mesh-wall kernel, one per work item.
+#[derive(Debug, Default)]
+pub struct MeshScratch {
+    found: Vec<MeshContact>,
+    kept: Vec<MeshContact>,
 }
 
 /// Velocity of tablet `t`'s material at world point `x`.
@@ -136,5 +162,90 @@ pub fn wall_contact(
         output.force += force;
         output.torque += (contact_point - tablets.position[t]).cross(force);
     }
+    output
+}
+
+/// The mesh wall of a step, as the mesh-wall kernel reads it.
+#[derive(Debug, Clone, Copy)]
+pub struct MeshWallStep<'a> {
+    /// The pan.
+    pub pan: &'a Pan,
+    /// Its mesh.
+    pub mesh: &'a crate::mesh_wall::MeshWall,
+    /// The pan's turn at this step.
+    pub turn: crate::pan::Turn,
+    /// The tablet-pan contact law.
+    pub law: &'a PairLaw,
+    /// The time step, s.
+    pub dt_s: f64,
+}
+
+/// The mesh wall's force on sphere `s`, updating its history: the contacts
+/// are found in the pan's frame (the centre turned back by the pan's angle)
+/// and turned into the world frame, each takes over the shear of the last
+/// step's contact with the nearest normal, and each gets the contact law of
+/// the exact walls (the wall infinitely heavy and large, its material moving
+/// at `omega z x x`).
+pub fn mesh_wall_contact(
+    s: usize,
+    history: &mut MeshHistory,
+    bodies: (&Spheres, &Tablets),
+    wall: &MeshWallStep,
+    scratch: &mut MeshScratch,
+) -> WallOutput {
+    let (mesh, turn, law, dt_s) = (wall.mesh, wall.turn, wall.law, wall.dt_s);
+    let (spheres, tablets) = bodies;
+    let centre = spheres.position[s];
+    let radius = spheres.radius[s];
+    let local = turn.to_pan_frame(centre);
+    mesh.contacts_into(local, radius, &mut scratch.found, &mut scratch.kept);
+    let contacts = &mut scratch.kept;
+    if contacts.is_empty() {
+        if history.count > 0 {
+            *history = MeshHistory::default();
+        }
+        return WallOutput::default();
+    }
+    for contact in contacts.iter_mut() {
+        contact.point = turn.to_world(contact.point);
+        contact.normal = turn.to_world(contact.normal);
+    }
+    let previous: [(DVec3, DVec3); MESH_CONTACTS_KEPT] =
+        std::array::from_fn(|k| (history.normal[k], history.shear_m[k]));
+    let kept = contacts.len().min(MESH_CONTACTS_KEPT);
+    let mut shear = [DVec3::ZERO; MESH_CONTACTS_KEPT];
+    carry_history_into(
+        &previous[..history.count as usize],
+        &contacts[..kept],
+        &mut shear[..kept],
+    );
+    let t = spheres.owner[s] as usize;
+    let (velocity, spin) = (
+        point_velocity(tablets, t, centre),
+        tablets.angular_velocity[t],
+    );
+    let mut output = WallOutput::default();
+    let mut next = MeshHistory::default();
+    for (k, contact) in contacts.iter().enumerate() {
+        let kinematics = mesh_contact_kinematics(
+            contact,
+            radius,
+            tablets.mass[t],
+            velocity,
+            spin,
+            wall.pan.omega_rad_s,
+        );
+        let mut spring = if k < kept { shear[k] } else { DVec3::ZERO };
+        let force = contact_force(law, &kinematics, &mut spring, dt_s);
+        let contact_point = centre - contact.normal * (radius - 0.5 * contact.overlap_m);
+        output.force += force;
+        output.torque += (contact_point - tablets.position[t]).cross(force);
+        if k < kept {
+            next.normal[k] = contact.normal;
+            next.shear_m[k] = spring;
+            next.count += 1;
+        }
+    }
+    *history = next;
     output
 }

@@ -21,6 +21,7 @@ pub mod forces;
 pub mod guard;
 pub mod material;
 pub mod mesh_contact;
+pub mod mesh_wall;
 pub mod neighbour;
 pub mod order;
 pub mod pan;
@@ -32,7 +33,10 @@ mod step;
 pub mod timestep;
 pub mod validate;
 
-pub use config::{DemConfig, MaterialsConfig, PanConfig, Preset, SettleConfig};
+pub use config::{
+    DemConfig, EndShape, MaterialsConfig, MeshAxis, MeshUnits, PanConfig, Preset, SettleConfig,
+    WallModel,
+};
 pub use contact::TangentialCap;
 pub use error::DemError;
 pub use material::{Material, PairCoefficients};

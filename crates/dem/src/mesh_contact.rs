@@ -111,22 +111,38 @@ pub fn sphere_mesh_contacts(
     triangles: &[WallTriangle],
     candidates: impl IntoIterator<Item = usize>,
 ) -> Vec<MeshContact> {
-    let mut found: Vec<MeshContact> = candidates
-        .into_iter()
-        .filter_map(|t| {
-            let (point, region) = closest_point(&triangles[t], centre);
-            let offset = centre - point;
-            let distance = offset.length();
-            let overlap_m = radius_m - distance;
-            (overlap_m > 0.0 && distance > 0.0).then(|| MeshContact {
-                triangle: t,
-                region,
-                point,
-                normal: offset / distance,
-                overlap_m,
-            })
+    let (mut found, mut kept) = (Vec::new(), Vec::new());
+    sphere_mesh_contacts_into(
+        centre, radius_m, triangles, candidates, &mut found, &mut kept,
+    );
+    kept
+}
+
+/// [`sphere_mesh_contacts`] into `kept`, with `found` as scratch (both
+/// cleared first), so that the force kernel allocates nothing per sphere.
+pub fn sphere_mesh_contacts_into(
+    centre: DVec3,
+    radius_m: f64,
+    triangles: &[WallTriangle],
+    candidates: impl IntoIterator<Item = usize>,
+    found: &mut Vec<MeshContact>,
+    kept: &mut Vec<MeshContact>,
+) {
+    found.clear();
+    kept.clear();
+    found.extend(candidates.into_iter().filter_map(|t| {
+        let (point, region) = closest_point(&triangles[t], centre);
+        let offset = centre - point;
+        let distance = offset.length();
+        let overlap_m = radius_m - distance;
+        (overlap_m > 0.0 && distance > 0.0).then(|| MeshContact {
+            triangle: t,
+            region,
+            point,
+            normal: offset / distance,
+            overlap_m,
         })
-        .collect();
+    }));
     found.sort_by(|x, y| {
         x.region
             .rank()
@@ -134,16 +150,14 @@ pub fn sphere_mesh_contacts(
             .then(y.overlap_m.total_cmp(&x.overlap_m))
             .then(x.triangle.cmp(&y.triangle))
     });
-    let mut kept: Vec<MeshContact> = Vec::with_capacity(found.len());
-    for contact in found {
+    for contact in found.iter() {
         let shadowed = kept
             .iter()
-            .any(|k| same_patch(k, &contact, triangles, radius_m));
+            .any(|k| same_patch(k, contact, triangles, radius_m));
         if !shadowed {
-            kept.push(contact);
+            kept.push(*contact);
         }
     }
-    kept
 }
 
 /// Points closer than this fraction of the radius are the same point.
@@ -154,16 +168,25 @@ pub const SAME_POINT_FRACTION: f64 = 1e-6;
 /// in single precision are flat to a few 1e-7 of their size).
 pub const SAME_PLANE_FRACTION: f64 = 1e-4;
 
+/// Contacts whose normals are closer than this angle's cosine (10 degrees)
+/// are one surface: the facets of a curved wall (a cylinder of 128 facets
+/// bends by 2.8 degrees at each edge, so a sphere in the shallow valley
+/// between two facets finds both faces), not a corner.
+pub const SAME_SURFACE_COS: f64 = 0.984_807_753_012_208;
+
 /// Whether `candidate` is `kept` again: its point on `kept`'s triangle, or
 /// in the plane that touches the sphere at `kept`'s point (the face's plane
 /// for a face contact; the flat patch's for an edge or vertex contact on a
-/// flat patch).
+/// flat patch), or its normal within [`SAME_SURFACE_COS`] of `kept`'s.
 fn same_patch(
     kept: &MeshContact,
     candidate: &MeshContact,
     triangles: &[WallTriangle],
     radius_m: f64,
 ) -> bool {
+    if kept.normal.dot(candidate.normal) >= SAME_SURFACE_COS {
+        return true;
+    }
     let (nearest, _) = closest_point(&triangles[kept.triangle], candidate.point);
     if (nearest - candidate.point).length() <= SAME_POINT_FRACTION * radius_m {
         return true;
@@ -211,31 +234,40 @@ pub fn mesh_contact_kinematics(
 /// across facets, or rolling round a convex edge, keeps its shear); a new
 /// contact without a match starts at zero.
 pub fn carry_history(previous: &[(DVec3, DVec3)], contacts: &[MeshContact]) -> Vec<DVec3> {
-    let mut used = vec![false; previous.len()];
-    contacts
-        .iter()
-        .map(|contact| {
-            let best = previous
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| !used[*k])
-                .map(|(k, (normal, _))| (k, normal.dot(contact.normal)))
-                .filter(|(_, cos)| *cos >= HISTORY_MATCH_COS)
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            let Some((k, _)) = best else {
-                return DVec3::ZERO;
-            };
-            used[k] = true;
-            let shear = previous[k].1;
-            let tangent = shear - shear.dot(contact.normal) * contact.normal;
-            let length = tangent.length();
-            if length > 0.0 {
-                tangent * (shear.length() / length)
-            } else {
-                DVec3::ZERO
-            }
-        })
-        .collect()
+    let mut carried = vec![DVec3::ZERO; contacts.len()];
+    carry_history_into(previous, contacts, &mut carried);
+    carried
+}
+
+/// [`carry_history`] into `carried` (one entry per contact, in order; at
+/// most 64 previous contacts are matched).
+pub fn carry_history_into(
+    previous: &[(DVec3, DVec3)],
+    contacts: &[MeshContact],
+    carried: &mut [DVec3],
+) {
+    let mut used = 0u64;
+    for (contact, out) in contacts.iter().zip(carried.iter_mut()) {
+        let best = previous
+            .iter()
+            .enumerate()
+            .take(64)
+            .filter(|(k, _)| used & (1 << k) == 0)
+            .map(|(k, (normal, _))| (k, normal.dot(contact.normal)))
+            .filter(|(_, cos)| *cos >= HISTORY_MATCH_COS)
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        *out = DVec3::ZERO;
+        let Some((k, _)) = best else {
+            continue;
+        };
+        used |= 1 << k;
+        let shear = previous[k].1;
+        let tangent = shear - shear.dot(contact.normal) * contact.normal;
+        let length = tangent.length();
+        if length > 0.0 {
+            *out = tangent * (shear.length() / length);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -255,12 +255,16 @@ impl NeighbourList {
         self.list_wall_spheres(spheres, tablet_count, pan);
     }
 
-    /// The spheres closer than the skin to a wall, and their CSR by tablet.
+    /// The spheres closer than the skin to a wall (with a mesh wall, which
+    /// moves past spheres at rest, every sphere: the kernel looks each up in
+    /// the mesh's grid at every step), and their CSR by tablet.
     fn list_wall_spheres(&mut self, spheres: &Spheres, tablet_count: usize, pan: &Pan) {
         self.wall_spheres.clear();
         let mut start = vec![0u32; tablet_count + 1];
+        let every_sphere = pan.mesh.is_some();
         for s in 0..spheres.len() {
-            if pan.wall_gap_m(spheres.position[s], spheres.radius[s]) < self.skin_m {
+            if every_sphere || pan.wall_gap_m(spheres.position[s], spheres.radius[s]) < self.skin_m
+            {
                 self.wall_spheres.push(s as u32);
                 start[spheres.owner[s] as usize + 1] += 1;
             }

@@ -234,6 +234,9 @@ impl Simulation {
         self.spheres = self.spheres.reordered(&spheres, &new_tablet);
         self.tablets = tablets;
         self.wall_history = permuted(&self.wall_history, &spheres);
+        if !self.mesh_history.is_empty() {
+            self.mesh_history = permuted(&self.mesh_history, &spheres);
+        }
         spheres
     }
 

@@ -1,35 +1,82 @@
-//! The pan: a horizontal cylinder along world z, centred on the origin,
-//! closed by flat end walls at `z = +-L/2`, rotating about +z. The wall's
-//! velocity at a contact point `x` is `omega z x x`; each sphere keeps one
-//! tangential history per wall (cylinder, low end, high end).
+//! The pan: a horizontal drum along world z, centred on the origin,
+//! rotating about +z. Its walls are the exact cylinder closed by flat end
+//! walls at `z = +-L/2` (each sphere keeps one tangential history per wall:
+//! cylinder, low end, high end), or a triangle mesh that turns with the pan
+//! ([`crate::mesh_wall`]; each sphere keeps a history per contact). The
+//! wall's velocity at a contact point `x` is `omega z x x` either way.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::config::PanConfig;
+use crate::config::{EndShape, PanConfig, WallModel};
+use crate::error::DemError;
+use crate::mesh_wall::{MeshWall, SharedMeshWall};
 
 /// The pan's geometry and current angular speed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Pan {
-    /// Inner radius, m.
+    /// Inner radius, m (of a mesh: its largest distance from the axis).
     pub radius_m: f64,
-    /// Inner length, m.
+    /// Inner length, m (of a mesh: its extent along the axis).
     pub length_m: f64,
     /// Angular speed about +z now, rad/s (0 while filling).
     pub omega_rad_s: f64,
     /// Angular speed once rotating, rad/s.
     pub target_omega_rad_s: f64,
+    /// How far the pan has turned since the run began, rad (the mesh
+    /// wall's frame is the world's turned by this about +z).
+    #[serde(default)]
+    pub angle_rad: f64,
+    /// The mesh wall, when the walls are a mesh.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<SharedMeshWall>,
 }
 
 impl Pan {
-    /// The pan of a config, at rest.
+    /// The pan of a config with exact walls, at rest.
     pub fn from_config(config: &PanConfig) -> Self {
         Pan {
             radius_m: config.radius_m(),
             length_m: config.length_m(),
             omega_rad_s: 0.0,
             target_omega_rad_s: config.omega_rad_s(),
+            angle_rad: 0.0,
+            mesh: None,
         }
+    }
+
+    /// The pan of a config, at rest, its mesh (if any) made or read (see
+    /// [`pan_mesh`]) and put in a grid for spheres up to `max_radius_m`.
+    pub fn with_walls(config: &PanConfig, max_radius_m: f64) -> Result<Self, DemError> {
+        let mut pan = Pan::from_config(config);
+        if let Some(mesh) = pan_mesh(config)? {
+            if config.mesh_file.is_some() {
+                let (rho, low, high) = mesh.envelope();
+                pan.radius_m = rho;
+                pan.length_m = 2.0 * low.abs().max(high.abs());
+            }
+            pan.mesh = Some(SharedMeshWall(std::sync::Arc::new(MeshWall::new(
+                mesh,
+                max_radius_m,
+            ))));
+        }
+        Ok(pan)
+    }
+
+    /// The mesh wall, if any.
+    pub fn mesh_wall(&self) -> Option<&MeshWall> {
+        self.mesh.as_ref().map(|m| &*m.0)
+    }
+
+    /// World point `x` in the mesh's frame (turned back by the pan's angle).
+    pub fn to_pan_frame(&self, x: DVec3) -> DVec3 {
+        self.turn().to_pan_frame(x)
+    }
+
+    /// The pan's turn now.
+    pub fn turn(&self) -> Turn {
+        let (sin, cos) = self.angle_rad.sin_cos();
+        Turn { sin, cos }
     }
 
     /// Velocity of the wall material at point `x`, m/s.
@@ -40,12 +87,15 @@ impl Pan {
     /// Whether a sphere of radius `r` at `centre` is wholly inside, with
     /// `margin_m` to spare.
     pub fn contains(&self, centre: DVec3, r: f64, margin_m: f64) -> bool {
+        if let Some(mesh) = self.mesh_wall() {
+            return mesh.contains(self.to_pan_frame(centre), r, margin_m);
+        }
         let rho = (centre.x * centre.x + centre.y * centre.y).sqrt();
         rho + r + margin_m <= self.radius_m && centre.z.abs() + r + margin_m <= 0.5 * self.length_m
     }
 
-    /// The smallest gap between a sphere (centre, radius) and the walls,
-    /// m (negative when it overlaps one).
+    /// The smallest gap between a sphere (centre, radius) and the exact
+    /// walls, m (negative when it overlaps one).
     pub fn wall_gap_m(&self, centre: DVec3, radius_m: f64) -> f64 {
         let rho = (centre.x * centre.x + centre.y * centre.y).sqrt();
         let half_length = 0.5 * self.length_m;
@@ -59,6 +109,35 @@ impl Pan {
     pub fn bounds(&self) -> (DVec3, DVec3) {
         let half = DVec3::new(self.radius_m, self.radius_m, 0.5 * self.length_m);
         (-half, half)
+    }
+}
+
+/// A turn about +z by the pan's angle, as its sine and cosine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turn {
+    /// Sine of the angle.
+    pub sin: f64,
+    /// Cosine of the angle.
+    pub cos: f64,
+}
+
+impl Turn {
+    /// World point or vector `x` in the pan's frame.
+    pub fn to_pan_frame(self, x: DVec3) -> DVec3 {
+        DVec3::new(
+            self.cos * x.x + self.sin * x.y,
+            -self.sin * x.x + self.cos * x.y,
+            x.z,
+        )
+    }
+
+    /// Pan-frame point or vector `v` in the world frame.
+    pub fn to_world(self, v: DVec3) -> DVec3 {
+        DVec3::new(
+            self.cos * v.x - self.sin * v.y,
+            self.sin * v.x + self.cos * v.y,
+            v.z,
+        )
     }
 }
 
@@ -108,4 +187,62 @@ pub fn wall_overlap(pan: &Pan, wall: Wall, centre: DVec3, radius_m: f64) -> Wall
             normal: DVec3::NEG_Z,
         },
     }
+}
+
+/// The pan mesh of a config in pancoat's frame (metres, axis +z, centre at
+/// the origin, normals towards the tablets), checked: read from
+/// `mesh_file`, or built from the radius, length, ends and baffles; `None`
+/// for exact walls. Errors name the key and the fix.
+pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanMesh>, DemError> {
+    use pancoat_geometry::pan::{Baffles, PanEnd, PanPlacement, PanShape};
+    if config.wall_model() == WallModel::Exact {
+        if config.baffles > 0 || config.end != EndShape::Flat || config.mesh_file.is_some() {
+            return Err(DemError::InvalidPanWalls {
+                reason: "`pan.walls = \"exact\"` is the plain cylinder; baffles, shaped ends and `mesh_file` need `walls = \"mesh\"` (or leave `walls` out)".into(),
+            });
+        }
+        return Ok(None);
+    }
+    if let Some(path) = &config.mesh_file {
+        let unit = config.mesh_units.metres();
+        let [x, y, z] = config.mesh_axis.0;
+        let options = pancoat_geometry::io::PanImport {
+            metres_per_unit: unit,
+            placement: PanPlacement {
+                axis: DVec3::new(x, y, z),
+                centre_m: config.mesh_centre.map(|c| DVec3::from_array(c) * unit),
+            },
+            flip_normals: config.mesh_flip_normals,
+        };
+        return pancoat_geometry::io::import_pan_mesh(path, options)
+            .map(Some)
+            .map_err(|problem| DemError::PanMesh { problem });
+    }
+    let end_depth_m = config.end_depth_mm * 1e-3;
+    let shape = PanShape {
+        radius_m: config.radius_m(),
+        length_m: config.length_m(),
+        end: match config.end {
+            EndShape::Flat => PanEnd::Flat,
+            EndShape::Conical => PanEnd::Conical {
+                depth_m: end_depth_m,
+            },
+            EndShape::Dished => PanEnd::Dished {
+                depth_m: end_depth_m,
+            },
+        },
+        baffles: (config.baffles > 0).then_some(Baffles {
+            count: config.baffles,
+            height_m: config.baffle_height_mm * 1e-3,
+            thickness_m: config.baffle_thickness_mm * 1e-3,
+            angle_deg: config.baffle_angle_deg,
+            end_gap_m: config.baffle_end_gap_mm * 1e-3,
+        }),
+    };
+    let mesh = shape
+        .mesh(config.mesh_segments)
+        .map_err(|problem| DemError::PanMesh { problem })?;
+    mesh.check("the built pan")
+        .map_err(|problem| DemError::PanMesh { problem })?;
+    Ok(Some(mesh))
 }

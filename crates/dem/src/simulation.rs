@@ -11,7 +11,7 @@ use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::contact::PairLaw;
 use crate::error::DemError;
 use crate::fill;
-use crate::forces::WallHistory;
+use crate::forces::{MeshHistory, WallHistory};
 use crate::material::{mix, Material};
 use crate::neighbour::NeighbourList;
 use crate::pan::{wall_overlap, Pan, Wall};
@@ -175,6 +175,10 @@ pub struct Simulation {
     pub internal_order: Vec<u32>,
     /// Sphere-wall contact history, one per sphere.
     pub wall_history: Vec<WallHistory>,
+    /// Sphere-mesh-wall contact history, one per sphere when the walls are
+    /// a mesh (empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub mesh_history: Vec<MeshHistory>,
     /// The pan.
     pub pan: Pan,
     /// Contact laws.
@@ -249,14 +253,29 @@ impl Simulation {
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
         let laws = ContactLaws::of(setup, setup.dem.stiffness());
+        let max_radius_m = setup
+            .shapes
+            .iter()
+            .map(ShapeTemplate::max_radius_m)
+            .fold(0.0, f64::max);
+        let pan = Pan::with_walls(&setup.pan, max_radius_m)?;
+        if pan.mesh_wall().is_some_and(|mesh| !mesh.has_room()) {
+            return Err(DemError::InvalidPanWalls {
+                reason: format!(
+                    "no tablet fits in the pan: no place inside its mesh is {:.2} mm clear of the walls (the largest sphere of the clump, with a margin); use a larger pan or smaller baffles",
+                    1e3 * crate::mesh_wall::REACH_PER_RADIUS * max_radius_m
+                ),
+            });
+        }
         Ok(Simulation {
             shapes: setup.shapes.clone(),
             tablets: Tablets::default(),
             spheres: Spheres::default(),
             neighbours: NeighbourList::new(skin_m(&setup.dem, &setup.shapes)),
             wall_history: Vec::new(),
+            mesh_history: Vec::new(),
             internal_order: Vec::new(),
-            pan: Pan::from_config(&setup.pan),
+            pan,
             laws,
             dt_s: setup.dem.time_step(),
             gravity_m_s2: setup.gravity_m_s2,
@@ -294,6 +313,10 @@ impl Simulation {
         let added = template.sphere_radii.len();
         self.wall_history
             .extend(std::iter::repeat_n(WallHistory::default(), added));
+        if self.pan.mesh.is_some() {
+            self.mesh_history
+                .extend(std::iter::repeat_n(MeshHistory::default(), added));
+        }
     }
 
     /// The pose of tablet `t`'s MESH frame (what the coating uses).
@@ -365,11 +388,8 @@ impl Simulation {
             }
         }
         for k in 0..s.len() {
-            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
-                let overlap = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m;
-                if overlap > 0.0 {
-                    energy += hertz(&self.laws.tablet_pan, s.radius[k], overlap);
-                }
+            for overlap in self.wall_overlaps(k) {
+                energy += hertz(&self.laws.tablet_pan, s.radius[k], overlap);
             }
         }
         energy
@@ -418,14 +438,26 @@ impl Simulation {
             }
         }
         for k in 0..s.len() {
-            for wall in [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd] {
-                let overlap = wall_overlap(&self.pan, wall, s.position[k], s.radius[k]).overlap_m;
-                if overlap > 0.0 {
-                    add(overlap / s.radius[k], k);
-                }
+            for overlap in self.wall_overlaps(k) {
+                add(overlap / s.radius[k], k);
             }
         }
         found
+    }
+
+    /// The overlaps of sphere `k`'s contacts with the walls now, m.
+    fn wall_overlaps(&self, k: usize) -> Vec<f64> {
+        let (centre, radius) = (self.spheres.position[k], self.spheres.radius[k]);
+        if let Some(mesh) = self.pan.mesh_wall() {
+            let (mut found, mut kept) = (Vec::new(), Vec::new());
+            mesh.contacts_into(self.pan.to_pan_frame(centre), radius, &mut found, &mut kept);
+            return kept.iter().map(|c| c.overlap_m).collect();
+        }
+        [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd]
+            .into_iter()
+            .map(|wall| wall_overlap(&self.pan, wall, centre, radius).overlap_m)
+            .filter(|&overlap| overlap > 0.0)
+            .collect()
     }
 
     /// Whether every sphere is inside the pan (up to `tolerance_m`).

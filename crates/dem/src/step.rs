@@ -27,11 +27,11 @@ use rayon::prelude::*;
 
 use crate::contact::PairLaw;
 use crate::forces::{
-    pair_touches, touching_pair_contact, wall_contact, PairOutput, WallHistory, WallOutput,
+    mesh_wall_contact, pair_touches, touching_pair_contact, wall_contact, MeshScratch,
+    MeshWallStep, PairOutput, WallHistory, WallOutput,
 };
 use crate::neighbour::ContactHistory;
 use crate::neighbour::NeighbourList;
-use crate::pan::Pan;
 use crate::rigid;
 use crate::scratch::{StepScratch, PAIRS_PER_CHUNK};
 use crate::simulation::Simulation;
@@ -93,6 +93,7 @@ impl Simulation {
                     loads = Loads::Stored;
                 }
                 let moved = self.tablet_pass(loads);
+                self.pan.angle_rad += self.pan.omega_rad_s * self.dt_s;
                 if moved
                     || !self
                         .neighbours
@@ -249,7 +250,7 @@ impl Simulation {
             chunk_start,
             walls: wall_records,
         } = &mut self.scratch;
-        let wall_history = &mut self.wall_history;
+        let (wall_history, mesh_history) = (&mut self.wall_history, &mut self.mesh_history);
         let bodies = Bodies { spheres, tablets };
         rayon::join(
             || {
@@ -269,12 +270,34 @@ impl Simulation {
             },
             || {
                 let law = &laws.tablet_pan;
-                let walls = WallCandidates {
-                    spheres: wall_spheres,
-                    history: wall_history,
-                    records: wall_records,
-                };
-                wall_forces(walls, bodies, pan, law, dt_s);
+                if let Some(mesh) = pan.mesh_wall() {
+                    let walls = WallCandidates {
+                        spheres: wall_spheres,
+                        history: mesh_history,
+                        records: wall_records,
+                    };
+                    let wall = MeshWallStep {
+                        pan,
+                        mesh,
+                        turn: pan.turn(),
+                        law,
+                        dt_s,
+                    };
+                    wall_forces(walls, |s, history, scratch: &mut MeshScratch| {
+                        let bodies = (bodies.spheres, bodies.tablets);
+                        mesh_wall_contact(s, history, bodies, &wall, scratch)
+                    });
+                } else {
+                    let walls = WallCandidates {
+                        spheres: wall_spheres,
+                        history: wall_history,
+                        records: wall_records,
+                    };
+                    wall_forces(walls, |s, history, _: &mut ()| {
+                        let (spheres, tablets) = (bodies.spheres, bodies.tablets);
+                        wall_contact(s, history, spheres, tablets, pan, law, dt_s)
+                    });
+                }
             },
         );
     }
@@ -648,18 +671,22 @@ fn add_to_record(records: &mut [PairOutput], tablet_pair: u32, first: usize, out
 }
 
 /// The wall candidates and where the wall kernel writes.
-struct WallCandidates<'a> {
+struct WallCandidates<'a, H> {
     /// Candidate spheres, ascending.
     spheres: &'a [u32],
     /// Wall histories of all spheres.
-    history: &'a mut [WallHistory],
+    history: &'a mut [H],
     /// One record per candidate.
     records: &'a mut Vec<WallOutput>,
 }
 
-/// The walls' force and torque on every candidate sphere, updating its
+/// The walls' force and torque on every candidate sphere by `kernel`
+/// (sphere, its history, scratch of the work item), updating its
 /// histories; the work is split by runs of spheres.
-fn wall_forces(walls: WallCandidates, bodies: Bodies, pan: &Pan, law: &PairLaw, dt_s: f64) {
+fn wall_forces<H: Send, S: Default>(
+    walls: WallCandidates<H>,
+    kernel: impl Fn(usize, &mut H, &mut S) -> WallOutput + Sync,
+) {
     walls
         .records
         .resize(walls.spheres.len(), WallOutput::default());
@@ -676,11 +703,10 @@ fn wall_forces(walls: WallCandidates, bodies: Bodies, pan: &Pan, law: &PairLaw, 
     }
     work.into_par_iter()
         .for_each(|(first, history, candidates, records)| {
+            let mut scratch = S::default();
             for (&s, record) in candidates.iter().zip(records) {
                 let s = s as usize;
-                let (spheres, tablets) = (bodies.spheres, bodies.tablets);
-                *record =
-                    wall_contact(s, &mut history[s - first], spheres, tablets, pan, law, dt_s);
+                *record = kernel(s, &mut history[s - first], &mut scratch);
             }
         });
 }

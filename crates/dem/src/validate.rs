@@ -44,7 +44,62 @@ fn check_pan(pan: &PanConfig) -> Result<(), DemError> {
         -1e4,
         1e4,
         "a finite speed within +-10000 rpm",
-    )
+    )?;
+    check_built_mesh(pan)
+}
+
+/// The settings of a built pan mesh, named as in the config.
+fn check_built_mesh(pan: &PanConfig) -> Result<(), DemError> {
+    let segments = pan.mesh_segments as f64;
+    in_range("pan.mesh_segments", segments, 8.0, 4096.0, "8 to 4096")?;
+    if pan.end != crate::config::EndShape::Flat {
+        let allowed = format!("above 0 and at most the radius, {} mm", pan.radius_mm);
+        if !(pan.end_depth_mm > 0.0 && pan.end_depth_mm <= pan.radius_mm) {
+            return Err(invalid("pan.end_depth_mm", pan.end_depth_mm, &allowed));
+        }
+    }
+    if pan.baffles == 0 {
+        return Ok(());
+    }
+    in_range("pan.baffles", pan.baffles as f64, 1.0, 64.0, "0 to 64")?;
+    let tallest = 0.8 * pan.radius_mm;
+    if !(pan.baffle_height_mm > 0.0 && pan.baffle_height_mm < tallest) {
+        let allowed = format!("above 0 and below 0.8 of the radius ({tallest} mm)");
+        return Err(invalid(
+            "pan.baffle_height_mm",
+            pan.baffle_height_mm,
+            &allowed,
+        ));
+    }
+    let spacing_mm =
+        std::f64::consts::TAU * (pan.radius_mm - pan.baffle_height_mm) / pan.baffles as f64;
+    if !(pan.baffle_thickness_mm > 0.0 && pan.baffle_thickness_mm < 0.5 * spacing_mm) {
+        let allowed = format!(
+            "above 0 and below half the baffles' spacing at their tips ({:.2} mm)",
+            0.5 * spacing_mm
+        );
+        return Err(invalid(
+            "pan.baffle_thickness_mm",
+            pan.baffle_thickness_mm,
+            &allowed,
+        ));
+    }
+    in_range(
+        "pan.baffle_angle_deg",
+        pan.baffle_angle_deg,
+        0.0,
+        60.0,
+        "0 to 60 degrees",
+    )?;
+    let gap = pan.baffle_end_gap_mm;
+    if !(gap >= 0.0 && 2.0 * gap < pan.length_mm) {
+        return Err(invalid(
+            "pan.baffle_end_gap_mm",
+            gap,
+            "0 or more, and less than half the length",
+        ));
+    }
+    Ok(())
 }
 
 fn check_material(name: &str, material: &Material) -> Result<(), DemError> {
@@ -152,8 +207,8 @@ fn check_dem(dem: &DemConfig) -> Result<(), DemError> {
 }
 
 /// How many tablets of this volume the pan holds.
-pub fn capacity(pan: &PanConfig, tablet_volume_m3: f64) -> usize {
-    (MAX_SOLID_FRACTION * pan.volume_m3() / tablet_volume_m3).floor() as usize
+pub fn capacity(pan_volume_m3: f64, tablet_volume_m3: f64) -> usize {
+    (MAX_SOLID_FRACTION * pan_volume_m3 / tablet_volume_m3).floor() as usize
 }
 
 fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
@@ -169,7 +224,11 @@ fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
         })
         .sum();
     let mean_volume = volume / setup.tablet_shapes.len().max(1) as f64;
-    let max = capacity(setup.pan, mean_volume);
+    let pan_volume_m3 = match crate::pan::pan_mesh(setup.pan)? {
+        Some(mesh) => mesh.tablet_space_volume_m3(),
+        None => setup.pan.volume_m3(),
+    };
+    let max = capacity(pan_volume_m3, mean_volume);
     if setup.tablet_shapes.len() > max {
         return Err(DemError::TooManyTablets {
             count: setup.tablet_shapes.len(),
@@ -195,7 +254,13 @@ fn check_shapes(setup: &SetupParts<'_>) -> Result<(), DemError> {
             shapes: setup.shapes.len(),
         });
     }
-    let smallest_pan_mm = (2.0 * setup.pan.radius_mm).min(setup.pan.length_mm);
+    let smallest_pan_mm = match crate::pan::pan_mesh(setup.pan)? {
+        Some(mesh) if setup.pan.mesh_file.is_some() => {
+            let (rho, low, high) = mesh.envelope();
+            (2e3 * rho).min(1e3 * (high - low))
+        }
+        _ => (2.0 * setup.pan.radius_mm).min(setup.pan.length_mm),
+    };
     for shape in setup.shapes {
         let size_mm = 2e3 * shape.bounding_radius_m;
         if size_mm >= smallest_pan_mm {

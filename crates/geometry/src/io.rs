@@ -94,6 +94,65 @@ pub fn import_mesh(path: &Path, options: ImportOptions) -> Result<TabletMesh, Ge
     Ok(mesh)
 }
 
+/// How a pan mesh file is read: its unit, where its axis lies, and
+/// whether its normals must be reversed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PanImport {
+    /// Metres per file unit.
+    pub metres_per_unit: f64,
+    /// The axis and centre (see [`crate::pan::PanPlacement`]; the centre in
+    /// metres).
+    pub placement: crate::pan::PanPlacement,
+    /// Reverse every triangle (for files whose normals face away from the
+    /// tablets).
+    pub flip_normals: bool,
+}
+
+/// Reads a pan from an `.stl` (ASCII or binary) or `.obj` file, welds
+/// coincident vertices, places it in pancoat's frame (axis +z, centre at the
+/// origin) and checks it (see [`crate::pan::PanMesh::check`]).
+pub fn import_pan_mesh(
+    path: &Path,
+    options: PanImport,
+) -> Result<crate::pan::PanMesh, GeometryError> {
+    let name = path.display().to_string();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let (vertices, triangles) = match extension.as_str() {
+        "stl" => read_stl(path)?,
+        "obj" => read_obj(path)?,
+        _ => {
+            return Err(GeometryError::UnknownFormat {
+                path: name,
+                hint: "use a .stl or .obj file for `pan.mesh_file`".into(),
+            })
+        }
+    };
+    let vertices: Vec<DVec3> = vertices
+        .into_iter()
+        .map(|v| v * options.metres_per_unit)
+        .collect();
+    let extent = bounds_extent(&vertices);
+    let (vertices, mut triangles) = weld_vertices(&vertices, &triangles, extent * 1e-9);
+    if options.flip_normals {
+        for t in &mut triangles {
+            t.swap(1, 2);
+        }
+    }
+    let count = triangles.len();
+    let mesh = crate::pan::PanMesh {
+        vertices,
+        triangles,
+        parts: std::iter::once(0..count).collect(),
+    }
+    .placed(options.placement)?;
+    mesh.check(&name)?;
+    Ok(mesh)
+}
+
 fn bounds_extent(vertices: &[DVec3]) -> f64 {
     let lo = vertices
         .iter()

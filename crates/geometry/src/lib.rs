@@ -77,6 +77,14 @@ pub enum GeometryError {
         /// The signed volume found.
         volume_m3: f64,
     },
+    /// A pan's normals face away from the tablets.
+    #[error("{source_name}: the pan's normals point away from the tablets (the space they face into has volume {volume_m3:e} m^3); reverse the triangles' winding (or set `pan.mesh_flip_normals = true`)")]
+    PanInsideOut {
+        /// The mesh's file or name.
+        source_name: String,
+        /// The volume of the space the normals face into.
+        volume_m3: f64,
+    },
     /// The mesh's indices or coordinates are unusable.
     #[error("{source_name}: invalid mesh: {reason}")]
     InvalidMesh {

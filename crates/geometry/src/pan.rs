@@ -338,3 +338,168 @@ fn add_baffle(mesh: &mut PanMesh, pan: &PanShape, baffles: &Baffles, angle: f64)
         }
     }
 }
+
+/// A pan mesh read from a file and made ready for pancoat's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PanPlacement {
+    /// The pan's axis in the file's frame (turned onto +z); it need not be
+    /// a unit vector.
+    pub axis: DVec3,
+    /// A point of the axis at the pan's middle, in metres in the file's
+    /// frame (moved to the origin); `None`: the centre of the mesh's
+    /// bounding box.
+    pub centre_m: Option<DVec3>,
+}
+
+impl PanMesh {
+    /// Every triangle's corners, m.
+    pub fn corners(&self, t: usize) -> [DVec3; 3] {
+        self.triangles[t].map(|i| self.vertices[i as usize])
+    }
+
+    /// The volume the tablets can fill: the space the normals face into,
+    /// m^3 (minus the sum of the signed volumes of all parts; positive for
+    /// a pan whose normals point towards the tablets).
+    pub fn tablet_space_volume_m3(&self) -> f64 {
+        -(0..self.triangles.len())
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum::<f64>()
+    }
+
+    /// The generalised winding number of the surface about `p` with the
+    /// normals taken as outward (the solid angle of every triangle seen
+    /// from `p`, Van Oosterom and Strackee's formula, over 4 pi): -1 in the
+    /// tablets' space (normals face into it), 0 outside the pan and inside
+    /// a baffle.
+    pub fn winding_number(&self, p: DVec3) -> f64 {
+        let mut solid_angle = 0.0;
+        for t in 0..self.triangles.len() {
+            let [a, b, c] = self.corners(t).map(|v| v - p);
+            let (la, lb, lc) = (a.length(), b.length(), c.length());
+            let numerator = a.dot(b.cross(c));
+            let denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+            solid_angle += 2.0 * numerator.atan2(denominator);
+        }
+        solid_angle / (2.0 * TAU)
+    }
+
+    /// Whether `p` is in the space the tablets can fill (see
+    /// [`PanMesh::winding_number`]).
+    pub fn in_tablet_space(&self, p: DVec3) -> bool {
+        self.winding_number(p) < -0.5
+    }
+
+    /// The largest distance of a vertex from the z axis, and the lowest
+    /// and highest z, m.
+    pub fn envelope(&self) -> (f64, f64, f64) {
+        self.vertices.iter().fold(
+            (0.0, f64::INFINITY, f64::NEG_INFINITY),
+            |(rho, low, high), v| (rho.max(v.truncate().length()), low.min(v.z), high.max(v.z)),
+        )
+    }
+
+    /// Where the plane `z = z_m` cuts the surface: one segment (two points,
+    /// m) per triangle it crosses.
+    pub fn section(&self, z_m: f64) -> Vec<[DVec3; 2]> {
+        let mut segments = Vec::new();
+        for t in 0..self.triangles.len() {
+            let corners = self.corners(t);
+            let mut cut = Vec::with_capacity(2);
+            for k in 0..3 {
+                let (a, b) = (corners[k], corners[(k + 1) % 3]);
+                let (da, db) = (a.z - z_m, b.z - z_m);
+                if (da < 0.0) != (db < 0.0) {
+                    cut.push(a + (b - a) * (da / (da - db)));
+                }
+            }
+            if let [p, q] = cut[..] {
+                segments.push([p, q]);
+            }
+        }
+        segments
+    }
+
+    /// The mesh turned so that `placement.axis` lies along +z and moved so
+    /// that its centre is at the origin (pancoat's frame).
+    pub fn placed(mut self, placement: PanPlacement) -> Result<PanMesh, GeometryError> {
+        let axis = placement
+            .axis
+            .try_normalize()
+            .ok_or(GeometryError::InvalidParameter {
+                name: "pan.mesh_axis".into(),
+                value: placement.axis.length(),
+                allowed: "a non-zero vector along the pan's axis, e.g. [1, 0, 0]".into(),
+            })?;
+        let centre = placement.centre_m.unwrap_or_else(|| {
+            let (low, high) = self.vertices.iter().fold(
+                (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+                |(low, high), v| (low.min(*v), high.max(*v)),
+            );
+            0.5 * (low + high)
+        });
+        let turn = DQuat::from_rotation_arc(axis, DVec3::Z);
+        for v in &mut self.vertices {
+            *v = turn * (*v - centre);
+        }
+        Ok(self)
+    }
+
+    /// Checks that the pan can hold tablets: every coordinate finite, no
+    /// triangle repeating a vertex, every edge shared by exactly two
+    /// triangles that run along it in opposite directions (closed, manifold
+    /// and consistently wound), and the normals facing into a space of
+    /// positive volume. `source` names the mesh in errors, which say what
+    /// to fix.
+    pub fn check(&self, source: &str) -> Result<(), GeometryError> {
+        let invalid = |reason: String| GeometryError::InvalidMesh {
+            source_name: source.to_string(),
+            reason,
+        };
+        if self.triangles.is_empty() {
+            return Err(invalid("the mesh has no triangles".into()));
+        }
+        if let Some(v) = self.vertices.iter().position(|v| !v.is_finite()) {
+            return Err(invalid(format!("vertex {v} has a non-finite coordinate")));
+        }
+        let mut directed: std::collections::HashMap<(u32, u32), usize> =
+            std::collections::HashMap::with_capacity(3 * self.triangles.len());
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if tri.iter().any(|&i| i as usize >= self.vertices.len()) {
+                return Err(invalid(format!("triangle {t} refers to a missing vertex")));
+            }
+            for k in 0..3 {
+                let edge = (tri[k], tri[(k + 1) % 3]);
+                if let Some(first) = directed.insert(edge, t) {
+                    return Err(GeometryError::InconsistentOrientation {
+                        source_name: source.to_string(),
+                        triangle: t,
+                        other: first,
+                    });
+                }
+            }
+        }
+        let open: Vec<usize> = directed
+            .iter()
+            .filter(|((a, b), _)| !directed.contains_key(&(*b, *a)))
+            .map(|(_, &t)| t)
+            .collect();
+        if let Some(&example_triangle) = open.iter().min() {
+            return Err(GeometryError::NotWatertight {
+                source_name: source.to_string(),
+                open_edges: open.len(),
+                example_triangle,
+            });
+        }
+        let volume_m3 = self.tablet_space_volume_m3();
+        if volume_m3.is_nan() || volume_m3 <= 0.0 {
+            return Err(GeometryError::PanInsideOut {
+                source_name: source.to_string(),
+                volume_m3,
+            });
+        }
+        Ok(())
+    }
+}

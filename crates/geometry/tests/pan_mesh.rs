@@ -161,3 +161,134 @@ fn impossible_pans_are_refused_by_name() {
         .contains("end depth"));
     assert!(study_pan().mesh(4).is_err());
 }
+
+fn baffled() -> PanMesh {
+    PanShape {
+        baffles: Some(Baffles {
+            count: 3,
+            height_m: 0.008,
+            thickness_m: 0.002,
+            angle_deg: 0.0,
+            end_gap_m: 0.002,
+        }),
+        ..study_pan()
+    }
+    .mesh(64)
+    .expect("meshes")
+}
+
+#[test]
+fn built_pans_pass_the_check_and_broken_ones_are_named() {
+    let good = baffled();
+    good.check("good").expect("a built pan is sound");
+    // The tablets' space: the drum less the baffles' parts inside it.
+    let drum = -good.signed_volume(0);
+    assert!(good.tablet_space_volume_m3() < drum);
+    // A hole: one triangle gone.
+    let mut open = good.clone();
+    open.triangles.remove(10);
+    let message = open.check("open.stl").expect_err("open").to_string();
+    assert!(
+        message.contains("open.stl") && message.contains("not watertight"),
+        "{message}"
+    );
+    // One triangle wound the other way.
+    let mut flipped_one = good.clone();
+    flipped_one.triangles[5].swap(1, 2);
+    let message = flipped_one
+        .check("mixed.stl")
+        .expect_err("inconsistent")
+        .to_string();
+    assert!(message.contains("wound inconsistently"), "{message}");
+    // Every normal away from the tablets.
+    let mut inverted = good.clone();
+    for t in &mut inverted.triangles {
+        t.swap(1, 2);
+    }
+    let message = inverted
+        .check("inside-out.stl")
+        .expect_err("inverted")
+        .to_string();
+    assert!(
+        message.contains("point away from the tablets") && message.contains("mesh_flip_normals"),
+        "{message}"
+    );
+    // A third triangle on an edge (non-manifold).
+    let mut fin = good.clone();
+    let [a, b, _] = fin.triangles[0];
+    fin.vertices.push(glam::DVec3::new(0.0, 0.0, 0.5));
+    let tip = (fin.vertices.len() - 1) as u32;
+    fin.triangles.push([a, b, tip]);
+    let message = fin.check("fin.stl").expect_err("non-manifold").to_string();
+    assert!(message.contains("fin.stl"), "{message}");
+}
+
+#[test]
+fn a_pan_read_from_a_file_lands_on_pancoats_axis() {
+    use pancoat_geometry::io::{import_pan_mesh, write_pan_stl, PanImport};
+    use pancoat_geometry::pan::PanPlacement;
+    let mesh = baffled();
+    let dir = std::env::temp_dir().join(format!("pancoat-pan-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // The pan as CAD would give it: in mm, axis along x, centred at (10, 0, 0) mm.
+    let mut cad = mesh.clone();
+    for v in &mut cad.vertices {
+        *v = glam::DVec3::new(v.z + 0.010, v.x, v.y);
+    }
+    let path = dir.join("pan.stl");
+    write_pan_stl(&cad, &path, 1e3).expect("writes");
+    let options = PanImport {
+        metres_per_unit: 1e-3,
+        placement: PanPlacement {
+            axis: glam::DVec3::X,
+            centre_m: None,
+        },
+        flip_normals: false,
+    };
+    let read = import_pan_mesh(&path, options).expect("reads");
+    assert_eq!(read.triangles.len(), mesh.triangles.len());
+    let (rho, low, high) = read.envelope();
+    let (rho0, low0, high0) = mesh.envelope();
+    // The baffles sink 1 mm into the wall: the bounding box is not centred
+    // on the axis across it, but along it.
+    assert!((high - low - (high0 - low0)).abs() < 1e-6, "{low} {high}");
+    assert!((low + high).abs() < 1e-6);
+    assert!((read.tablet_space_volume_m3() / mesh.tablet_space_volume_m3() - 1.0).abs() < 1e-5);
+    assert!(rho > 0.9 * rho0);
+    // Flipped on reading, the same file is refused as inside out.
+    let flipped = PanImport {
+        flip_normals: true,
+        ..options
+    };
+    let message = import_pan_mesh(&path, flipped)
+        .expect_err("inside out")
+        .to_string();
+    assert!(
+        message.contains("pan.stl") && message.contains("away from the tablets"),
+        "{message}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_section_of_a_baffled_pan_outlines_the_drum_and_each_baffle() {
+    let mesh = baffled();
+    let segments = mesh.section(0.01);
+    // The drum's circle: 64 chords, each cut as two pieces (a facet is two
+    // triangles), within the chords' sag R (1 - cos(pi / 64)) = 43 um of the
+    // circle; each baffle cut across: its sides.
+    let on_circle = |p: &glam::DVec3| (p.truncate().length() - 0.0358).abs() < 5e-5;
+    let drum = segments
+        .iter()
+        .filter(|[p, q]| on_circle(p) && on_circle(q))
+        .count();
+    assert!(drum >= 2 * 64, "{drum} pieces of the drum");
+    let inside = segments
+        .iter()
+        .filter(|[p, q]| p.truncate().length() < 0.035 || q.truncate().length() < 0.035)
+        .count();
+    assert!(inside >= 3 * 3, "{inside} segments of the baffles");
+    assert!(segments
+        .iter()
+        .all(|[p, q]| (p.z - 0.01).abs() < 1e-12 && (q.z - 0.01).abs() < 1e-12));
+}

@@ -87,6 +87,7 @@ impl StudyConfig {
         for file in [
             &mut config.tablets.mesh_file,
             &mut config.tablets.clump_file,
+            &mut config.pan.mesh_file,
         ]
         .into_iter()
         .flatten()
@@ -108,13 +109,23 @@ impl StudyConfig {
         format!("{hash:016x}")
     }
 
-    /// The pan as recorded in trajectories (SI units).
+    /// The pan as recorded in trajectories (SI units; a pan read from
+    /// `pan.mesh_file` by its mesh's radius and length, see
+    /// [`pancoat_dem::pan::Pan::with_walls`]).
     pub fn pan_record(&self) -> PanRecord {
-        PanRecord {
+        let mut record = PanRecord {
             radius_m: self.pan.radius_m(),
             length_m: self.pan.length_m(),
             speed_rpm: self.pan.speed_rpm,
+        };
+        if self.pan.mesh_file.is_some() {
+            if let Ok(Some(mesh)) = pancoat_dem::pan::pan_mesh(&self.pan) {
+                let (rho, low, high) = mesh.envelope();
+                record.radius_m = rho;
+                record.length_m = 2.0 * low.abs().max(high.abs());
+            }
         }
+        record
     }
 
     /// The config with the command line's overrides applied.

@@ -362,3 +362,105 @@ fn pan_build_writes_a_binary_stl_of_the_drum_and_its_baffles() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The end points of the pieces of the pan's outline in the report's first
+/// drawing of the bed in the pan, mm.
+fn pan_outline_points(html: &str) -> Vec<(f64, f64)> {
+    let group = html
+        .split("<g class=\"pan\"")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no drawing of the pan"));
+    let path = group
+        .split("<path d=\"")
+        .nth(1)
+        .and_then(|p| p.split('"').next())
+        .unwrap_or("");
+    path.split(['M', 'L'])
+        .filter(|s| !s.is_empty())
+        .map(|point| {
+            let mut xy = point
+                .split(' ')
+                .map(|v| v.parse::<f64>().expect("a number"));
+            (xy.next().expect("x"), xy.next().expect("y"))
+        })
+        .collect()
+}
+
+#[test]
+fn a_baffled_pan_runs_and_its_report_draws_the_baffles() {
+    let dir = temp("baffled");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let config = dir.join("baffled.toml");
+    std::fs::write(
+        &config,
+        "[tablets]\ncount = 60\n[pan]\nbaffles = 4\nmesh_segments = 64\n[dem]\nduration_s = 0.3\n",
+    )
+    .expect("config");
+    let out = dir.join("out");
+    let output = pancoat(&[
+        "run",
+        config.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--quiet",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).expect("html");
+    assert!(html.contains("The bed in the pan"));
+    let points = pan_outline_points(&html);
+    // The drum's circle (radius 35.8 mm) and the baffles reaching in to
+    // 27.8 mm: points at both radii.
+    let radius = |&(x, y): &(f64, f64)| x.hypot(y);
+    assert!(
+        points.iter().any(|p| (radius(p) - 35.8).abs() < 0.2),
+        "no wall"
+    );
+    let tips = points
+        .iter()
+        .filter(|p| (radius(p) - 27.8).abs() < 0.2)
+        .count();
+    assert!(tips >= 4 * 2, "{tips} points at the baffles' tips");
+
+    // The same pan from a file (built by `pancoat pan build`, turned to
+    // stand along y, in mm), read with its axis given.
+    let stl = dir.join("pan.stl");
+    let build = pancoat(&[
+        "pan",
+        "build",
+        "--baffles",
+        "3",
+        "--segments",
+        "48",
+        "--out",
+        stl.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        build.status.success(),
+        "{}",
+        String::from_utf8_lossy(&build.stderr)
+    );
+    let from_file = dir.join("from_file.toml");
+    std::fs::write(
+        &from_file,
+        "[tablets]\ncount = 40\n[pan]\nmesh_file = \"pan.stl\"\nmesh_units = \"mm\"\n[dem]\nduration_s = 0.1\n",
+    )
+    .expect("config");
+    let simulated = dir.join("simulated");
+    let output = pancoat(&[
+        "simulate",
+        from_file.to_str().expect("utf-8"),
+        "--out",
+        simulated.to_str().expect("utf-8"),
+        "--quiet",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(simulated.join("trajectory.pctraj").exists());
+}

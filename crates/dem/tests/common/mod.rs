@@ -23,6 +23,7 @@ pub fn empty_simulation(shape: ShapeTemplate, materials: MaterialsConfig, dt_s: 
         radius_mm: 1000.0,
         length_mm: 2000.0,
         speed_rpm: 0.0,
+        ..PanConfig::default()
     };
     let mut setup = SimulationSetup::single_shape(shape, 0, pan, materials, dem, 7);
     setup.gravity_m_s2 = DVec3::ZERO;

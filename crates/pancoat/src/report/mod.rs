@@ -113,6 +113,41 @@ impl ShapeRow {
     }
 }
 
+/// The pan's cross-section at mid-length, as the report draws it.
+#[derive(Debug, Clone)]
+pub struct PanSection {
+    /// The walls' outline at `z = 0` in the pan's own frame (pieces, m),
+    /// or empty for the exact cylinder (drawn as its circle).
+    pub outline_m: Vec<[glam::DVec2; 2]>,
+    /// Radius of the exact cylinder (or of the mesh's envelope), m.
+    pub radius_m: f64,
+    /// Angular speed while rotating, rad/s (the pan's frame has turned by
+    /// this times the time since the start of rotation).
+    pub omega_rad_s: f64,
+}
+
+impl PanSection {
+    /// The section of a pan's walls (mesh or exact) at `z = 0`.
+    pub fn of(
+        pan: &pancoat_dem::PanConfig,
+        record: &pancoat_trajectory::PanRecord,
+    ) -> Result<Self> {
+        let outline_m = match pancoat_dem::pan::pan_mesh(pan)? {
+            Some(mesh) => mesh
+                .section(0.0)
+                .into_iter()
+                .map(|[p, q]| [p.truncate(), q.truncate()])
+                .collect(),
+            None => Vec::new(),
+        };
+        Ok(PanSection {
+            outline_m,
+            radius_m: record.radius_m,
+            omega_rad_s: pan.omega_rad_s(),
+        })
+    }
+}
+
 /// Everything the report shows.
 #[derive(Debug)]
 pub struct ReportInput<'a> {
@@ -122,6 +157,9 @@ pub struct ReportInput<'a> {
     pub tablet: &'a Tablet,
     /// Bed snapshots at a few times.
     pub snapshots: &'a [BedSnapshot],
+    /// The pan's walls, to draw the bed in them (`None`: not known, e.g.
+    /// a trajectory from another code).
+    pub pan: Option<&'a PanSection>,
 }
 
 /// Writes `results.json` and `report.html` into `dir`.

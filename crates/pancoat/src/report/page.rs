@@ -13,7 +13,7 @@ use super::charts::{
     rsd_comparison, rsd_surface, sample_ratio_over_samples, tablet_histograms,
 };
 use super::figure::escape;
-use super::pictures::{average_tablet_figure, bed_figure, tablet_figure};
+use super::pictures::{average_tablet_figure, bed_figure, pan_figure, tablet_figure};
 use super::tables::{clearance_table, provenance_table, spray_table, summary_table, verdict};
 use super::ReportInput;
 
@@ -51,6 +51,9 @@ pub fn html(input: &ReportInput<'_>) -> Result<String> {
     let mut figures = vec![tablet_figure(input)?];
     for k in 0..input.results.coating.setups.len() {
         figures.push(bed_figure(input, k)?);
+    }
+    if let Some(pan) = input.pan {
+        figures.push(pan_figure(input, pan));
     }
     figures.push(average_tablet_figure(input)?);
     figures.push(ratio_over_time(input)?);

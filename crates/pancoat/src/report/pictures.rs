@@ -1,13 +1,15 @@
 //! The report's pictures: the tablet's cap and band, the bed coloured by
 //! coating at a few times (Fig. 5), and the average tablet's thickness.
 
+use std::fmt::Write as _;
+
 use anyhow::Result;
 use glam::DVec3;
 use pancoat_geometry::{Surface, Tablet};
 
 use super::figure::{escape, image_figure, label, Figure};
 use super::render::{coating_colour, render, tag_colour, Camera, ColouredTriangle};
-use super::ReportInput;
+use super::{PanSection, ReportInput};
 
 fn tablet_triangles(tablet: &Tablet, colour: impl Fn(usize) -> [u8; 3]) -> Vec<ColouredTriangle> {
     (0..tablet.mesh.triangle_count())
@@ -124,4 +126,86 @@ pub(super) fn average_tablet_figure(input: &ReportInput<'_>) -> Result<Figure> {
         "Coating thickness on the average tablet (Eq. 19), normalised by its thickest triangle, \
                    as the study's Fig. 6.";
     Ok(image_figure("Fig. 6: the average tablet", caption, &uris))
+}
+
+/// The bed in the pan at each snapshot, seen along the axis from +z (the
+/// pan turns anticlockwise): the walls' section at mid-length, turned by the
+/// pan's angle at that time (baffles where they are then), and every
+/// tablet's centre.
+pub(super) fn pan_figure(input: &ReportInput<'_>, pan: &PanSection) -> Figure {
+    let mut body = String::from("<div class=\"row\">");
+    for snapshot in input.snapshots {
+        let angle = pan.omega_rad_s * snapshot.time_s;
+        let svg = pan_section_svg(pan, angle, snapshot.poses.iter().map(|p| p.position));
+        let _ = write!(
+            body,
+            "<div class=\"pic\">{svg}<div>t = {:.2} s</div></div>",
+            snapshot.time_s
+        );
+    }
+    body.push_str("</div>");
+    let walls = if pan.outline_m.is_empty() {
+        "the exact cylinder".to_string()
+    } else {
+        format!(
+            "the mesh walls' section at mid-length ({} pieces)",
+            pan.outline_m.len()
+        )
+    };
+    Figure {
+        title: "The bed in the pan".into(),
+        caption: format!(
+            "The pan seen along its axis (it turns anticlockwise, lifting the bed on the right), \
+             {walls}, turned as far as the pan had turned at each time, and the tablets' centres \
+             (grey)."
+        ),
+        body,
+    }
+}
+
+/// One SVG drawing of [`pan_figure`], 240 px square, in mm.
+fn pan_section_svg(
+    pan: &PanSection,
+    angle_rad: f64,
+    centres: impl Iterator<Item = DVec3>,
+) -> String {
+    let r_mm = pan.radius_m * 1e3;
+    let half = 1.08 * r_mm;
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"240\" height=\"240\" \
+         viewBox=\"{:.2} {:.2} {:.2} {:.2}\"><g class=\"pan\" fill=\"none\" stroke=\"#333\" stroke-width=\"{:.3}\">",
+        -half,
+        -half,
+        2.0 * half,
+        2.0 * half,
+        0.012 * r_mm
+    );
+    // SVG's y runs down: draw (x, -y).
+    if pan.outline_m.is_empty() {
+        let _ = write!(svg, "<circle cx=\"0\" cy=\"0\" r=\"{r_mm:.3}\"/>");
+    } else {
+        let (sin, cos) = angle_rad.sin_cos();
+        let turn = |p: glam::DVec2| {
+            let q = glam::DVec2::new(cos * p.x - sin * p.y, sin * p.x + cos * p.y) * 1e3;
+            (q.x, -q.y)
+        };
+        let mut path = String::new();
+        for [p, q] in &pan.outline_m {
+            let ((x0, y0), (x1, y1)) = (turn(*p), turn(*q));
+            let _ = write!(path, "M{x0:.3} {y0:.3}L{x1:.3} {y1:.3}");
+        }
+        let _ = write!(svg, "<path d=\"{path}\"/>");
+    }
+    svg.push_str("</g><g class=\"tablets\" fill=\"#888\">");
+    let dot = 0.025 * r_mm;
+    for c in centres {
+        let _ = write!(
+            svg,
+            "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{dot:.2}\"/>",
+            c.x * 1e3,
+            -c.y * 1e3
+        );
+    }
+    svg.push_str("</g></svg>");
+    svg
 }

@@ -83,13 +83,14 @@ impl TryFrom<StudyConfig> for Study {
         let dem = SimulationSetup::single_shape(
             shape,
             config.tablets.count,
-            config.pan,
+            config.pan.clone(),
             config.materials,
             config.dem,
             config.seed,
         );
         dem.validate()?;
         let spray = spray_setups(&config, &config.pan_record())?;
+        check_spray_in_mesh(&dem, &spray)?;
         Ok(Study {
             config,
             tablet,
@@ -232,6 +233,35 @@ fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<Spr
             .with_context(|| format!("in [[spray]] number {}", k + 1))?;
     }
     Ok(config.spray.clone())
+}
+
+/// In a pan with mesh walls, whether every nozzle stays clear of them as
+/// the pan turns (the ring its distance from the axis sweeps meets no
+/// baffle).
+fn check_spray_in_mesh(dem: &SimulationSetup, spray: &[SpraySetup]) -> anyhow::Result<()> {
+    let max_radius_m = dem
+        .shapes
+        .iter()
+        .map(ShapeTemplate::max_radius_m)
+        .fold(0.0, f64::max);
+    let pan = pancoat_dem::pan::Pan::with_walls(&dem.pan, max_radius_m)?;
+    let Some(mesh) = pan.mesh_wall() else {
+        return Ok(());
+    };
+    for (k, setup) in spray.iter().enumerate() {
+        let nozzle = setup.geometry().nozzle_m;
+        let rho = nozzle.truncate().length();
+        if !mesh.ring_is_clear(rho, nozzle.z, 0.0) {
+            bail!(
+                "in spray set-up {} (`nozzle_mm` = {:?}): the nozzle, {:.1} mm from the axis at z = {:.1} mm, is in the path of the pan's walls or baffles as the pan turns; move it towards the axis",
+                k + 1,
+                setup.nozzle_mm,
+                rho * 1e3,
+                nozzle.z * 1e3
+            );
+        }
+    }
+    Ok(())
 }
 
 /// Builds the tablet (mesh, mass properties, clump) of `config.tablets`.

@@ -18,7 +18,9 @@ use super::coat::{coat_frames, write_coating_files, FrameSource};
 use super::simulate::{dem_note, run_dem, DemOptions};
 use super::Study;
 use crate::progress::Progress;
-use crate::report::{write_report, BedSnapshot, Provenance, RayCountPoint, ReportInput, ShapeRow};
+use crate::report::{
+    write_report, BedSnapshot, PanSection, Provenance, RayCountPoint, ReportInput, ShapeRow,
+};
 
 /// Rays per frame of the Fig. A1 study (on cheap extra set-ups).
 const RAY_STUDY_COUNTS: [u32; 5] = [6, 20, 60, 200, 600];
@@ -143,10 +145,12 @@ pub(crate) fn continue_run(
         coating: coated.main,
         ray_study: coated.ray_study,
     };
+    let section = PanSection::of(&study.config().pan, &results.pan)?;
     let input = ReportInput {
         results: &results,
         tablet: study.tablet(),
         snapshots: &coated.snapshots,
+        pan: Some(&section),
     };
     write_report(out, &input)?;
     progress.note(&format!(

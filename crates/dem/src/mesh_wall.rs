@@ -1,0 +1,493 @@
+//! The pan as a triangle mesh that turns with it (baffles, shaped ends, a
+//! user's CAD file), as LIGGGHTS' `fix mesh/surface` with `fix move/mesh
+//! rotate` and `fix wall/gran ... mesh` model it.
+//!
+//! The mesh is kept in the pan's own frame, which turns by the pan's angle
+//! about +z; a sphere's centre is turned into that frame to find the
+//! triangles near it, and its contacts are turned back. The triangles sit in
+//! a uniform grid of cells: each cell lists every triangle whose bounding
+//! box, grown by the reach (a little more than the largest sphere radius),
+//! meets the cell, so a sphere finds every triangle it can touch in the list
+//! of the one cell its centre is in, and the cost of the walls grows with the
+//! spheres near them, not with the triangle count.
+//!
+//! Which side of the walls a point is on (filling, the guards, the nozzle)
+//! comes from the winding number of the mesh about it (-1 in the tablets'
+//! space, whose normals face into it; 0 outside the pan or inside a baffle,
+//! however the baffles' boxes cut the drum). It is found once for every
+//! cell's centre, walking from a corner cell outside the mesh (0) from
+//! cell to neighbouring cell and counting the triangles each step crosses
+//! (a triangle crossed along its normal takes 1 off); a point then takes its
+//! cell centre's and counts the crossings on its way from it, all among the
+//! cell's own triangles. A cell that lists no triangle is wholly on one side.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+
+use glam::DVec3;
+use pancoat_geometry::pan::PanMesh;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::mesh_contact::{closest_point, sphere_mesh_contacts_into, MeshContact, WallTriangle};
+
+/// The reach of the grid as a multiple of the largest sphere radius (it
+/// must exceed the filling's gap of 2 % of the radius).
+pub const REACH_PER_RADIUS: f64 = 1.1;
+
+/// The grid's cell edge as a multiple of the reach.
+const CELL_PER_REACH: f64 = 1.0;
+
+/// Whether the space of a cell holds tablets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CellClass {
+    /// A triangle passes within the reach of the cell.
+    Surface,
+    /// No triangle within the reach; in the tablets' space.
+    Inside,
+    /// No triangle within the reach; outside the pan or inside a baffle.
+    Outside,
+}
+
+/// The pan's triangles in a uniform grid (see the module doc).
+#[derive(Debug, Clone)]
+pub struct MeshWall {
+    /// The pan's mesh in its own frame, m.
+    pub mesh: PanMesh,
+    /// Its triangles as the contact code reads them.
+    triangles: Vec<WallTriangle>,
+    /// Unit normals towards the tablets.
+    normals: Vec<DVec3>,
+    /// Each triangle's plane as `normal . x` at its corners, m.
+    plane_offset: Vec<f64>,
+    /// Each triangle's bounding sphere: centroid and radius, m.
+    bound: Vec<(DVec3, f64)>,
+    /// Distance within which a cell lists a triangle, m.
+    reach_m: f64,
+    /// Corner of cell (0, 0, 0), m.
+    origin: DVec3,
+    /// Cell edge, m.
+    cell_m: f64,
+    /// Cells along x, y, z.
+    dims: [usize; 3],
+    /// Where each cell's triangles start in `cell_triangles` (CSR).
+    cell_start: Vec<u32>,
+    /// Triangle indices, cell by cell.
+    cell_triangles: Vec<u32>,
+    /// Each cell's class.
+    class: Vec<CellClass>,
+    /// The winding number of each cell's centre.
+    winding: Vec<i32>,
+}
+
+impl PartialEq for MeshWall {
+    fn eq(&self, other: &Self) -> bool {
+        self.mesh == other.mesh && self.reach_m == other.reach_m
+    }
+}
+
+impl MeshWall {
+    /// The wall of `mesh` (pan frame, normals towards the tablets) for
+    /// spheres up to `max_radius_m`.
+    pub fn new(mesh: PanMesh, max_radius_m: f64) -> Self {
+        let reach_m = REACH_PER_RADIUS * max_radius_m;
+        let triangles: Vec<WallTriangle> = (0..mesh.triangles.len())
+            .map(|t| WallTriangle {
+                corners: mesh.corners(t),
+            })
+            .collect();
+        let normals: Vec<DVec3> = (0..mesh.triangles.len()).map(|t| mesh.normal(t)).collect();
+        let plane_offset = triangles
+            .iter()
+            .zip(&normals)
+            .map(|(t, n)| n.dot(t.corners[0]))
+            .collect();
+        let bound = triangles
+            .iter()
+            .map(|t| {
+                let centroid = (t.corners[0] + t.corners[1] + t.corners[2]) / 3.0;
+                let radius = t
+                    .corners
+                    .iter()
+                    .map(|c| (*c - centroid).length())
+                    .fold(0.0, f64::max);
+                (centroid, radius)
+            })
+            .collect();
+        let cell_m = CELL_PER_REACH * reach_m;
+        let (low, high) = mesh.vertices.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(low, high), v| (low.min(*v), high.max(*v)),
+        );
+        let origin = low - DVec3::splat(reach_m + cell_m);
+        let extent = high + DVec3::splat(reach_m + cell_m) - origin;
+        let dims = (extent / cell_m)
+            .ceil()
+            .to_array()
+            .map(|n| (n as usize).max(1));
+        let mut wall = MeshWall {
+            mesh,
+            triangles,
+            normals,
+            plane_offset,
+            bound,
+            reach_m,
+            origin,
+            cell_m,
+            dims,
+            cell_start: Vec::new(),
+            cell_triangles: Vec::new(),
+            class: Vec::new(),
+            winding: Vec::new(),
+        };
+        wall.bin_triangles();
+        wall.classify_cells();
+        wall
+    }
+
+    /// The grid's reach, m.
+    pub fn reach_m(&self) -> f64 {
+        self.reach_m
+    }
+
+    /// The triangles, pan frame.
+    pub fn triangles(&self) -> &[WallTriangle] {
+        &self.triangles
+    }
+
+    fn cell_count(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    fn cell_index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    /// The cell of pan-frame point `p`, if inside the grid.
+    fn cell_of(&self, p: DVec3) -> Option<usize> {
+        let q = (p - self.origin) / self.cell_m;
+        if !(q.cmpge(DVec3::ZERO).all()) {
+            return None;
+        }
+        let [i, j, k] = q.to_array().map(|x| x as usize);
+        (i < self.dims[0] && j < self.dims[1] && k < self.dims[2])
+            .then(|| self.cell_index([i, j, k]))
+    }
+
+    /// The range of cells along each axis that the box `low..high` meets.
+    fn cell_range(&self, low: DVec3, high: DVec3) -> [std::ops::RangeInclusive<usize>; 3] {
+        let to_cell = |x: f64, axis: usize| {
+            (((x - self.origin[axis]) / self.cell_m).floor().max(0.0) as usize)
+                .min(self.dims[axis] - 1)
+        };
+        [0, 1, 2].map(|a| to_cell(low[a], a)..=to_cell(high[a], a))
+    }
+
+    /// Lists every triangle in each cell its grown bounding box meets.
+    fn bin_triangles(&mut self) {
+        let mut counts = vec![0u32; self.cell_count() + 1];
+        let ranges: Vec<_> = self
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.corners;
+                let grow = DVec3::splat(self.reach_m);
+                self.cell_range(a.min(b).min(c) - grow, a.max(b).max(c) + grow)
+            })
+            .collect();
+        for [ri, rj, rk] in &ranges {
+            for k in rk.clone() {
+                for j in rj.clone() {
+                    for i in ri.clone() {
+                        counts[self.cell_index([i, j, k]) + 1] += 1;
+                    }
+                }
+            }
+        }
+        for c in 1..counts.len() {
+            counts[c] += counts[c - 1];
+        }
+        let mut fill = counts.clone();
+        let mut entries = vec![0u32; counts[self.cell_count()] as usize];
+        for (t, [ri, rj, rk]) in ranges.iter().enumerate() {
+            for k in rk.clone() {
+                for j in rj.clone() {
+                    for i in ri.clone() {
+                        let cell = self.cell_index([i, j, k]);
+                        entries[fill[cell] as usize] = t as u32;
+                        fill[cell] += 1;
+                    }
+                }
+            }
+        }
+        self.cell_start = counts;
+        self.cell_triangles = entries;
+    }
+
+    fn cell_centre(&self, cell: usize) -> DVec3 {
+        let [nx, ny, _] = self.dims;
+        let (i, j, k) = (cell % nx, (cell / nx) % ny, cell / (nx * ny));
+        self.origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * self.cell_m
+    }
+
+    fn cell_list(&self, cell: usize) -> &[u32] {
+        &self.cell_triangles[self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
+    }
+
+    /// The change of the winding number from `from` to `to` (see the module
+    /// doc) by the crossings of the triangles `listed`.
+    fn crossings(&self, from: DVec3, to: DVec3, listed: &[u32]) -> i32 {
+        listed
+            .iter()
+            .map(|&t| {
+                segment_crossing(
+                    &self.triangles[t as usize],
+                    self.normals[t as usize],
+                    from,
+                    to,
+                )
+            })
+            .sum()
+    }
+
+    /// The winding number of every cell's centre and the cells' classes
+    /// (see [`CellClass`] and the module doc).
+    fn classify_cells(&mut self) {
+        let count = self.cell_count();
+        let mut winding = vec![i32::MIN; count];
+        let [nx, ny, nz] = self.dims;
+        // Cell 0 lies outside the mesh's grown bounding box.
+        winding[0] = 0;
+        let mut queue = VecDeque::from([0usize]);
+        while let Some(cell) = queue.pop_front() {
+            let (i, j, k) = (cell % nx, (cell / nx) % ny, cell / (nx * ny));
+            let neighbours = [
+                (i > 0).then(|| cell - 1),
+                (i + 1 < nx).then(|| cell + 1),
+                (j > 0).then(|| cell - nx),
+                (j + 1 < ny).then(|| cell + nx),
+                (k > 0).then(|| cell - nx * ny),
+                (k + 1 < nz).then(|| cell + nx * ny),
+            ];
+            for next in neighbours.into_iter().flatten() {
+                if winding[next] != i32::MIN {
+                    continue;
+                }
+                let (from, to) = (self.cell_centre(cell), self.cell_centre(next));
+                let step = self.crossings(from, to, self.cell_list(cell))
+                    + self.crossings(from, to, self.cell_list(next))
+                    - self.crossings(from, to, self.shared(cell, next).as_slice());
+                winding[next] = winding[cell] + step;
+                queue.push_back(next);
+            }
+        }
+        self.class = (0..count)
+            .map(|cell| {
+                if self.cell_start[cell] != self.cell_start[cell + 1] {
+                    CellClass::Surface
+                } else if winding[cell] <= -1 {
+                    CellClass::Inside
+                } else {
+                    CellClass::Outside
+                }
+            })
+            .collect();
+        self.winding = winding;
+    }
+
+    /// The triangles listed in both cells (counted once in a step between
+    /// them).
+    fn shared(&self, a: usize, b: usize) -> Vec<u32> {
+        let (la, lb) = (self.cell_list(a), self.cell_list(b));
+        if la.is_empty() || lb.is_empty() {
+            return Vec::new();
+        }
+        // Both lists are in ascending triangle order (binned in order).
+        let (mut x, mut y, mut both) = (0, 0, Vec::new());
+        while x < la.len() && y < lb.len() {
+            match la[x].cmp(&lb[y]) {
+                std::cmp::Ordering::Less => x += 1,
+                std::cmp::Ordering::Greater => y += 1,
+                std::cmp::Ordering::Equal => {
+                    both.push(la[x]);
+                    x += 1;
+                    y += 1;
+                }
+            }
+        }
+        both
+    }
+
+    /// The winding number of the mesh about pan-frame point `p` (see the
+    /// module doc; outside the grid 0).
+    pub fn winding_at(&self, p: DVec3) -> i32 {
+        match self.cell_of(p) {
+            Some(cell) => {
+                self.winding[cell] + self.crossings(self.cell_centre(cell), p, self.cell_list(cell))
+            }
+            None => 0,
+        }
+    }
+
+    /// Whether some cell is clear of the walls by the reach and in the
+    /// tablets' space (else no tablet fits anywhere).
+    pub fn has_room(&self) -> bool {
+        self.class.contains(&CellClass::Inside)
+    }
+
+    /// The triangles that may lie within the reach of pan-frame point `p`.
+    pub fn candidates(&self, p: DVec3) -> &[u32] {
+        match self.cell_of(p) {
+            Some(cell) => {
+                &self.cell_triangles
+                    [self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
+            }
+            None => &[],
+        }
+    }
+
+    /// The class of the cell of pan-frame point `p` (outside the grid:
+    /// [`CellClass::Outside`]).
+    pub fn class_of(&self, p: DVec3) -> CellClass {
+        self.cell_of(p)
+            .map_or(CellClass::Outside, |c| self.class[c])
+    }
+
+    /// The contacts of a sphere at pan-frame `centre` (see
+    /// [`crate::mesh_contact::sphere_mesh_contacts`]), into `kept` (`found`
+    /// is scratch).
+    pub fn contacts_into(
+        &self,
+        centre: DVec3,
+        radius_m: f64,
+        found: &mut Vec<MeshContact>,
+        kept: &mut Vec<MeshContact>,
+    ) {
+        // Two cheap tests first: the sphere must cut the triangle's plane
+        // and its bounding sphere.
+        let near = self
+            .candidates(centre)
+            .iter()
+            .map(|&t| t as usize)
+            .filter(|&t| {
+                let (centroid, bound) = self.bound[t];
+                let reach = radius_m + bound;
+                (self.normals[t].dot(centre) - self.plane_offset[t]).abs() < radius_m
+                    && (centre - centroid).length_squared() < reach * reach
+            });
+        sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
+    }
+
+    /// Whether a sphere of radius `radius_m` at pan-frame `centre` lies in
+    /// the tablets' space with `margin_m` to spare from every wall (a
+    /// sphere of radius 0 and no margin: whether the point is in it). The
+    /// radius plus margin must not exceed the reach.
+    pub fn contains(&self, centre: DVec3, radius_m: f64, margin_m: f64) -> bool {
+        match self.class_of(centre) {
+            CellClass::Inside => true,
+            CellClass::Outside => false,
+            CellClass::Surface => self.clear_and_inside(centre, radius_m + margin_m),
+        }
+    }
+
+    /// A point in a surface cell: whether every triangle is at least
+    /// `clearance_m` away and the point is in the tablets' space.
+    fn clear_and_inside(&self, p: DVec3, clearance_m: f64) -> bool {
+        let clear = self.candidates(p).iter().all(|&t| {
+            let (q, _) = closest_point(&self.triangles[t as usize], p);
+            (p - q).length() >= clearance_m
+        });
+        clear && self.winding_at(p) <= -1
+    }
+
+    /// Whether the ring of radius `rho_m` about the axis at height `z_m`
+    /// stays clear of the walls by `clearance_m` however far the pan has
+    /// turned (checked every degree).
+    pub fn ring_is_clear(&self, rho_m: f64, z_m: f64, clearance_m: f64) -> bool {
+        (0..360).all(|deg| {
+            let angle = (deg as f64).to_radians();
+            let p = DVec3::new(rho_m * angle.cos(), rho_m * angle.sin(), z_m);
+            match self.class_of(p) {
+                CellClass::Inside => true,
+                CellClass::Outside => false,
+                CellClass::Surface => self.clear_and_inside(p, clearance_m.min(self.reach_m)),
+            }
+        })
+    }
+}
+
+/// A [`MeshWall`] shared between copies of a simulation; serialised as its
+/// mesh and reach, the grid rebuilt when read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SharedMeshWall(pub Arc<MeshWall>);
+
+#[derive(Serialize, Deserialize)]
+struct MeshWallRecord {
+    vertices: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    reach_m: f64,
+}
+
+impl Serialize for SharedMeshWall {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        MeshWallRecord {
+            vertices: self.0.mesh.vertices.clone(),
+            triangles: self.0.mesh.triangles.clone(),
+            reach_m: self.0.reach_m,
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for SharedMeshWall {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let record = MeshWallRecord::deserialize(deserializer)?;
+        let count = record.triangles.len();
+        let mesh = PanMesh {
+            vertices: record.vertices,
+            triangles: record.triangles,
+            parts: std::iter::once(0..count).collect(),
+        };
+        if let Err(e) = mesh.check("the checkpoint's pan mesh") {
+            return Err(serde::de::Error::custom(e));
+        }
+        Ok(SharedMeshWall(Arc::new(MeshWall::new(
+            mesh,
+            record.reach_m / REACH_PER_RADIUS,
+        ))))
+    }
+}
+
+/// The change of the winding number along the segment `from -> to` by
+/// `triangle` (unit normal `normal`): -1 when the segment crosses it along
+/// the normal, +1 against it, 0 when it misses (Moeller and Trumbore's
+/// test; a crossing at `to` itself counts, one at `from` does not).
+fn segment_crossing(triangle: &WallTriangle, normal: DVec3, from: DVec3, to: DVec3) -> i32 {
+    let [a, b, c] = triangle.corners;
+    let direction = to - from;
+    let (ab, ac) = (b - a, c - a);
+    let pvec = direction.cross(ac);
+    let determinant = ab.dot(pvec);
+    if determinant == 0.0 {
+        return 0;
+    }
+    let inverse = 1.0 / determinant;
+    let tvec = from - a;
+    let u = tvec.dot(pvec) * inverse;
+    if !(0.0..=1.0).contains(&u) {
+        return 0;
+    }
+    let qvec = tvec.cross(ab);
+    let v = direction.dot(qvec) * inverse;
+    if v < 0.0 || u + v > 1.0 {
+        return 0;
+    }
+    let t = ac.dot(qvec) * inverse;
+    if t <= 0.0 || t > 1.0 {
+        return 0;
+    }
+    if direction.dot(normal) > 0.0 {
+        -1
+    } else {
+        1
+    }
+}

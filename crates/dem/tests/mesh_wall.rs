@@ -1,0 +1,319 @@
+//! Mesh walls in the engine: the grid finds every touching triangle, the
+//! cells know the tablets' space, a sphere in a baffle's corner feels both
+//! surfaces, and a bed in a fine mesh of the study's cylinder behaves as in
+//! the exact one.
+
+mod common;
+
+use glam::DVec3;
+use pancoat_dem::contact::effective_radius;
+use pancoat_dem::material::mix;
+use pancoat_dem::mesh_contact::sphere_mesh_contacts;
+use pancoat_dem::mesh_wall::MeshWall;
+use pancoat_dem::{
+    DemConfig, DemError, MaterialsConfig, PanConfig, Preset, ShapeTemplate, Simulation,
+    SimulationSetup, WallModel,
+};
+use pancoat_geometry::builtin_tablet;
+use pancoat_geometry::pan::{study_pan, Baffles, PanEnd, PanMesh, PanShape};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const SPHERE_RADIUS_M: f64 = 0.0015;
+
+fn baffled_mesh() -> PanMesh {
+    PanShape {
+        end: PanEnd::Dished { depth_m: 0.012 },
+        baffles: Some(Baffles {
+            count: 4,
+            height_m: 0.008,
+            thickness_m: 0.002,
+            angle_deg: 20.0,
+            end_gap_m: 0.002,
+        }),
+        ..study_pan()
+    }
+    .mesh(48)
+    .expect("meshes")
+}
+
+/// Whether a point of the tablets' space of the baffled pan, by geometry
+/// alone: inside the drum's cylinder part and not within a baffle's
+/// straight slab (the test keeps away from ends and tilted baffle tips).
+fn random_point_near_the_wall(rng: &mut ChaCha8Rng) -> DVec3 {
+    let angle = rng.gen_range(0.0..std::f64::consts::TAU);
+    let rho = rng.gen_range(0.024..0.038);
+    let z = rng.gen_range(-0.085..0.085);
+    DVec3::new(rho * angle.cos(), rho * angle.sin(), z)
+}
+
+#[test]
+fn the_grid_lists_every_triangle_a_sphere_touches() {
+    let mesh = baffled_mesh();
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M);
+    let triangles = wall.triangles().to_vec();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut touching = 0;
+    for _ in 0..4000 {
+        let centre = random_point_near_the_wall(&mut rng);
+        let all = sphere_mesh_contacts(centre, SPHERE_RADIUS_M, &triangles, 0..triangles.len());
+        let (mut found, mut kept) = (Vec::new(), Vec::new());
+        wall.contacts_into(centre, SPHERE_RADIUS_M, &mut found, &mut kept);
+        assert_eq!(all, kept, "at {centre}");
+        touching += usize::from(!all.is_empty());
+    }
+    assert!(touching > 300, "only {touching} spheres touched a wall");
+}
+
+#[test]
+fn cells_and_points_know_the_tablets_space() {
+    let mesh = baffled_mesh();
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M);
+    assert!(wall.has_room());
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut inside, mut outside) = (0, 0);
+    for _ in 0..3000 {
+        let p = DVec3::new(
+            rng.gen_range(-0.04..0.04),
+            rng.gen_range(-0.04..0.04),
+            rng.gen_range(-0.095..0.095),
+        );
+        // The reference: the winding number over every triangle.
+        let expected = mesh.in_tablet_space(p);
+        assert_eq!(wall.contains(p, 0.0, 0.0), expected, "at {p}");
+        if expected {
+            inside += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    assert!(
+        inside > 1000 && outside > 500,
+        "{inside} inside, {outside} outside"
+    );
+    // The winding number itself against the geometry: the axis is in the
+    // pan, a point beyond the wall is not, nor the middle of a baffle.
+    assert!(mesh.in_tablet_space(DVec3::ZERO));
+    assert!(!mesh.in_tablet_space(DVec3::new(0.0, 0.037, 0.0)));
+    let in_baffle = DVec3::new(0.0358 - 0.004, 0.0, 0.0);
+    assert!(!mesh.in_tablet_space(in_baffle));
+    assert!((mesh.winding_number(DVec3::new(0.0, -0.01, 0.02)) + 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_sphere_in_the_corner_of_a_baffle_and_the_wall_feels_both() {
+    let shape = PanShape {
+        baffles: Some(Baffles {
+            count: 4,
+            height_m: 0.008,
+            thickness_m: 0.002,
+            angle_deg: 0.0,
+            end_gap_m: 0.002,
+        }),
+        ..study_pan()
+    };
+    let wall = MeshWall::new(shape.mesh(128).expect("meshes"), SPHERE_RADIUS_M);
+    // The baffle at polar angle 0 fills |y| < 1 mm from x = 27.8 mm out to
+    // the wall; a sphere pressed into the corner on its +y side, 5 um into
+    // the baffle's face and into the wall.
+    let depth = 5e-6;
+    let y = 0.001 + SPHERE_RADIUS_M - depth;
+    let rho = 0.0358 - SPHERE_RADIUS_M + depth;
+    let centre = DVec3::new((rho * rho - y * y).sqrt(), y, 0.01);
+    let (mut found, mut kept) = (Vec::new(), Vec::new());
+    wall.contacts_into(centre, SPHERE_RADIUS_M, &mut found, &mut kept);
+    assert_eq!(kept.len(), 2, "{kept:#?}");
+    let baffle = kept.iter().find(|c| c.normal.dot(DVec3::Y) > 0.999);
+    let drum = kept
+        .iter()
+        .find(|c| c.normal.dot(-centre.truncate().normalize().extend(0.0)) > 0.999);
+    let (baffle, drum) = (baffle.expect("the baffle's face"), drum.expect("the wall"));
+    assert!((baffle.overlap_m - depth).abs() < 1e-9, "{baffle:?}");
+    // The facets of the drum sag by at most R (1 - cos(pi / 128)) = 11 um.
+    assert!(
+        drum.overlap_m > 0.0 && drum.overlap_m < depth + 1.1e-5,
+        "{drum:?}"
+    );
+}
+
+fn mesh_cylinder(segments: usize) -> PanConfig {
+    PanConfig {
+        walls: Some(WallModel::Mesh),
+        mesh_segments: segments,
+        ..PanConfig::default()
+    }
+}
+
+/// A single sphere resting on the floor of a meshed cylinder: the Hertz
+/// static overlap `(m g / (4/3 E* sqrt(R)))^(2/3)` below the facet it lies
+/// on, and it stays at rest.
+#[test]
+fn sphere_at_rest_on_a_mesh_floor_sits_at_the_hertz_overlap() {
+    let shape = ShapeTemplate::sphere(SPHERE_RADIUS_M, 1300.0).expect("sphere");
+    let mass = shape.mass_kg;
+    let dem = DemConfig {
+        preset: Preset::Quick,
+        time_step_s: Some(1e-5),
+        ..DemConfig::default()
+    };
+    // 126 facets: a facet's middle (at 2 pi (94 + 1/2) / 126 = 3 pi / 2),
+    // not an edge, at the bottom.
+    let pan = mesh_cylinder(126);
+    let setup = SimulationSetup::single_shape(shape, 0, pan, MaterialsConfig::default(), dem, 1);
+    let (tablet, wall) = setup.scaled_materials();
+    let law = mix(&tablet, &wall, &setup.materials.tablet_pan);
+    let mut sim = Simulation::new(&setup).expect("valid");
+    let expected = (mass * 9.81
+        / (4.0 / 3.0
+            * law.youngs_eff_pa
+            * effective_radius(SPHERE_RADIUS_M, f64::INFINITY).sqrt()))
+    .powf(2.0 / 3.0);
+    // The facet's plane at the bottom lies at R cos(pi / 126) below the axis.
+    let floor = -0.0358 * (std::f64::consts::PI / 126.0).cos();
+    let start = DVec3::new(0.0, floor + SPHERE_RADIUS_M - expected, 0.0);
+    common::add(&mut sim, start, DVec3::ZERO, DVec3::ZERO);
+    sim.prepare();
+    sim.run_steps(50_000);
+    let position = sim.tablets.position[0];
+    let overlap = floor + SPHERE_RADIUS_M - position.y;
+    assert!(
+        (overlap / expected - 1.0).abs() < 0.01,
+        "overlap {overlap:e} vs {expected:e}"
+    );
+    assert!(
+        (position - start).length() < 0.01 * expected,
+        "moved to {position}"
+    );
+    assert!(sim.tablets.velocity[0].length() < 1e-6);
+}
+
+fn flat_tablet() -> ShapeTemplate {
+    let tablet = builtin_tablet("flat")
+        .expect("flat")
+        .build()
+        .expect("builds");
+    ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template")
+}
+
+fn bed(pan: PanConfig, count: usize, rotate_steps: u64) -> Simulation {
+    let mut dem = DemConfig::default();
+    dem.settle.max_time_s = 0.3;
+    let setup = SimulationSetup::single_shape(
+        flat_tablet(),
+        count,
+        pan,
+        MaterialsConfig::default(),
+        dem,
+        11,
+    );
+    let mut sim = Simulation::new(&setup).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.settle(&mut |_| {}).expect("settles");
+    sim.start_rotation();
+    sim.run_steps(rotate_steps);
+    sim
+}
+
+fn baffled_pan() -> PanConfig {
+    PanConfig {
+        baffles: 4,
+        ..PanConfig::default()
+    }
+}
+
+#[test]
+fn a_baffled_bed_is_the_same_for_one_and_two_threads_and_after_a_reload() {
+    let run_with = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        pool.install(|| bed(baffled_pan(), 100, 1500))
+    };
+    let (mut one, two) = (run_with(1), run_with(2));
+    assert!(one.tablets == two.tablets, "tablet states differ");
+    assert!(
+        one.mesh_history == two.mesh_history,
+        "wall histories differ"
+    );
+    assert!(
+        one.mesh_history.iter().any(|h| h.count > 0),
+        "no wall contact"
+    );
+    assert!(one.all_inside(0.0), "a tablet left the pan");
+    let text = serde_json::to_string(&one).expect("serialises");
+    let mut resumed: Simulation = serde_json::from_str(&text).expect("reads back");
+    one.run_steps(300);
+    resumed.run_steps(300);
+    assert!(
+        one.tablets == resumed.tablets,
+        "the reloaded state went its own way"
+    );
+}
+
+/// The turning baffles carry the bed: the pan's angle advances with its
+/// speed, and the tablets against the rising side are lifted higher than in
+/// the plain pan.
+#[test]
+fn baffles_turn_with_the_pan_and_lift_the_bed() {
+    let steps = 40_000; // 1 s at the quick preset's 2.5e-5 s
+    let baffled = bed(baffled_pan(), 150, steps);
+    let omega = PanConfig::default().omega_rad_s();
+    let turned = omega * steps as f64 * 2.5e-5;
+    assert!((baffled.pan.angle_rad - turned).abs() < 1e-9 * turned);
+    let plain = bed(PanConfig::default(), 150, steps);
+    let highest = |sim: &Simulation| {
+        sim.tablets
+            .position
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::MIN, f64::max)
+    };
+    assert!(
+        highest(&baffled) > highest(&plain),
+        "baffled {} plain {}",
+        highest(&baffled),
+        highest(&plain)
+    );
+}
+
+#[test]
+fn walls_that_cannot_hold_tablets_are_refused_before_any_work() {
+    let exact_with_baffles = PanConfig {
+        walls: Some(WallModel::Exact),
+        baffles: 2,
+        ..PanConfig::default()
+    };
+    let tall = PanConfig {
+        baffles: 4,
+        baffle_height_mm: 30.0,
+        ..PanConfig::default()
+    };
+    let missing = PanConfig {
+        mesh_file: Some("no/such/pan.stl".into()),
+        ..PanConfig::default()
+    };
+    let setup = |pan| {
+        SimulationSetup::single_shape(
+            flat_tablet(),
+            10,
+            pan,
+            MaterialsConfig::default(),
+            DemConfig::default(),
+            1,
+        )
+    };
+    let message = |pan| {
+        Simulation::new(&setup(pan))
+            .expect_err("refused")
+            .to_string()
+    };
+    assert!(message(exact_with_baffles).contains("walls = \"mesh\""));
+    assert!(message(tall).contains("pan.baffle_height_mm"));
+    let missing = Simulation::new(&setup(missing)).expect_err("refused");
+    assert!(matches!(missing, DemError::PanMesh { .. }), "{missing}");
+    assert!(
+        missing.to_string().contains("no/such/pan.stl")
+            || format!("{:?}", missing).contains("no/such/pan.stl")
+    );
+}
