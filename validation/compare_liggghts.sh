@@ -5,7 +5,8 @@
 #          [-- extra bed_metrics.py options applied to both]
 #   defaults: --start 1.0 --end inf (both files' own time axes; LIGGGHTS time = step*dt)
 #   PANCOAT.csv : time,tablet,x,y,z,qw,qx,qy,qz (axis +z, gravity -y)
-#   LIGGGHTS    : per-sphere dump `id type mol x y z ...` (axis +x, gravity -z, dt default 1e-5)
+#   LIGGGHTS    : per-sphere dump `id type mol x y z ...` (axis +x, gravity -z, dt default 1e-5),
+#                 or a second pancoat CSV (two pancoat runs compared, e.g. exact and mesh walls)
 # Criterion (per metric): agree if |mean_a - mean_b| <= 2*sqrt(std_a^2/neff_a + std_b^2/neff_b),
 # i.e. the difference of the two time averages is within two combined standard errors, where
 # std is the frame-to-frame sample std and neff the effective number of independent frames
@@ -15,7 +16,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 if [[ $# -lt 2 ]]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 csv="$1"; dump="$2"; shift 2
@@ -33,14 +34,15 @@ while [[ $# -gt 0 ]]; do
 done
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 python3 "$here/bed_metrics.py" "$csv" --format csv --start "${pstart:-$start}" --end "${pend:-$end}" ${extra[@]+"${extra[@]}"} > "$tmp/a.json"
-python3 "$here/bed_metrics.py" "$dump" --format liggghts --dt "$dt" --start "$start" --end "$end" ${extra[@]+"${extra[@]}"} > "$tmp/b.json"
+python3 "$here/bed_metrics.py" "$dump" --format auto --dt "$dt" --start "$start" --end "$end" ${extra[@]+"${extra[@]}"} > "$tmp/b.json"
 python3 - "$tmp/a.json" "$tmp/b.json" <<'EOF'
 import json, math, sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 print("pancoat : %s  (%d frames, t = %.3g..%.3g s)" % (a["source"], a["frames"], a["t_first_s"], a["t_last_s"]))
-print("LIGGGHTS: %s  (%d frames, t = %.3g..%.3g s)" % (b["source"], b["frames"], b["t_first_s"], b["t_last_s"]))
+other = "LIGGGHTS" if ".dump" in b["source"] else "second"
+print("%-8s: %s  (%d frames, t = %.3g..%.3g s)" % (other, b["source"], b["frames"], b["t_first_s"], b["t_last_s"]))
 print("frame: horizontal +h = side where the wall rises (pancoat +x, LIGGGHTS +y)")
-hdr = "%-18s %20s %20s %9s %9s %7s %6s" % ("metric", "pancoat mean+-std(neff)", "LIGGGHTS mean+-std(neff)",
+hdr = "%-18s %20s %20s %9s %9s %7s %6s" % ("metric", "pancoat mean+-std(neff)", other + " mean+-std(neff)",
                                            "diff", "2*SE", "agree", "band")
 print(hdr); print("-" * len(hdr))
 ok = True

@@ -8,8 +8,13 @@
 //! ```text
 //! cargo run --release -p pancoat-dem --example bench_pan -- \
 //!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--spheres] \
-//!     [--tablets N] [--state FILE] [--threads 1,2]
+//!     [--tablets N] [--state FILE] [--threads 1,2] [--walls exact|mesh] \
+//!     [--baffles N] [--segments N]
 //! ```
+//!
+//! `--walls mesh` times the pan as a triangle mesh of the same cylinder
+//! (`--segments` facets round, default 128), `--baffles N` with N straight
+//! baffles (8 mm high, 2 mm thick; a mesh pan).
 //!
 //! `--shape NAME` times a built-in tablet with its own fitted clump instead
 //! of the flat tablet with the anchor template. `--tablets N` runs N bodies in a pan scaled by `(N / 1000)^(1/3)` (the
@@ -53,6 +58,9 @@ struct Options {
     threads: Vec<usize>,
     scale: Option<usize>,
     shape: Option<String>,
+    mesh: bool,
+    baffles: usize,
+    segments: Option<usize>,
 }
 
 fn options() -> Result<Options, String> {
@@ -67,6 +75,9 @@ fn options() -> Result<Options, String> {
         threads: vec![1, 2],
         scale: None,
         shape: None,
+        mesh: false,
+        baffles: 0,
+        segments: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
@@ -88,6 +99,15 @@ fn options() -> Result<Options, String> {
             "--state" => options.state = Some(value.into()),
             "--tablets" => options.scale = Some(number(&value)? as usize),
             "--shape" => options.shape = Some(value),
+            "--walls" => {
+                options.mesh = match value.as_str() {
+                    "mesh" => true,
+                    "exact" => false,
+                    _ => return Err(format!("--walls {value}: use exact or mesh")),
+                }
+            }
+            "--baffles" => options.baffles = number(&value)? as usize,
+            "--segments" => options.segments = Some(number(&value)? as usize),
             "--threads" => {
                 options.threads = value
                     .split(',')
@@ -209,6 +229,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         None => (count, PanConfig::default()),
     };
+    let pan = PanConfig {
+        walls: options.mesh.then_some(pancoat_dem::WallModel::Mesh),
+        baffles: options.baffles,
+        mesh_segments: options.segments.unwrap_or(pan.mesh_segments),
+        ..pan
+    };
+    let walls = match (options.baffles, pan.wall_model()) {
+        (0, pancoat_dem::WallModel::Exact) => "exact".to_string(),
+        (0, pancoat_dem::WallModel::Mesh) => format!("mesh{}", pan.mesh_segments),
+        (n, _) => format!("mesh{}+{n}baffles", pan.mesh_segments),
+    };
     let mut dem = DemConfig::default();
     if let Some(skin) = options.skin {
         dem.skin_fraction = Some(skin);
@@ -259,7 +290,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let cpu = median(runs.iter().map(|r| r.1).collect());
         let contacts = median(runs.iter().map(|r| r.2).collect());
         println!(
-            "pancoat case={case} tablets={count} threads={threads} wall_s={wall:.3} cpu_s={cpu:.3} sphere_steps_per_s={:.4e} contacts={contacts:.0} steps={} repeats={} peak_rss_mb={:.1}",
+            "pancoat case={case} walls={walls} tablets={count} threads={threads} wall_s={wall:.3} cpu_s={cpu:.3} sphere_steps_per_s={:.4e} contacts={contacts:.0} steps={} repeats={} peak_rss_mb={:.1}",
             sphere_count * options.steps as f64 / wall,
             options.steps,
             options.repeats,

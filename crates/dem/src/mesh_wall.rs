@@ -182,7 +182,18 @@ impl MeshWall {
         [0, 1, 2].map(|a| to_cell(low[a], a)..=to_cell(high[a], a))
     }
 
-    /// Lists every triangle in each cell its grown bounding box meets.
+    /// Whether triangle `t` may come within the reach of a point of the
+    /// cell at `[i, j, k]`: its distance from the cell's centre is at most
+    /// the reach plus half the cell's diagonal.
+    fn may_reach(&self, t: usize, cell: [usize; 3]) -> bool {
+        let centre = self.cell_centre(self.cell_index(cell));
+        let (q, _) = closest_point(&self.triangles[t], centre);
+        let limit = self.reach_m + 0.5 * 3f64.sqrt() * self.cell_m;
+        (q - centre).length_squared() <= limit * limit
+    }
+
+    /// Lists every triangle in each cell its bounding box, grown by the
+    /// reach, meets and that it may reach (see [`MeshWall::may_reach`]).
     fn bin_triangles(&mut self) {
         let mut counts = vec![0u32; self.cell_count() + 1];
         let ranges: Vec<_> = self
@@ -194,11 +205,16 @@ impl MeshWall {
                 self.cell_range(a.min(b).min(c) - grow, a.max(b).max(c) + grow)
             })
             .collect();
-        for [ri, rj, rk] in &ranges {
+        let mut listed = Vec::new();
+        for (t, [ri, rj, rk]) in ranges.iter().enumerate() {
             for k in rk.clone() {
                 for j in rj.clone() {
                     for i in ri.clone() {
-                        counts[self.cell_index([i, j, k]) + 1] += 1;
+                        if self.may_reach(t, [i, j, k]) {
+                            let cell = self.cell_index([i, j, k]);
+                            counts[cell + 1] += 1;
+                            listed.push((t as u32, cell as u32));
+                        }
                     }
                 }
             }
@@ -208,16 +224,9 @@ impl MeshWall {
         }
         let mut fill = counts.clone();
         let mut entries = vec![0u32; counts[self.cell_count()] as usize];
-        for (t, [ri, rj, rk]) in ranges.iter().enumerate() {
-            for k in rk.clone() {
-                for j in rj.clone() {
-                    for i in ri.clone() {
-                        let cell = self.cell_index([i, j, k]);
-                        entries[fill[cell] as usize] = t as u32;
-                        fill[cell] += 1;
-                    }
-                }
-            }
+        for (t, cell) in listed {
+            entries[fill[cell as usize] as usize] = t;
+            fill[cell as usize] += 1;
         }
         self.cell_start = counts;
         self.cell_triangles = entries;
