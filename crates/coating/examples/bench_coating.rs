@@ -94,7 +94,7 @@ fn main() {
                 let start = Instant::now();
                 render_frame(&mut buffer, &grid, &view, &scene, &poses);
                 let counts =
-                    count_zone_pixels(&buffer, &grid, &mut scratch, scene.total_triangles());
+                    count_zone_pixels(&buffer, &grid, &mut scratch, scene.total_triangles(), None);
                 std::hint::black_box(counts);
                 start.elapsed().as_secs_f64()
             })

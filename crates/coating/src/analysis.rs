@@ -136,12 +136,12 @@ impl VisitTally {
 /// Thickness increment of Eq. 18: h = n V_p dt / A for `pixels` pixels of
 /// spray rate `volume_rate_per_pixel_m3_s` over `dt_s` on a triangle of `area_m2`.
 pub fn thickness_increment(
-    pixels: u64,
+    pixels: f64,
     volume_rate_per_pixel_m3_s: f64,
     dt_s: f64,
     area_m2: f64,
 ) -> f64 {
-    pixels as f64 * volume_rate_per_pixel_m3_s * dt_s / area_m2
+    pixels * volume_rate_per_pixel_m3_s * dt_s / area_m2
 }
 
 /// The within-region spread of a tablet's coat: the area-weighted RSD of

@@ -36,6 +36,23 @@ pub struct FrameClearance {
     pub bed_clearance_m: Option<f64>,
 }
 
+impl FrameClearance {
+    /// The clearance of two guns' zones together: the tablets of each
+    /// counted, the smaller bed clearance.
+    pub fn with(self, other: FrameClearance) -> FrameClearance {
+        FrameClearance {
+            tablets_at_nozzle_plane: self.tablets_at_nozzle_plane + other.tablets_at_nozzle_plane,
+            tablets_above_nozzle_plane: self.tablets_above_nozzle_plane
+                + other.tablets_above_nozzle_plane,
+            tablets_near_nozzle: self.tablets_near_nozzle + other.tablets_near_nozzle,
+            bed_clearance_m: match (self.bed_clearance_m, other.bed_clearance_m) {
+                (Some(a), Some(b)) => Some(a.min(b)),
+                (a, b) => a.or(b),
+            },
+        }
+    }
+}
+
 /// The clearance of the nozzle of `geometry` in one frame.
 pub fn frame_clearance(
     geometry: &SprayGeometry,

@@ -128,10 +128,14 @@ struct ShapeRatios {
 #[derive(Debug)]
 struct SetupState {
     setup: SpraySetup,
-    geometry: SprayGeometry,
+    /// One per gun (the set-up's own geometry, moved along the axis).
+    guns: Vec<Gun>,
     grid: ZoneGrid,
+    /// The spray pattern's weight per pixel (`None`: uniform).
+    pattern: Option<Vec<f64>>,
     buffer: IdBuffer,
     scratch: Vec<u32>,
+    weight_scratch: Vec<f64>,
     /// h_ij per global triangle ID, m.
     thickness_m: Vec<f64>,
     /// Per shape, sum over its tablets of h_ij (N times Eq. 19's h_j).
@@ -142,9 +146,25 @@ struct SetupState {
     deposited_m3: f64,
     sprayed_m3: f64,
     missed_m3: f64,
-    last_bed_distance_m: Option<f64>,
     series: TimeSeries,
     timing: CoatTiming,
+}
+
+/// One gun of a set-up: where it sprays from, and the bed distance it found
+/// last (the fallback of a frame whose spray axis meets nothing).
+#[derive(Debug)]
+struct Gun {
+    geometry: SprayGeometry,
+    last_bed_distance_m: Option<f64>,
+}
+
+/// What one gun put into the zone in one frame.
+#[derive(Debug, Default)]
+struct GunTally {
+    cap_pixels: u64,
+    band_pixels: u64,
+    tablets_in_zone: Vec<usize>,
+    pixels_behind_nozzle_plane: u64,
 }
 
 /// Seconds spent in each part of coating, summed over frames and set-ups
@@ -211,7 +231,7 @@ impl Coater {
         let states = setups
             .into_iter()
             .map(|setup| SetupState::new(setup, &scene))
-            .collect();
+            .collect::<Result<_, _>>()?;
         Ok(Coater {
             scene,
             states,
@@ -285,8 +305,10 @@ impl Coater {
         self.scene.check_poses(self.frames, f64::NAN, poses)?;
         let state = &self.states[setup];
         let mut buffer = IdBuffer::new(state.grid.width, state.grid.height);
-        let bed = state.frame_bed_distance(&self.scene, &self.options, poses);
-        if let Some(view) = state.image_view(bed) {
+        let gun = &state.guns[0];
+        let bed = state.frame_bed_distance(gun, &self.scene, &self.options, poses);
+        let (geometry, bed) = state.placed(gun, bed);
+        if let Some(view) = state.image_view(&geometry, bed) {
             render_frame(&mut buffer, &state.grid, &view, &self.scene, poses);
         }
         Ok((buffer, state.grid.clone()))
@@ -320,7 +342,7 @@ impl Coater {
 }
 
 impl SetupState {
-    fn new(setup: SpraySetup, scene: &Scene) -> Self {
+    fn new(setup: SpraySetup, scene: &Scene) -> Result<Self, CoatingError> {
         let geometry = setup.geometry();
         let grid = ZoneGrid::new(
             geometry.semi_major_m,
@@ -328,13 +350,24 @@ impl SetupState {
             setup.pixels_across,
             setup.pixels_down(),
         );
+        let pattern = setup.pattern_weights(&grid)?;
+        let guns = setup
+            .gun_geometries()
+            .into_iter()
+            .map(|geometry| Gun {
+                geometry,
+                last_bed_distance_m: None,
+            })
+            .collect();
         let tablets = scene.tablet_count();
-        SetupState {
+        Ok(SetupState {
             buffer: IdBuffer::new(grid.width, grid.height),
             grid,
-            geometry,
+            pattern,
+            guns,
             setup,
             scratch: Vec::new(),
+            weight_scratch: Vec::new(),
             thickness_m: vec![0.0; scene.total_triangles()],
             shape_sums_m: scene
                 .shapes
@@ -347,74 +380,104 @@ impl SetupState {
             deposited_m3: 0.0,
             sprayed_m3: 0.0,
             missed_m3: 0.0,
-            last_bed_distance_m: None,
             series: TimeSeries::default(),
             timing: CoatTiming::default(),
-        }
+        })
     }
 
-    /// The bed distance for this frame: fixed, else the spray axis's first
-    /// tablet hit, else the pan wall, else the last frame's.
+    /// The bed distance of `gun` for this frame: fixed, else its spray
+    /// axis's first tablet hit, else the pan wall, else the last frame's.
     fn frame_bed_distance(
         &self,
+        gun: &Gun,
         scene: &Scene,
         options: &CoatingOptions,
         poses: &[Pose],
     ) -> Option<f64> {
-        self.geometry
+        let geometry = &gun.geometry;
+        geometry
             .bed_distance_m
-            .or_else(|| bed_distance(&self.geometry, scene, poses, options.pan.as_ref()))
-            .or(self.last_bed_distance_m)
+            .or_else(|| bed_distance(geometry, scene, poses, options.pan.as_ref()))
+            .or(gun.last_bed_distance_m)
     }
 
-    fn image_view(&self, bed_distance_m: Option<f64>) -> Option<View> {
+    fn image_view(&self, geometry: &SprayGeometry, bed_distance_m: Option<f64>) -> Option<View> {
         match self.setup.image_projection {
-            RayKind::Cylinder => Some(View::Orthographic(self.geometry)),
-            RayKind::Cone => bed_distance_m.map(|d| View::Perspective(self.geometry, d)),
+            RayKind::Cylinder => Some(View::Orthographic(*geometry)),
+            RayKind::Cone => bed_distance_m.map(|d| View::Perspective(*geometry, d)),
         }
     }
 
+    /// Where `gun` sprays from this frame, and its distance to the bed: at
+    /// its nozzle, or with `gun_to_bed_mm` moved along the spray axis to
+    /// stand that far before the bed found from its nozzle (`bed`), never
+    /// behind the nozzle.
+    fn placed(&self, gun: &Gun, bed: Option<f64>) -> (SprayGeometry, Option<f64>) {
+        let (Some(wanted_mm), Some(found)) = (self.setup.gun_to_bed_mm, bed) else {
+            return (gun.geometry, bed);
+        };
+        let shift = (found - wanted_mm * 1e-3).max(0.0);
+        let geometry = SprayGeometry {
+            nozzle_m: gun.geometry.nozzle_m + gun.geometry.direction * shift,
+            ..gun.geometry
+        };
+        (geometry, Some(found - shift))
+    }
+
+    /// Sprays one frame with every gun of the set-up (their deposits add
+    /// up), then tallies the frame.
     fn spray(&mut self, context: &FrameContext) {
         let (scene, poses) = (context.scene, context.poses);
-        let begun = Instant::now();
-        let bed = self.frame_bed_distance(scene, context.options, poses);
-        self.last_bed_distance_m = bed.or(self.last_bed_distance_m);
-        let started = Instant::now();
+        let mut tally = GunTally::default();
         let mut render = RenderTiming::default();
-        let counts = match self.image_view(bed) {
-            Some(view) => {
-                render_frame_timed(
-                    &mut self.buffer,
-                    &self.grid,
-                    &view,
-                    scene,
-                    poses,
-                    &mut render,
-                );
-                count_zone_pixels(
-                    &self.buffer,
-                    &self.grid,
-                    &mut self.scratch,
-                    scene.total_triangles(),
-                )
-            }
-            None => PixelCounts {
-                per_triangle: Vec::new(),
-                missed: self.grid.pixels_in_zone,
-                behind_nozzle_plane: 0,
-            },
-        };
-        let (cap_pixels, band_pixels, in_zone) = self.deposit(
-            scene,
-            &counts,
-            context.options.frame_interval_s,
-            context.main,
-        );
-        self.visits.record_frame(&in_zone);
-        let counted = Instant::now();
+        let (mut counting_s, mut rays_s, mut other_s) = (0.0, 0.0, 0.0);
         let hits_before = RayKind::ALL.map(|kind| self.hits.cap_band(kind, context.main));
-        self.sample_rays(scene, poses, context.frame, bed);
-        let traced = Instant::now();
+        let mut first_bed = None;
+        let mut clearance: Option<FrameClearance> = None;
+        for g in 0..self.guns.len() {
+            let begun = Instant::now();
+            let found = self.frame_bed_distance(&self.guns[g], scene, context.options, poses);
+            let gun = &mut self.guns[g];
+            gun.last_bed_distance_m = found.or(gun.last_bed_distance_m);
+            let (geometry, bed) = self.placed(&self.guns[g], found);
+            if g == 0 {
+                first_bed = bed;
+            }
+            let started = Instant::now();
+            let mut gun_render = RenderTiming::default();
+            let counts = self.gun_pixels(&geometry, bed, context, &mut gun_render);
+            let gun_tally = self.deposit(
+                scene,
+                &counts,
+                context.options.frame_interval_s,
+                context.main,
+            );
+            tally.cap_pixels += gun_tally.cap_pixels;
+            tally.band_pixels += gun_tally.band_pixels;
+            tally.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
+            tally.tablets_in_zone.extend(gun_tally.tablets_in_zone);
+            let counted = Instant::now();
+            self.sample_rays(g, &geometry, context, bed);
+            let traced = Instant::now();
+            let gun_clearance = frame_clearance(
+                &geometry,
+                scene,
+                poses,
+                self.setup.nozzle_clearance_mm * 1e-3,
+            );
+            clearance = Some(match clearance {
+                Some(sum) => sum.with(gun_clearance),
+                None => gun_clearance,
+            });
+            let rendered_s = gun_render.culling_s + gun_render.transform_s + gun_render.raster_s;
+            render = render.plus(gun_render);
+            counting_s += ((counted - started).as_secs_f64() - rendered_s).max(0.0);
+            rays_s += (traced - counted).as_secs_f64();
+            other_s += (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64();
+        }
+        tally.tablets_in_zone.sort_unstable();
+        tally.tablets_in_zone.dedup();
+        self.visits.record_frame(&tally.tablets_in_zone);
         let ray_hits = RayKind::ALL.map(|kind| {
             let (now, before) = (
                 self.hits.cap_band(kind, context.main),
@@ -422,92 +485,127 @@ impl SetupState {
             );
             [now[0] - before[0], now[1] - before[1]]
         });
-        let clearance = frame_clearance(
-            &self.geometry,
-            scene,
-            poses,
-            self.setup.nozzle_clearance_mm * 1e-3,
-        );
-        let tally = FrameTally {
-            cap_pixels,
-            band_pixels,
-            tablets_in_zone: in_zone.len(),
-            bed_distance_m: bed,
-            clearance,
-            pixels_behind_nozzle_plane: counts.behind_nozzle_plane,
+        let frame = FrameTally {
+            cap_pixels: tally.cap_pixels,
+            band_pixels: tally.band_pixels,
+            tablets_in_zone: tally.tablets_in_zone.len(),
+            bed_distance_m: first_bed,
+            clearance: clearance.unwrap_or_default(),
+            pixels_behind_nozzle_plane: tally.pixels_behind_nozzle_plane,
             ray_hits,
         };
-        self.record(context, tally);
-        let rendered_s = render.culling_s + render.transform_s + render.raster_s;
+        let recording = Instant::now();
+        self.record(context, frame);
         let timing = CoatTiming {
             render,
-            counting_s: ((counted - started).as_secs_f64() - rendered_s).max(0.0),
-            rays_s: (traced - counted).as_secs_f64(),
-            other_s: (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64(),
+            counting_s,
+            rays_s,
+            other_s: other_s + recording.elapsed().as_secs_f64(),
         };
         self.timing = self.timing.plus(timing);
     }
 
-    /// Eq. 18 for every triangle that holds pixels; returns the main
-    /// shape's cap and band pixels and the tablets in the zone.
-    fn deposit(
+    /// The image method for a gun at `geometry` at this frame: the zone's
+    /// pixels per triangle (with the pattern's weights).
+    fn gun_pixels(
         &mut self,
-        scene: &Scene,
-        counts: &PixelCounts,
-        dt_s: f64,
-        main: usize,
-    ) -> (u64, u64, Vec<usize>) {
+        geometry: &SprayGeometry,
+        bed: Option<f64>,
+        context: &FrameContext,
+        render: &mut RenderTiming,
+    ) -> PixelCounts {
+        let (scene, poses) = (context.scene, context.poses);
+        match self.image_view(geometry, bed) {
+            Some(view) => {
+                render_frame_timed(&mut self.buffer, &self.grid, &view, scene, poses, render);
+                let weights = self
+                    .pattern
+                    .as_deref()
+                    .map(|pattern| (pattern, &mut self.weight_scratch));
+                count_zone_pixels(
+                    &self.buffer,
+                    &self.grid,
+                    &mut self.scratch,
+                    scene.total_triangles(),
+                    weights,
+                )
+            }
+            None => PixelCounts {
+                per_triangle: Vec::new(),
+                per_triangle_weight: Vec::new(),
+                missed: self.grid.pixels_in_zone,
+                missed_weight: self.grid.pixels_in_zone as f64,
+                behind_nozzle_plane: 0,
+            },
+        }
+    }
+
+    /// Eq. 18 for every triangle that holds pixels (their pattern weight
+    /// for a non-uniform spray); returns the main shape's cap and band
+    /// pixels and the tablets in the zone.
+    fn deposit(&mut self, scene: &Scene, counts: &PixelCounts, dt_s: f64, main: usize) -> GunTally {
         let rate = self.setup.volume_rate_per_pixel_m3_s;
         let pixel_volume_m3 = rate * dt_s;
-        let (mut cap, mut band) = (0u64, 0u64);
-        let mut in_zone = Vec::new();
-        for &(id, pixels) in &counts.per_triangle {
+        let mut tally = GunTally::default();
+        for (&(id, pixels), &weight) in counts.per_triangle.iter().zip(&counts.per_triangle_weight)
+        {
             let (tablet, triangle) = scene.locate(id);
             let shape_index = scene.tablet_shapes[tablet] as usize;
             let shape = &scene.shapes[shape_index];
             let increment = analysis::thickness_increment(
-                pixels as u64,
+                weight,
                 rate,
                 dt_s,
                 shape.triangle_areas_m2[triangle],
             );
             self.thickness_m[id as usize] += increment;
             self.shape_sums_m[shape_index][triangle] += increment;
-            let volume = pixels as f64 * pixel_volume_m3;
+            let volume = weight * pixel_volume_m3;
             self.tablet_volume_m3[tablet] += volume;
             self.deposited_m3 += volume;
             if shape_index == main {
                 if shape.is_cap[triangle] {
-                    cap += pixels as u64;
+                    tally.cap_pixels += pixels as u64;
                 } else {
-                    band += pixels as u64;
+                    tally.band_pixels += pixels as u64;
                 }
             }
-            if in_zone.last() != Some(&tablet) {
-                in_zone.push(tablet);
+            if tally.tablets_in_zone.last() != Some(&tablet) {
+                tally.tablets_in_zone.push(tablet);
             }
         }
         self.sprayed_m3 += self.grid.pixels_in_zone as f64 * pixel_volume_m3;
-        self.missed_m3 += counts.missed as f64 * pixel_volume_m3;
-        (cap, band, in_zone)
+        self.missed_m3 += counts.missed_weight * pixel_volume_m3;
+        tally
     }
 
-    /// Casts `rays_per_frame` rays of each kind (seeded per set-up and frame).
-    fn sample_rays(&mut self, scene: &Scene, poses: &[Pose], frame: usize, bed: Option<f64>) {
+    /// Casts `rays_per_frame` rays of each kind through gun `g`'s zone
+    /// (seeded per set-up, gun and frame; uniformly over the zone whatever
+    /// the pattern: the rays sample what the zone shows).
+    fn sample_rays(
+        &mut self,
+        g: usize,
+        geometry: &SprayGeometry,
+        context: &FrameContext,
+        bed: Option<f64>,
+    ) {
+        let (scene, poses, frame) = (context.scene, context.poses, context.frame);
         let count = self.setup.rays_per_frame as usize;
         if count == 0 {
             return;
         }
-        let (a, b) = (self.geometry.semi_major_m, self.geometry.semi_minor_m);
+        let geometry = *geometry;
+        let (a, b) = (geometry.semi_major_m, geometry.semi_minor_m);
         for (k, kind) in RayKind::ALL.into_iter().enumerate() {
             let view = match kind {
-                RayKind::Cylinder => View::Orthographic(self.geometry),
+                RayKind::Cylinder => View::Orthographic(geometry),
                 RayKind::Cone => match bed {
-                    Some(d) => View::Perspective(self.geometry, d),
+                    Some(d) => View::Perspective(geometry, d),
                     None => continue,
                 },
             };
-            let mut rng = SplitMix64::for_stream(self.setup.seed, 2 * frame as u64 + k as u64);
+            let seed = self.setup.seed ^ ((g as u64) << 40);
+            let mut rng = SplitMix64::for_stream(seed, 2 * frame as u64 + k as u64);
             let points = random_zone_points(&mut rng, count, a, b);
             let hits = trace_zone_rays(&view, scene, poses, &points);
             self.hits.tally(scene, kind, &hits);

@@ -72,6 +72,16 @@ pub enum CoatingError {
         /// The value given.
         value: f64,
     },
+    /// A measured spray pattern could not be read.
+    #[error("{path}{}: {problem}", at_line(*line))]
+    PatternFile {
+        /// The file (`pattern_file`).
+        path: String,
+        /// The 1-based line (0 for the file as a whole).
+        line: usize,
+        /// What is wrong and how to fix it.
+        problem: String,
+    },
     /// Writing an image failed.
     #[error("{path}: cannot write the PNG: {reason}")]
     Png {
@@ -80,4 +90,13 @@ pub enum CoatingError {
         /// Why.
         reason: String,
     },
+}
+
+/// `, line N` for a known line, nothing for 0.
+fn at_line(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(", line {line}")
+    }
 }

@@ -18,8 +18,13 @@ use crate::zone::ZoneGrid;
 pub struct PixelCounts {
     /// (global triangle ID, pixels in the zone), sorted by ID.
     pub per_triangle: Vec<(u32, u32)>,
+    /// The spray pattern's weight of each triangle's pixels, in the order
+    /// of `per_triangle` (the pixel count itself for a uniform pattern).
+    pub per_triangle_weight: Vec<f64>,
     /// Pixels of the zone that hit no tablet.
     pub missed: u64,
+    /// Their weight (`missed` for a uniform pattern).
+    pub missed_weight: f64,
     /// Pixels of the zone where a tablet reaching past the nozzle plane was
     /// clipped (the pixel shows what lies behind it).
     pub behind_nozzle_plane: u64,
@@ -220,24 +225,40 @@ fn sphere_bounds(
 }
 
 /// Counts the zone's pixels per triangle ID, reusing `scratch` (one counter
-/// per global ID, left all zero on return).
+/// per global ID, left all zero on return), and with `weights` (one per
+/// pixel, row by row: a spray pattern, see
+/// [`ZoneGrid::gaussian_weights`]) sums their weights too, in
+/// `weight_scratch` (left all zero likewise).
 pub fn count_zone_pixels(
     buffer: &IdBuffer,
     grid: &ZoneGrid,
     scratch: &mut Vec<u32>,
     total_ids: usize,
+    weights: Option<(&[f64], &mut Vec<f64>)>,
 ) -> PixelCounts {
     scratch.resize(total_ids, 0);
     let mut touched = Vec::new();
     let (mut missed, mut behind_nozzle_plane) = (0u64, 0u64);
+    let mut missed_weight = 0.0;
+    let (pattern, weight_sums) = match weights {
+        Some((pattern, sums)) => {
+            sums.resize(total_ids, 0.0);
+            (Some(pattern), Some(sums))
+        }
+        None => (None, None),
+    };
+    let mut weight_sums = weight_sums;
     for row in 0..grid.height {
         let (first, end) = grid.row_span(row);
         let row_start = row as usize * buffer.width as usize;
         for column in first..end {
-            behind_nozzle_plane += buffer.clipped[row_start + column as usize] as u64;
+            let pixel = row_start + column as usize;
+            behind_nozzle_plane += buffer.clipped[pixel] as u64;
             let id = buffer.id_at(column, row);
+            let weight = pattern.map(|p| p[pixel]);
             if id == NO_ID {
                 missed += 1;
+                missed_weight += weight.unwrap_or(0.0);
                 continue;
             }
             let counter = &mut scratch[id as usize];
@@ -245,19 +266,31 @@ pub fn count_zone_pixels(
                 touched.push(id);
             }
             *counter += 1;
+            if let (Some(w), Some(sums)) = (weight, weight_sums.as_deref_mut()) {
+                sums[id as usize] += w;
+            }
         }
     }
     touched.sort_unstable();
-    let per_triangle = touched
-        .into_iter()
-        .map(|id| {
-            let count = std::mem::take(&mut scratch[id as usize]);
-            (id, count)
-        })
-        .collect();
+    let mut per_triangle = Vec::with_capacity(touched.len());
+    let mut per_triangle_weight = Vec::with_capacity(touched.len());
+    for id in touched {
+        let count = std::mem::take(&mut scratch[id as usize]);
+        per_triangle.push((id, count));
+        per_triangle_weight.push(match weight_sums.as_deref_mut() {
+            Some(sums) => std::mem::take(&mut sums[id as usize]),
+            None => count as f64,
+        });
+    }
     PixelCounts {
         per_triangle,
+        per_triangle_weight,
         missed,
+        missed_weight: if pattern.is_some() {
+            missed_weight
+        } else {
+            missed as f64
+        },
         behind_nozzle_plane,
     }
 }

@@ -38,6 +38,7 @@ pub mod id_png;
 pub mod image;
 pub mod model;
 pub mod occlusion;
+pub mod pattern;
 pub mod raster;
 pub mod rays;
 pub mod results;
@@ -56,6 +57,6 @@ pub use results::{
     TimeSeries, Uncertainty,
 };
 pub use scene::Scene;
-pub use setup::{RayKind, SprayGeometry, SpraySetup, SpraySide, ZoneAxis};
+pub use setup::{RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, ZoneAxis};
 pub use view::View;
 pub use zone::ZoneGrid;

@@ -48,6 +48,25 @@ pub enum ZoneAxis {
     CrossSection,
 }
 
+/// How a gun's spray is spread over its zone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SprayPattern {
+    /// The same flux everywhere in the ellipse (the study's).
+    #[default]
+    Uniform,
+    /// An elliptic Gaussian about the zone's centre, cut at the ellipse,
+    /// with standard deviations `pattern_sigma_major_mm` and
+    /// `pattern_sigma_minor_mm`, scaled so that the gun sprays what a
+    /// uniform gun of the same zone and rate per pixel sprays.
+    Gaussian,
+    /// A measured pattern: the relative flux on a grid over the zone's
+    /// bounding box, read from `pattern_file` (see
+    /// [`crate::pattern::read_pattern_csv`]), cut at the ellipse and scaled
+    /// as the Gaussian.
+    Measured,
+}
+
 /// The two sprays of the study's Fig. 4, for the ray sampler and for the
 /// image method alike: rays parallel to the spray direction through the
 /// zone (the elliptic cylinder; the image method then projects the bed
@@ -119,6 +138,49 @@ pub struct SpraySetup {
     /// counted as burying it (see [`crate::clearance`]). Default 0: only
     /// tablets that contain the nozzle.
     pub nozzle_clearance_mm: f64,
+    /// The gun's distance from the bed, mm: each frame the gun stands this
+    /// far before the bed along its spray axis (the bed found along the axis
+    /// from `nozzle_mm`, as for `bed_distance_mm`), but never further back
+    /// than `nozzle_mm` (its mounting point). Default none: the gun stays at
+    /// `nozzle_mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gun_to_bed_mm: Option<f64>,
+    /// Guns in a row along the pan axis, `gun_spacing_mm` apart and centred
+    /// on `nozzle_mm`, each with this zone, angle, pattern and rate; their
+    /// deposits add up where zones overlap. Default 1 (the study's).
+    #[serde(skip_serializing_if = "is_one_gun")]
+    pub guns: u32,
+    /// Distance between neighbouring guns along the pan axis, mm.
+    #[serde(skip_serializing_if = "is_default_spacing")]
+    pub gun_spacing_mm: f64,
+    /// The flux over each gun's zone. Default uniform (the study's).
+    #[serde(skip_serializing_if = "is_uniform")]
+    pub pattern: SprayPattern,
+    /// The grid of a measured pattern (CSV; relative to the config's
+    /// folder).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pattern_file: Option<std::path::PathBuf>,
+    /// Standard deviation of a Gaussian pattern along the zone's major
+    /// axis, mm; default a quarter of `zone_major_mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pattern_sigma_major_mm: Option<f64>,
+    /// Standard deviation of a Gaussian pattern along the zone's minor
+    /// axis, mm; default a quarter of `zone_minor_mm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pattern_sigma_minor_mm: Option<f64>,
+}
+
+/// The default distance between guns, mm.
+pub const DEFAULT_GUN_SPACING_MM: f64 = 50.0;
+
+fn is_one_gun(guns: &u32) -> bool {
+    *guns == 1
+}
+fn is_default_spacing(spacing: &f64) -> bool {
+    *spacing == DEFAULT_GUN_SPACING_MM
+}
+fn is_uniform(pattern: &SprayPattern) -> bool {
+    *pattern == SprayPattern::Uniform
 }
 
 impl Default for SpraySetup {
@@ -137,6 +199,13 @@ impl Default for SpraySetup {
             image_projection: RayKind::Cylinder,
             bed_distance_mm: None,
             nozzle_clearance_mm: 0.0,
+            gun_to_bed_mm: None,
+            guns: 1,
+            gun_spacing_mm: DEFAULT_GUN_SPACING_MM,
+            pattern: SprayPattern::Uniform,
+            pattern_file: None,
+            pattern_sigma_major_mm: None,
+            pattern_sigma_minor_mm: None,
         }
     }
 }
@@ -214,6 +283,62 @@ impl SpraySetup {
             semi_minor_m: 0.5e-3 * self.zone_minor_mm,
             bed_distance_m: self.bed_distance_mm.map(|mm| mm * 1e-3),
         }
+    }
+
+    /// Each gun's set-up in SI units: the set-up's geometry with the nozzle
+    /// moved along the pan axis (see [`SpraySetup::guns`]).
+    pub fn gun_geometries(&self) -> Vec<SprayGeometry> {
+        let first = self.geometry();
+        let count = self.guns.max(1);
+        (0..count)
+            .map(|k| {
+                let offset = (k as f64 - 0.5 * (count - 1) as f64) * self.gun_spacing_mm * 1e-3;
+                SprayGeometry {
+                    nozzle_m: first.nozzle_m + DVec3::Z * offset,
+                    ..first
+                }
+            })
+            .collect()
+    }
+
+    /// The weight of every pixel of `grid` under the set-up's pattern
+    /// (`None` for a uniform one); see [`ZoneGrid::gaussian_weights`] and
+    /// [`crate::pattern`].
+    pub fn pattern_weights(
+        &self,
+        grid: &crate::ZoneGrid,
+    ) -> Result<Option<Vec<f64>>, CoatingError> {
+        match self.pattern {
+            SprayPattern::Uniform => Ok(None),
+            SprayPattern::Gaussian => {
+                let (major, minor) = self.pattern_sigmas_m();
+                Ok(Some(grid.gaussian_weights(major, minor)))
+            }
+            SprayPattern::Measured => {
+                let Some(path) = &self.pattern_file else {
+                    return Err(self.invalid(
+                        "pattern_file",
+                        "none".into(),
+                        "a measured pattern needs its grid: set `pattern_file` to a CSV file"
+                            .into(),
+                    ));
+                };
+                let pattern = crate::pattern::read_pattern_csv(path)?;
+                Ok(Some(pattern.weights(grid)))
+            }
+        }
+    }
+
+    /// The standard deviations of a Gaussian pattern, m (major, minor).
+    pub fn pattern_sigmas_m(&self) -> (f64, f64) {
+        (
+            self.pattern_sigma_major_mm
+                .unwrap_or(0.25 * self.zone_major_mm)
+                * 1e-3,
+            self.pattern_sigma_minor_mm
+                .unwrap_or(0.25 * self.zone_minor_mm)
+                * 1e-3,
+        )
     }
 
     /// Pixels across the minor axis: `pixels_across` scaled by minor/major.
@@ -296,18 +421,64 @@ impl SpraySetup {
                 "the clearance must be finite and 0 or more".into(),
             ));
         }
+        if let Some(distance) = self.gun_to_bed_mm {
+            finite_positive("gun_to_bed_mm", distance, "the gun's distance from the bed")?;
+        }
+        if self.guns == 0 || self.guns > 64 {
+            return Err(self.invalid("guns", self.guns.to_string(), "need 1 to 64 guns".into()));
+        }
+        if self.guns > 1 {
+            finite_positive("gun_spacing_mm", self.gun_spacing_mm, "the guns' spacing")?;
+        }
+        match (self.pattern, &self.pattern_file) {
+            (SprayPattern::Measured, None) => {
+                return Err(self.invalid(
+                    "pattern_file",
+                    "none".into(),
+                    "a measured pattern needs its grid: set `pattern_file` to a CSV file".into(),
+                ))
+            }
+            (SprayPattern::Measured, Some(path)) => {
+                crate::pattern::read_pattern_csv(path)?;
+            }
+            _ => {}
+        }
+        if let Some(sigma) = self.pattern_sigma_major_mm {
+            finite_positive("pattern_sigma_major_mm", sigma, "the pattern's width")?;
+        }
+        if let Some(sigma) = self.pattern_sigma_minor_mm {
+            finite_positive("pattern_sigma_minor_mm", sigma, "the pattern's width")?;
+        }
         Ok(())
     }
 
     fn validate_in_pan(&self, pan: &PanRecord) -> Result<(), CoatingError> {
-        let geometry = self.geometry();
+        for geometry in self.gun_geometries() {
+            self.validate_gun_in_pan(&geometry, pan)?;
+        }
+        Ok(())
+    }
+
+    fn validate_gun_in_pan(
+        &self,
+        geometry: &SprayGeometry,
+        pan: &PanRecord,
+    ) -> Result<(), CoatingError> {
         let nozzle = geometry.nozzle_m;
+        let which_gun = if self.guns > 1 {
+            format!(
+                " of the gun at z = {:.1} mm (`guns`, `gun_spacing_mm`)",
+                nozzle.z * 1e3
+            )
+        } else {
+            String::new()
+        };
         if !inside_pan(nozzle, pan) {
             return Err(self.invalid(
                 "nozzle_mm",
                 format!("{:?}", self.nozzle_mm),
                 format!(
-                    "the nozzle is outside the pan (radius {} mm, length {} mm, centred on the origin, axis z)",
+                    "the nozzle{which_gun} is outside the pan (radius {} mm, length {} mm, centred on the origin, axis z)",
                     pan.radius_m * 1e3,
                     pan.length_m * 1e3
                 ),
@@ -322,7 +493,7 @@ impl SpraySetup {
                     if su != 0.0 { "zone_major_mm" } else { "zone_minor_mm" },
                     format!("{} x {}", self.zone_major_mm, self.zone_minor_mm),
                     format!(
-                        "the zone misses the pan: its edge at the nozzle plane, {:.1?} mm, lies outside the pan (radius {} mm, length {} mm); shrink the zone or move the nozzle",
+                        "the zone{which_gun} misses the pan: its edge at the nozzle plane, {:.1?} mm, lies outside the pan (radius {} mm, length {} mm); shrink the zone or move the nozzle",
                         (corner * 1e3).to_array(),
                         pan.radius_m * 1e3,
                         pan.length_m * 1e3

@@ -54,6 +54,44 @@ impl ZoneGrid {
         }
     }
 
+    /// The weight of every pixel (row by row, `width` per row) under an
+    /// elliptic Gaussian pattern of standard deviations `sigma_major_m` and
+    /// `sigma_minor_m` about the zone's centre (see
+    /// [`ZoneGrid::pattern_weights`]).
+    pub fn gaussian_weights(&self, sigma_major_m: f64, sigma_minor_m: f64) -> Vec<f64> {
+        self.pattern_weights(|x, y| {
+            (-0.5 * ((x / sigma_major_m).powi(2) + (y / sigma_minor_m).powi(2))).exp()
+        })
+    }
+
+    /// The weight of every pixel (row by row, `width` per row) under the
+    /// relative flux `flux(x, y)` at its centre (image coordinates, m): 0
+    /// outside the ellipse, and scaled so that the zone's weights sum to its
+    /// pixel count, so a gun with the pattern sprays what a uniform one
+    /// sprays (all 0 when the flux is 0 all over the ellipse).
+    pub fn pattern_weights(&self, flux: impl Fn(f64, f64) -> f64) -> Vec<f64> {
+        let mut weights = vec![0.0; self.width as usize * self.height as usize];
+        let mut total = 0.0;
+        for row in 0..self.height {
+            let (first, end) = self.row_span(row);
+            for column in first..end {
+                let (x, y) = self.pixel_centre(column, row);
+                let w = flux(x, y);
+                weights[row as usize * self.width as usize + column as usize] = w;
+                total += w;
+            }
+        }
+        let scale = if total > 0.0 {
+            self.pixels_in_zone as f64 / total
+        } else {
+            0.0
+        };
+        for w in &mut weights {
+            *w *= scale;
+        }
+        weights
+    }
+
     /// Image coordinates (m) of the centre of pixel (`column`, `row`).
     pub fn pixel_centre(&self, column: u32, row: u32) -> (f64, f64) {
         let x = -self.semi_major_m + (column as f64 + 0.5) * self.pixel_m;

@@ -49,7 +49,7 @@ fn inter_tablet_cov_and_visits() {
 #[test]
 fn eq18_increment() {
     // 400 pixels at 1e-13 m^3/s for 0.05 s on 1 mm^2: 2e-12 m^3 over 1e-6 m^2.
-    assert!((thickness_increment(400, 1e-13, 0.05, 1e-6) - 2e-6).abs() < 1e-18);
+    assert!((thickness_increment(400.0, 1e-13, 0.05, 1e-6) - 2e-6).abs() < 1e-18);
 }
 
 /// Two regions worked by hand: cap (area 2) at thickness 1 and 3, band

@@ -39,6 +39,7 @@ const CELL_PER_REACH: f64 = 1.0;
 
 /// Whether the space of a cell holds tablets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
 pub enum CellClass {
     /// A triangle passes within the reach of the cell.
     Surface,
@@ -46,6 +47,15 @@ pub enum CellClass {
     Inside,
     /// No triangle within the reach; outside the pan or inside a baffle.
     Outside,
+}
+
+/// A triangle's plane (`normal . x = offset`) and bounding sphere, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TriangleBounds {
+    normal: DVec3,
+    offset: f64,
+    centroid: DVec3,
+    radius: f64,
 }
 
 /// The pan's triangles in a uniform grid (see the module doc).
@@ -57,10 +67,9 @@ pub struct MeshWall {
     triangles: Vec<WallTriangle>,
     /// Unit normals towards the tablets.
     normals: Vec<DVec3>,
-    /// Each triangle's plane as `normal . x` at its corners, m.
-    plane_offset: Vec<f64>,
-    /// Each triangle's bounding sphere: centroid and radius, m.
-    bound: Vec<(DVec3, f64)>,
+    /// Each triangle's plane and bounding sphere, side by side for the
+    /// kernel's quick tests.
+    bounds: Vec<TriangleBounds>,
     /// Distance within which a cell lists a triangle, m.
     reach_m: f64,
     /// Corner of cell (0, 0, 0), m.
@@ -73,7 +82,8 @@ pub struct MeshWall {
     cell_start: Vec<u32>,
     /// Triangle indices, cell by cell.
     cell_triangles: Vec<u32>,
-    /// Each cell's class.
+    /// Each cell's class (read first by the kernel: a byte per cell, so
+    /// the spheres far from the walls touch only this).
     class: Vec<CellClass>,
     /// The winding number of each cell's centre.
     winding: Vec<i32>,
@@ -96,21 +106,22 @@ impl MeshWall {
             })
             .collect();
         let normals: Vec<DVec3> = (0..mesh.triangles.len()).map(|t| mesh.normal(t)).collect();
-        let plane_offset = triangles
+        let bounds = triangles
             .iter()
             .zip(&normals)
-            .map(|(t, n)| n.dot(t.corners[0]))
-            .collect();
-        let bound = triangles
-            .iter()
-            .map(|t| {
+            .map(|(t, &normal)| {
                 let centroid = (t.corners[0] + t.corners[1] + t.corners[2]) / 3.0;
                 let radius = t
                     .corners
                     .iter()
                     .map(|c| (*c - centroid).length())
                     .fold(0.0, f64::max);
-                (centroid, radius)
+                TriangleBounds {
+                    normal,
+                    offset: normal.dot(t.corners[0]),
+                    centroid,
+                    radius,
+                }
             })
             .collect();
         let cell_m = CELL_PER_REACH * reach_m;
@@ -128,8 +139,7 @@ impl MeshWall {
             mesh,
             triangles,
             normals,
-            plane_offset,
-            bound,
+            bounds,
             reach_m,
             origin,
             cell_m,
@@ -346,11 +356,11 @@ impl MeshWall {
     /// The triangles that may lie within the reach of pan-frame point `p`.
     pub fn candidates(&self, p: DVec3) -> &[u32] {
         match self.cell_of(p) {
-            Some(cell) => {
+            Some(cell) if self.class[cell] == CellClass::Surface => {
                 &self.cell_triangles
                     [self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
             }
-            None => &[],
+            _ => &[],
         }
     }
 
@@ -378,10 +388,10 @@ impl MeshWall {
             .iter()
             .map(|&t| t as usize)
             .filter(|&t| {
-                let (centroid, bound) = self.bound[t];
-                let reach = radius_m + bound;
-                (self.normals[t].dot(centre) - self.plane_offset[t]).abs() < radius_m
-                    && (centre - centroid).length_squared() < reach * reach
+                let b = &self.bounds[t];
+                let reach = radius_m + b.radius;
+                (b.normal.dot(centre) - b.offset).abs() < radius_m
+                    && (centre - b.centroid).length_squared() < reach * reach
             });
         sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
     }

@@ -317,3 +317,37 @@ fn walls_that_cannot_hold_tablets_are_refused_before_any_work() {
             || format!("{:?}", missing).contains("no/such/pan.stl")
     );
 }
+
+/// The angle of the bed's centre of mass from the downward vertical,
+/// towards the rising wall (+x), degrees.
+fn com_angle_deg(sim: &Simulation) -> f64 {
+    let n = sim.tablets.len() as f64;
+    let com = sim.tablets.position.iter().copied().sum::<DVec3>() / n;
+    com.x.atan2(-com.y).to_degrees()
+}
+
+/// A bed in a fine mesh of the study's cylinder (256 facets round) rolls
+/// as in the exact cylinder: the mean angle of its centre of mass over
+/// 1.5 s of rotation (after 0.5 s) agrees within 2 degrees (two standard
+/// errors of such a mean, from the ~1.7 degree frame-to-frame scatter of a
+/// rolling bed with about 10 independent frames per second; a pan with
+/// baffles instead lifts the bed by more, see the test above).
+#[test]
+fn a_fine_mesh_cylinder_rolls_the_bed_as_the_exact_one() {
+    let mean_angle = |pan: PanConfig| {
+        let mut sim = bed(pan, 300, 20_000);
+        let mut angles = Vec::new();
+        for _ in 0..30 {
+            sim.run_steps(2_000);
+            angles.push(com_angle_deg(&sim));
+        }
+        angles.iter().sum::<f64>() / angles.len() as f64
+    };
+    let exact = mean_angle(PanConfig::default());
+    let mesh = mean_angle(mesh_cylinder(256));
+    assert!(exact > 20.0, "the bed does not roll: {exact} deg");
+    assert!(
+        (exact - mesh).abs() < 2.0,
+        "exact {exact:.2} deg, mesh {mesh:.2} deg"
+    );
+}

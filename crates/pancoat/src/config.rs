@@ -84,12 +84,14 @@ impl StudyConfig {
         let mut config: StudyConfig =
             toml::from_str(&text).with_context(|| format!("invalid config {}", path.display()))?;
         let folder = path.parent().unwrap_or(Path::new(""));
+        let patterns = config.spray.iter_mut().map(|s| &mut s.pattern_file);
         for file in [
             &mut config.tablets.mesh_file,
             &mut config.tablets.clump_file,
             &mut config.pan.mesh_file,
         ]
         .into_iter()
+        .chain(patterns)
         .flatten()
         {
             if file.is_relative() {

@@ -249,9 +249,12 @@ fn check_spray_in_mesh(dem: &SimulationSetup, spray: &[SpraySetup]) -> anyhow::R
         return Ok(());
     };
     for (k, setup) in spray.iter().enumerate() {
-        let nozzle = setup.geometry().nozzle_m;
-        let rho = nozzle.truncate().length();
-        if !mesh.ring_is_clear(rho, nozzle.z, 0.0) {
+        for gun in setup.gun_geometries() {
+            let nozzle = gun.nozzle_m;
+            let rho = nozzle.truncate().length();
+            if mesh.ring_is_clear(rho, nozzle.z, 0.0) {
+                continue;
+            }
             bail!(
                 "in spray set-up {} (`nozzle_mm` = {:?}): the nozzle, {:.1} mm from the axis at z = {:.1} mm, is in the path of the pan's walls or baffles as the pan turns; move it towards the axis",
                 k + 1,
