@@ -42,6 +42,45 @@ impl Default for TabletsConfig {
     }
 }
 
+/// The grid of a design study (`[design]` in a config; every key has a
+/// default, the default grid).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DesignConfig {
+    /// Pan speeds, rpm.
+    pub speeds_rpm: Vec<f64>,
+    /// Fills, as tablet counts.
+    pub tablet_counts: Vec<usize>,
+    /// Tablet shapes (built-in names).
+    pub shapes: Vec<ShapeName>,
+    /// Friction coefficients, tablet-tablet and tablet-pan alike (empty:
+    /// the config's own).
+    pub frictions: Vec<f64>,
+    /// The spray angles each point is coated at, degrees, increasing.
+    pub spray_angles_deg: Vec<f64>,
+    /// Pixels across the zone's major axis in the sweeps.
+    pub pixels_across: u32,
+    /// Rays per frame of each type in the sweeps.
+    pub rays_per_frame: u32,
+    /// Blocks of frames for the standard errors (batch means).
+    pub blocks: usize,
+}
+
+impl Default for DesignConfig {
+    fn default() -> Self {
+        DesignConfig {
+            speeds_rpm: vec![10.0, 20.0, 30.0],
+            tablet_counts: vec![600, 1000],
+            shapes: ShapeName::ALL.to_vec(),
+            frictions: Vec::new(),
+            spray_angles_deg: (0..=10).map(|k| 20.0 + 5.0 * k as f64).collect(),
+            pixels_across: 400,
+            rays_per_frame: 6,
+            blocks: 8,
+        }
+    }
+}
+
 /// A whole study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -59,6 +98,10 @@ pub struct StudyConfig {
     /// Spray set-ups (`[[spray]]`, keys as `pancoat_coating::SpraySetup`);
     /// none given means the study's two: 30 and 60 degrees.
     pub spray: Vec<SpraySetup>,
+    /// The grid of `pancoat design` (left out of a written config when
+    /// not given, so the hash of a config without it is what it was).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design: Option<DesignConfig>,
 }
 
 impl Default for StudyConfig {
@@ -70,6 +113,7 @@ impl Default for StudyConfig {
             materials: MaterialsConfig::default(),
             dem: DemConfig::default(),
             spray: Vec::new(),
+            design: None,
         }
     }
 }

@@ -44,6 +44,8 @@ enum Command {
     Coat(commands::coat::CoatArgs),
     /// Coat one trajectory at many spray angles; find where cap and band coat equally.
     Sweep(commands::sweep::SweepArgs),
+    /// The best spray angle over pan speeds, fills, tablet shapes and frictions (a grid of runs).
+    Design(commands::design::DesignArgs),
     /// Print the default study config, or check a config file.
     Config(commands::config_cmd::ConfigArgs),
 }
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Export(args) => commands::export::run(args),
         Command::Coat(args) => commands::coat::run(args),
         Command::Sweep(args) => commands::sweep::run(args),
+        Command::Design(args) => commands::design::run(args),
         Command::Config(args) => commands::config_cmd::run(args),
     };
     match result {

@@ -464,3 +464,75 @@ fn a_baffled_pan_runs_and_its_report_draws_the_baffles() {
     );
     assert!(simulated.join("trajectory.pctraj").exists());
 }
+
+#[test]
+fn a_design_maps_the_best_angle_and_goes_on_where_it_stopped() {
+    let out = temp("design");
+    let out_str = out.to_str().expect("utf-8");
+    let args = [
+        "design",
+        "--out",
+        out_str,
+        "--speeds",
+        "30,10",
+        "--tablets",
+        "120",
+        "--shapes",
+        "flat",
+        "--duration",
+        "0.6",
+        "--spray-angle",
+        "20:70:10",
+        "--quiet",
+    ];
+    let first = pancoat(&args);
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let design: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).expect("json"))
+            .expect("parses");
+    let points = design["points"].as_array().expect("points");
+    assert_eq!(points.len(), 2);
+    for point in points {
+        let speed = point["spec"]["speed_rpm"].as_f64().expect("speed");
+        let omega = speed * std::f64::consts::TAU / 60.0;
+        let froude = point["froude_number"].as_f64().expect("Froude");
+        assert!((froude - omega * omega * 0.0358 / 9.81).abs() < 1e-12);
+        assert_eq!(
+            point["sweep"]["points"].as_array().expect("angles").len(),
+            6
+        );
+        // A crossing, when found, lies within the sweep and has an error.
+        if let Some(angle) = point["best_angle_deg"].as_f64() {
+            assert!((20.0..=70.0).contains(&angle));
+            assert!(point["best_angle_uncertainty_deg"].as_f64().expect("error") > 0.0);
+        }
+    }
+    let html = std::fs::read_to_string(out.join("design.html")).expect("html");
+    assert!(
+        html.contains("class=\"design-map\"")
+            && html.contains("10 rpm")
+            && html.contains("120 tablets")
+    );
+    assert!(out.join("design.csv").exists());
+    // Run again with one more speed: the two points done are read back,
+    // only the new one runs.
+    let mut more = args.to_vec();
+    more[4] = "30,10,20";
+    let second = pancoat(&more);
+    let stderr = String::from_utf8_lossy(&second.stderr);
+    assert!(second.status.success(), "{stderr}");
+    let design: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).expect("json"))
+            .expect("parses");
+    let points = design["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3);
+    let reused = points
+        .iter()
+        .filter(|p| p["wall_s"][0].as_f64() == Some(0.0))
+        .count();
+    assert_eq!(reused, 2, "{stderr}");
+}

@@ -4,6 +4,7 @@
 pub mod import;
 pub mod terminal;
 
+use anyhow::{bail, Context};
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use pancoat_coating::SpraySide;
 use pancoat_dem::Preset;
@@ -28,4 +29,34 @@ pub fn checkpoint_interval(seconds: f64) -> anyhow::Result<f64> {
         );
     }
     Ok(seconds)
+}
+
+/// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or a single
+/// number, in degrees.
+pub fn parse_angles(spec: &str) -> anyhow::Result<Vec<f64>> {
+    let parts: Vec<&str> = spec.split(':').collect();
+    let number = |s: &str| -> anyhow::Result<f64> {
+        s.trim()
+            .parse::<f64>()
+            .with_context(|| format!("--spray-angle {spec}: `{s}` is not a number"))
+    };
+    let angles = match parts.as_slice() {
+        [one] => vec![number(one)?],
+        [start, stop, step] => {
+            let (start, stop, step) = (number(start)?, number(stop)?, number(step)?);
+            if step.is_nan() || step <= 0.0 || stop < start {
+                bail!("--spray-angle {spec}: need START <= STOP and STEP > 0");
+            }
+            let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
+            if count > 200 {
+                bail!("--spray-angle {spec}: {count} angles; at most 200 in one sweep");
+            }
+            (0..count).map(|k| start + k as f64 * step).collect()
+        }
+        _ => bail!("--spray-angle {spec}: expected START:STOP:STEP (degrees) or one angle"),
+    };
+    if let Some(bad) = angles.iter().find(|a| !(0.0..=90.0).contains(*a)) {
+        bail!("--spray-angle {spec}: {bad} is out of range: allowed 0 to 90 degrees");
+    }
+    Ok(angles)
 }

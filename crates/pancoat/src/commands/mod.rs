@@ -3,6 +3,7 @@
 // commands: modules
 pub mod coat;
 pub mod config_cmd;
+pub mod design;
 pub mod export;
 pub mod pan;
 pub mod reproduce;

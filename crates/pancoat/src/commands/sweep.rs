@@ -4,13 +4,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context};
 use clap::Args;
 use pancoat::study::outputs::{claim_output_folder, SWEEP_OUTPUTS};
 use pancoat::study::sweep::{sweep, table, write_sweep, SweepOptions};
 use pancoat::study::FrameSource;
 
 use crate::cli::import::ImportArgs;
+use crate::cli::parse_angles;
 use crate::cli::terminal::Terminal;
 
 /// Arguments of `pancoat sweep`.
@@ -42,36 +42,6 @@ pub struct SweepArgs {
     import: ImportArgs,
 }
 
-/// Parses `START:STOP:STEP` (inclusive of STOP within rounding) or a single
-/// number, in degrees.
-pub fn parse_angles(spec: &str) -> anyhow::Result<Vec<f64>> {
-    let parts: Vec<&str> = spec.split(':').collect();
-    let number = |s: &str| -> anyhow::Result<f64> {
-        s.trim()
-            .parse::<f64>()
-            .with_context(|| format!("--spray-angle {spec}: `{s}` is not a number"))
-    };
-    let angles = match parts.as_slice() {
-        [one] => vec![number(one)?],
-        [start, stop, step] => {
-            let (start, stop, step) = (number(start)?, number(stop)?, number(step)?);
-            if step.is_nan() || step <= 0.0 || stop < start {
-                bail!("--spray-angle {spec}: need START <= STOP and STEP > 0");
-            }
-            let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
-            if count > 200 {
-                bail!("--spray-angle {spec}: {count} angles; at most 200 in one sweep");
-            }
-            (0..count).map(|k| start + k as f64 * step).collect()
-        }
-        _ => bail!("--spray-angle {spec}: expected START:STOP:STEP (degrees) or one angle"),
-    };
-    if let Some(bad) = angles.iter().find(|a| !(0.0..=90.0).contains(*a)) {
-        bail!("--spray-angle {spec}: {bad} is out of range: allowed 0 to 90 degrees");
-    }
-    Ok(angles)
-}
-
 /// Runs `pancoat sweep`.
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let mut angles = Vec::new();
@@ -85,6 +55,7 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         pixels_across: args.pixels,
         rays_per_frame: args.rays,
         blocks: args.blocks,
+        template: pancoat_coating::SpraySetup::default(),
     };
     if let Some(out) = &args.out {
         claim_output_folder(out, &SWEEP_OUTPUTS, args.force)?;

@@ -2,6 +2,7 @@
 //! `report.html` (figures inline as SVG and PNG, opens offline).
 
 mod charts;
+pub mod design;
 mod figure;
 mod page;
 mod pictures;

@@ -30,7 +30,7 @@ fn one_line(asset: &str) -> String {
     asset.lines().collect()
 }
 
-fn page_head() -> String {
+pub(super) fn page_head() -> String {
     format!(
         "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>pancoat report</title>\
@@ -39,7 +39,7 @@ fn page_head() -> String {
     )
 }
 
-fn render_check() -> String {
+pub(super) fn render_check() -> String {
     format!(
         "<p id=\"render-check\"></p><script>{}</script>",
         one_line(RENDER_CHECK)

@@ -26,6 +26,7 @@
 
 pub mod checkpoint;
 pub mod coat;
+pub mod design;
 pub mod outputs;
 pub mod reproduction;
 pub mod run;

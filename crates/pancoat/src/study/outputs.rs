@@ -30,6 +30,10 @@ pub const SWEEP_OUTPUTS: [&str; 2] = ["sweep.json", "sweep.csv"];
 /// The files `pancoat reproduce` writes (beside one run folder per shape).
 pub const REPRODUCE_OUTPUTS: [&str; 2] = ["reproduction.md", "reproduction.json"];
 
+/// What `pancoat design` writes at the top of its folder (each point's
+/// folder under `points/` is resumed, not claimed).
+pub const DESIGN_OUTPUTS: [&str; 3] = ["design.json", "design.csv", "design.html"];
+
 /// Refuses to write into `out` when it already holds any of `names` (or an
 /// unfinished run's checkpoint), unless `force`; with `force`, a stale
 /// checkpoint and partial trajectory are removed so that `pancoat resume`

@@ -10,10 +10,16 @@ use anyhow::Context;
 use pancoat_coating::analysis::{block_ratio_stderr, unit_crossings, RatioPoint};
 use pancoat_coating::{SetupResult, SpraySetup};
 use pancoat_geometry::io::write_atomically;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::coat::{coat_frames, FrameSource};
 use crate::progress::Progress;
+
+/// A number written by serde_json, which writes NaN as `null`: `null`
+/// reads back as NaN (a sweep of a short run may have undefined ratios).
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
+}
 
 /// How to sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,38 +32,52 @@ pub struct SweepOptions {
     pub rays_per_frame: u32,
     /// Blocks of frames for the standard error of each ratio (batch means).
     pub blocks: usize,
+    /// The set-up each angle is sprayed with (its angle, pixels and rays
+    /// replaced): guns, pattern, zone, nozzle.
+    pub template: SpraySetup,
 }
 
 /// One angle of the sweep.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepPoint {
     /// Spray angle theta, degrees.
+    #[serde(deserialize_with = "nan_from_null")]
     pub spray_angle_deg: f64,
     /// mu_c / mu_b of the average tablet (Eqs. 19-21).
+    #[serde(deserialize_with = "nan_from_null")]
     pub thickness_ratio: f64,
     /// Standard error of the ratio from batch means over blocks of frames.
+    #[serde(deserialize_with = "nan_from_null")]
     pub thickness_ratio_stderr: f64,
     /// Normalised sample ratio of the cylinder rays (Eq. 7).
+    #[serde(deserialize_with = "nan_from_null")]
     pub normalised_sample_ratio_cylinder: f64,
     /// Cap-to-band RSD (Eq. 12).
+    #[serde(deserialize_with = "nan_from_null")]
     pub rsd_cap_band: f64,
+    /// The coefficient of variation of the coat between tablets.
+    #[serde(deserialize_with = "nan_from_null")]
+    pub inter_tablet_cov: f64,
 }
 
 /// Where the ratio crosses 1.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Crossing {
     /// Interpolated angle, degrees.
+    #[serde(deserialize_with = "nan_from_null")]
     pub spray_angle_deg: f64,
     /// Its standard uncertainty, degrees (from the two ratios' standard errors).
+    #[serde(deserialize_with = "nan_from_null")]
     pub uncertainty_deg: f64,
 }
 
 /// The sweep's result for the trajectory's main shape.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepResult {
     /// The shape.
     pub shape: String,
     /// beta of the shape.
+    #[serde(deserialize_with = "nan_from_null")]
     pub cap_band_area_ratio: f64,
     /// Frames coated.
     pub frames: usize,
@@ -79,9 +99,10 @@ pub fn sweep(
         .spray_angles_deg
         .iter()
         .map(|&a| SpraySetup {
+            spray_angle_deg: a,
             pixels_across: options.pixels_across,
             rays_per_frame: options.rays_per_frame,
-            ..SpraySetup::at_angle(a)
+            ..options.template.clone()
         })
         .collect();
     let coater = coat_frames(source, trajectory, setups, None, progress, |_, _, _| Ok(()))?;
@@ -139,6 +160,7 @@ fn point(result: &SetupResult, blocks: usize) -> SweepPoint {
         ),
         normalised_sample_ratio_cylinder: result.main.normalised_sample_ratio_cylinder,
         rsd_cap_band: result.main.rsd_cap_band,
+        inter_tablet_cov: result.main.inter_tablet_cov,
     }
 }
 
