@@ -189,12 +189,34 @@ pub fn wall_overlap(pan: &Pan, wall: Wall, centre: DVec3, radius_m: f64) -> Wall
     }
 }
 
+/// The drum a config builds: its radius, length, ends and baffles.
+pub fn pan_shape(config: &PanConfig) -> pancoat_geometry::pan::PanShape {
+    use pancoat_geometry::pan::{Baffles, PanEnd, PanShape};
+    let depth_m = config.end_depth_mm * 1e-3;
+    PanShape {
+        radius_m: config.radius_m(),
+        length_m: config.length_m(),
+        end: match config.end {
+            EndShape::Flat => PanEnd::Flat,
+            EndShape::Conical => PanEnd::Conical { depth_m },
+            EndShape::Dished => PanEnd::Dished { depth_m },
+        },
+        baffles: (config.baffles > 0).then_some(Baffles {
+            count: config.baffles,
+            height_m: config.baffle_height_mm * 1e-3,
+            thickness_m: config.baffle_thickness_mm * 1e-3,
+            angle_deg: config.baffle_angle_deg,
+            end_gap_m: config.baffle_end_gap_mm * 1e-3,
+        }),
+    }
+}
+
 /// The pan mesh of a config in pancoat's frame (metres, axis +z, centre at
 /// the origin, normals towards the tablets), checked: read from
 /// `mesh_file`, or built from the radius, length, ends and baffles; `None`
 /// for exact walls. Errors name the key and the fix.
 pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanMesh>, DemError> {
-    use pancoat_geometry::pan::{Baffles, PanEnd, PanPlacement, PanShape};
+    use pancoat_geometry::pan::PanPlacement;
     if config.wall_model() == WallModel::Exact {
         if config.baffles > 0 || config.end != EndShape::Flat || config.mesh_file.is_some() {
             return Err(DemError::InvalidPanWalls {
@@ -218,27 +240,7 @@ pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanM
             .map(Some)
             .map_err(|problem| DemError::PanMesh { problem });
     }
-    let end_depth_m = config.end_depth_mm * 1e-3;
-    let shape = PanShape {
-        radius_m: config.radius_m(),
-        length_m: config.length_m(),
-        end: match config.end {
-            EndShape::Flat => PanEnd::Flat,
-            EndShape::Conical => PanEnd::Conical {
-                depth_m: end_depth_m,
-            },
-            EndShape::Dished => PanEnd::Dished {
-                depth_m: end_depth_m,
-            },
-        },
-        baffles: (config.baffles > 0).then_some(Baffles {
-            count: config.baffles,
-            height_m: config.baffle_height_mm * 1e-3,
-            thickness_m: config.baffle_thickness_mm * 1e-3,
-            angle_deg: config.baffle_angle_deg,
-            end_gap_m: config.baffle_end_gap_mm * 1e-3,
-        }),
-    };
+    let shape = pan_shape(config);
     let mesh = shape
         .mesh(config.mesh_segments)
         .map_err(|problem| DemError::PanMesh { problem })?;

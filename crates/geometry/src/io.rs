@@ -63,27 +63,8 @@ fn io_error(path: &Path, source: std::io::Error) -> GeometryError {
 /// oriented, and tags cap and band from the normals.
 pub fn import_mesh(path: &Path, options: ImportOptions) -> Result<TabletMesh, GeometryError> {
     let name = path.display().to_string();
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    let (vertices, triangles) = match extension.as_str() {
-        "stl" => read_stl(path)?,
-        "obj" => read_obj(path)?,
-        _ => {
-            return Err(GeometryError::UnknownFormat {
-                path: name,
-                hint: "use a .stl or .obj file".into(),
-            })
-        }
-    };
-    let vertices: Vec<DVec3> = vertices
-        .into_iter()
-        .map(|v| v * options.metres_per_unit)
-        .collect();
-    let extent = bounds_extent(&vertices);
-    let (vertices, triangles) = weld_vertices(&vertices, &triangles, extent * 1e-9);
+    let (vertices, triangles) =
+        read_welded(path, options.metres_per_unit, "use a .stl or .obj file")?;
     let mut mesh = TabletMesh {
         vertices,
         tags: vec![Surface::Band; triangles.len()],
@@ -116,27 +97,11 @@ pub fn import_pan_mesh(
     options: PanImport,
 ) -> Result<crate::pan::PanMesh, GeometryError> {
     let name = path.display().to_string();
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    let (vertices, triangles) = match extension.as_str() {
-        "stl" => read_stl(path)?,
-        "obj" => read_obj(path)?,
-        _ => {
-            return Err(GeometryError::UnknownFormat {
-                path: name,
-                hint: "use a .stl or .obj file for `pan.mesh_file`".into(),
-            })
-        }
-    };
-    let vertices: Vec<DVec3> = vertices
-        .into_iter()
-        .map(|v| v * options.metres_per_unit)
-        .collect();
-    let extent = bounds_extent(&vertices);
-    let (vertices, mut triangles) = weld_vertices(&vertices, &triangles, extent * 1e-9);
+    let (vertices, mut triangles) = read_welded(
+        path,
+        options.metres_per_unit,
+        "use a .stl or .obj file for `pan.mesh_file`",
+    )?;
     if options.flip_normals {
         for t in &mut triangles {
             t.swap(1, 2);
@@ -151,6 +116,30 @@ pub fn import_pan_mesh(
     .placed(options.placement)?;
     mesh.check(&name)?;
     Ok(mesh)
+}
+
+/// The vertices (scaled to metres) and triangles of an `.stl` or `.obj`
+/// file, coincident vertices welded; `hint` says what to use for another
+/// extension.
+fn read_welded(path: &Path, metres_per_unit: f64, hint: &str) -> Result<Soup, GeometryError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let (vertices, triangles) = match extension.as_str() {
+        "stl" => read_stl(path)?,
+        "obj" => read_obj(path)?,
+        _ => {
+            return Err(GeometryError::UnknownFormat {
+                path: path.display().to_string(),
+                hint: hint.into(),
+            })
+        }
+    };
+    let vertices: Vec<DVec3> = vertices.into_iter().map(|v| v * metres_per_unit).collect();
+    let extent = bounds_extent(&vertices);
+    Ok(weld_vertices(&vertices, &triangles, extent * 1e-9))
 }
 
 fn bounds_extent(vertices: &[DVec3]) -> f64 {

@@ -159,35 +159,7 @@ impl TabletMesh {
     /// normals). `source` names the mesh in errors.
     pub fn check_closed(&self, source: &str) -> Result<(), GeometryError> {
         self.check_indices(source)?;
-        let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
-        for (t, tri) in self.triangles.iter().enumerate() {
-            for k in 0..3 {
-                let edge = (tri[k], tri[(k + 1) % 3]);
-                if let Some(first) = directed.insert(edge, t) {
-                    return Err(GeometryError::InconsistentOrientation {
-                        source_name: source.to_string(),
-                        triangle: t,
-                        other: first,
-                    });
-                }
-            }
-        }
-        let open_edges = directed
-            .keys()
-            .filter(|(a, b)| !directed.contains_key(&(*b, *a)))
-            .count();
-        if open_edges > 0 {
-            let example = directed
-                .iter()
-                .find(|((a, b), _)| !directed.contains_key(&(*b, *a)))
-                .map(|(_, t)| *t)
-                .unwrap_or(0);
-            return Err(GeometryError::NotWatertight {
-                source_name: source.to_string(),
-                open_edges,
-                example_triangle: example,
-            });
-        }
+        check_edges(&self.triangles, source)?;
         let volume = self.volume();
         if volume.is_nan() || volume <= 0.0 {
             return Err(GeometryError::InsideOut {
@@ -226,6 +198,38 @@ impl TabletMesh {
             }
         }
         Ok(())
+    }
+}
+
+/// Checks that every directed edge of `triangles` appears exactly once and
+/// its reverse exactly once (closed, manifold, consistently wound);
+/// `source` names the mesh in errors.
+pub fn check_edges(triangles: &[[u32; 3]], source: &str) -> Result<(), GeometryError> {
+    let mut directed: HashMap<(u32, u32), usize> = HashMap::with_capacity(3 * triangles.len());
+    for (t, tri) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let edge = (tri[k], tri[(k + 1) % 3]);
+            if let Some(first) = directed.insert(edge, t) {
+                return Err(GeometryError::InconsistentOrientation {
+                    source_name: source.to_string(),
+                    triangle: t,
+                    other: first,
+                });
+            }
+        }
+    }
+    let open: Vec<usize> = directed
+        .iter()
+        .filter(|((a, b), _)| !directed.contains_key(&(*b, *a)))
+        .map(|(_, &t)| t)
+        .collect();
+    match open.iter().min() {
+        Some(&example_triangle) => Err(GeometryError::NotWatertight {
+            source_name: source.to_string(),
+            open_edges: open.len(),
+            example_triangle,
+        }),
+        None => Ok(()),
     }
 }
 

@@ -464,35 +464,14 @@ impl PanMesh {
         if let Some(v) = self.vertices.iter().position(|v| !v.is_finite()) {
             return Err(invalid(format!("vertex {v} has a non-finite coordinate")));
         }
-        let mut directed: std::collections::HashMap<(u32, u32), usize> =
-            std::collections::HashMap::with_capacity(3 * self.triangles.len());
-        for (t, tri) in self.triangles.iter().enumerate() {
-            if tri.iter().any(|&i| i as usize >= self.vertices.len()) {
-                return Err(invalid(format!("triangle {t} refers to a missing vertex")));
-            }
-            for k in 0..3 {
-                let edge = (tri[k], tri[(k + 1) % 3]);
-                if let Some(first) = directed.insert(edge, t) {
-                    return Err(GeometryError::InconsistentOrientation {
-                        source_name: source.to_string(),
-                        triangle: t,
-                        other: first,
-                    });
-                }
-            }
-        }
-        let open: Vec<usize> = directed
+        if let Some(t) = self
+            .triangles
             .iter()
-            .filter(|((a, b), _)| !directed.contains_key(&(*b, *a)))
-            .map(|(_, &t)| t)
-            .collect();
-        if let Some(&example_triangle) = open.iter().min() {
-            return Err(GeometryError::NotWatertight {
-                source_name: source.to_string(),
-                open_edges: open.len(),
-                example_triangle,
-            });
+            .position(|tri| tri.iter().any(|&i| i as usize >= self.vertices.len()))
+        {
+            return Err(invalid(format!("triangle {t} refers to a missing vertex")));
         }
+        crate::mesh::check_edges(&self.triangles, source)?;
         let volume_m3 = self.tablet_space_volume_m3();
         if volume_m3.is_nan() || volume_m3 <= 0.0 {
             return Err(GeometryError::PanInsideOut {

@@ -6,8 +6,9 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand, ValueEnum};
+use pancoat::dem::pan::pan_shape;
+use pancoat::dem::{EndShape, PanConfig};
 use pancoat::geometry::io::write_pan_stl;
-use pancoat::geometry::pan::{Baffles, PanEnd, PanShape};
 
 /// Arguments of `pancoat pan`.
 #[derive(Debug, Args)]
@@ -76,23 +77,23 @@ struct BuildArgs {
 /// Runs `pancoat pan`.
 pub fn run(args: PanArgs) -> anyhow::Result<()> {
     let PanAction::Build(args) = args.action;
-    let depth_m = args.end_depth_mm * 1e-3;
-    let shape = PanShape {
-        radius_m: args.radius_mm * 1e-3,
-        length_m: args.length_mm * 1e-3,
+    let config = PanConfig {
+        radius_mm: args.radius_mm,
+        length_mm: args.length_mm,
         end: match args.end {
-            End::Flat => PanEnd::Flat,
-            End::Conical => PanEnd::Conical { depth_m },
-            End::Dished => PanEnd::Dished { depth_m },
+            End::Flat => EndShape::Flat,
+            End::Conical => EndShape::Conical,
+            End::Dished => EndShape::Dished,
         },
-        baffles: (args.baffles > 0).then_some(Baffles {
-            count: args.baffles,
-            height_m: args.baffle_height_mm * 1e-3,
-            thickness_m: args.baffle_thickness_mm * 1e-3,
-            angle_deg: args.baffle_angle_deg,
-            end_gap_m: args.baffle_end_gap_mm * 1e-3,
-        }),
+        end_depth_mm: args.end_depth_mm,
+        baffles: args.baffles,
+        baffle_height_mm: args.baffle_height_mm,
+        baffle_thickness_mm: args.baffle_thickness_mm,
+        baffle_angle_deg: args.baffle_angle_deg,
+        baffle_end_gap_mm: args.baffle_end_gap_mm,
+        ..PanConfig::default()
     };
+    let shape = pan_shape(&config);
     let mesh = shape
         .mesh(args.segments)
         .map_err(|e| anyhow::anyhow!("pancoat pan build: {e}"))?;

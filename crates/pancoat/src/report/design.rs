@@ -202,11 +202,7 @@ pub fn design_html(results: &DesignResults) -> Result<String> {
             map_svg(&points, &speeds, &counts)
         );
         let figure = ratio_chart(&title, &points)?;
-        let _ = write!(
-            page,
-            "<figure class=\"fig\" id=\"ratio{k}\"><h3>{}</h3>{}<figcaption>{}</figcaption></figure>",
-            figure.title, figure.body, figure.caption
-        );
+        page.push_str(&figure.html(&format!("ratio{k}")));
     }
     page.push_str(&render_check());
     page.push_str("</body></html>\n");

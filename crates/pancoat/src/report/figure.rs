@@ -17,6 +17,16 @@ pub(super) struct Figure {
     pub(super) body: String,
 }
 
+impl Figure {
+    /// The figure as HTML, with the element id `id`.
+    pub(super) fn html(&self, id: &str) -> String {
+        format!(
+            "<figure class=\"fig\" id=\"{id}\"><h3>{}</h3>{}<figcaption>{}</figcaption></figure>",
+            self.title, self.body, self.caption
+        )
+    }
+}
+
 pub(super) fn svg_figure(title: &str, caption: &str, chart: &Chart) -> Result<Figure> {
     Ok(Figure {
         title: title.into(),

@@ -89,11 +89,7 @@ pub fn html(input: &ReportInput<'_>) -> Result<String> {
         spray_table(&setups)
     );
     for (k, f) in figures.iter().enumerate() {
-        let _ = write!(
-            page,
-            "<figure class=\"fig\" id=\"fig{k}\"><h3>{}</h3>{}<figcaption>{}</figcaption></figure>",
-            f.title, f.body, f.caption
-        );
+        page.push_str(&f.html(&format!("fig{k}")));
     }
     page.push_str(&render_check());
     page.push_str("</body></html>\n");
