@@ -492,7 +492,7 @@ fn a_design_maps_the_best_angle_and_goes_on_where_it_stopped() {
         String::from_utf8_lossy(&first.stderr)
     );
     let design: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).expect("json"))
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
             .expect("parses");
     let points = design["points"].as_array().expect("points");
     assert_eq!(points.len(), 2);
@@ -511,7 +511,7 @@ fn a_design_maps_the_best_angle_and_goes_on_where_it_stopped() {
             assert!(point["best_angle_uncertainty_deg"].as_f64().expect("error") > 0.0);
         }
     }
-    let html = std::fs::read_to_string(out.join("design.html")).expect("html");
+    let html = std::fs::read_to_string(out.join("report.html")).expect("html");
     assert!(
         html.contains("class=\"design-map\"")
             && html.contains("10 rpm")
@@ -526,7 +526,7 @@ fn a_design_maps_the_best_angle_and_goes_on_where_it_stopped() {
     let stderr = String::from_utf8_lossy(&second.stderr);
     assert!(second.status.success(), "{stderr}");
     let design: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).expect("json"))
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
             .expect("parses");
     let points = design["points"].as_array().expect("points");
     assert_eq!(points.len(), 3);

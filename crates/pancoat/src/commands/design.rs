@@ -1,7 +1,7 @@
 //! `pancoat design [CONFIG.toml] --out DIR`: the best spray angle over a
 //! grid of pan speeds, fills, tablet shapes and frictions (see
-//! [`pancoat::study::design`]); `design.json`, `design.csv` and
-//! `design.html`, each point's run in `DIR/points/`. Run it again on the
+//! [`pancoat::study::design`]); `results.json`, `design.csv` and
+//! `report.html`, each point's run in `DIR/points/`. Run it again on the
 //! same folder to go on with a design that was stopped.
 
 use std::path::PathBuf;
@@ -107,7 +107,7 @@ pub fn run(args: DesignArgs) -> anyhow::Result<()> {
     let results = design(&base, &grid, &args.out, every, &mut progress)
         .with_context(|| format!("the design in {}", args.out.display()))?;
     let html = design_html(&results)?;
-    write_atomically(&args.out.join("design.html"), html.as_bytes())?;
+    write_atomically(&args.out.join("report.html"), html.as_bytes())?;
     println!(
         "{:>9} {:>7} {:>8} {:>9} {:>10} {:>16} {:>9}",
         "shape", "rpm", "tablets", "friction", "Froude", "best angle (deg)", "CoV"
@@ -130,8 +130,8 @@ pub fn run(args: DesignArgs) -> anyhow::Result<()> {
         );
     }
     println!(
-        "wrote {} (report), design.json and design.csv",
-        args.out.join("design.html").display()
+        "wrote {} (report), results.json and design.csv",
+        args.out.join("report.html").display()
     );
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! The design report (`design.html`): per tablet shape, a map of the best
+//! The design report (`report.html` of `pancoat design`): per tablet shape, a map of the best
 //! spray angle over pan speed and fill with the Froude number in each cell,
 //! the cap-to-band ratio against spray angle of every point, and a table a
 //! process engineer can act on.

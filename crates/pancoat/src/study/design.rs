@@ -152,7 +152,7 @@ pub struct DesignPoint {
     pub wall_s: [f64; 2],
 }
 
-/// A whole design (`design.json`).
+/// A whole design (`results.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct DesignResults {
     /// The pancoat that ran it.
@@ -166,7 +166,7 @@ pub struct DesignResults {
 }
 
 /// Runs (or goes on with) every point of `grid` on `base` in `out`, with
-/// DEM checkpoints every `checkpoint_every_s`; writes `design.json` and
+/// DEM checkpoints every `checkpoint_every_s`; writes `results.json` and
 /// `design.csv` (the page: [`crate::report::design::design_html`]).
 pub fn design(
     base: &StudyConfig,
@@ -205,7 +205,7 @@ pub fn design(
         points,
     };
     write_atomically(
-        &out.join("design.json"),
+        &out.join("results.json"),
         serde_json::to_string_pretty(&results)?.as_bytes(),
     )?;
     write_atomically(&out.join("design.csv"), csv(&results).as_bytes())?;

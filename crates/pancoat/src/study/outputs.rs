@@ -32,7 +32,7 @@ pub const REPRODUCE_OUTPUTS: [&str; 2] = ["reproduction.md", "reproduction.json"
 
 /// What `pancoat design` writes at the top of its folder (each point's
 /// folder under `points/` is resumed, not claimed).
-pub const DESIGN_OUTPUTS: [&str; 3] = ["design.json", "design.csv", "design.html"];
+pub const DESIGN_OUTPUTS: [&str; 3] = ["results.json", "design.csv", "report.html"];
 
 /// Refuses to write into `out` when it already holds any of `names` (or an
 /// unfinished run's checkpoint), unless `force`; with `force`, a stale
