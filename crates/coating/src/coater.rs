@@ -158,9 +158,10 @@ struct Gun {
     last_bed_distance_m: Option<f64>,
 }
 
-/// What one gun put into the zone in one frame.
+/// What the guns of a set-up put into their zones in one frame, summed
+/// over the guns.
 #[derive(Debug, Default)]
-struct GunTally {
+struct GunSums {
     cap_pixels: u64,
     band_pixels: u64,
     tablets_in_zone: Vec<usize>,
@@ -428,7 +429,7 @@ impl SetupState {
     /// up), then tallies the frame.
     fn spray(&mut self, context: &FrameContext) {
         let (scene, poses) = (context.scene, context.poses);
-        let mut tally = GunTally::default();
+        let mut sums = GunSums::default();
         let mut render = RenderTiming::default();
         let (mut counting_s, mut rays_s, mut other_s) = (0.0, 0.0, 0.0);
         let hits_before = RayKind::ALL.map(|kind| self.hits.cap_band(kind, context.main));
@@ -446,16 +447,8 @@ impl SetupState {
             let started = Instant::now();
             let mut gun_render = RenderTiming::default();
             let counts = self.gun_pixels(&geometry, bed, context, &mut gun_render);
-            let gun_tally = self.deposit(
-                scene,
-                &counts,
-                context.options.frame_interval_s,
-                context.main,
-            );
-            tally.cap_pixels += gun_tally.cap_pixels;
-            tally.band_pixels += gun_tally.band_pixels;
-            tally.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
-            tally.tablets_in_zone.extend(gun_tally.tablets_in_zone);
+            let dt_s = context.options.frame_interval_s;
+            self.deposit(scene, &counts, dt_s, context.main, &mut sums);
             let counted = Instant::now();
             self.sample_rays(g, &geometry, context, bed);
             let traced = Instant::now();
@@ -475,9 +468,9 @@ impl SetupState {
             rays_s += (traced - counted).as_secs_f64();
             other_s += (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64();
         }
-        tally.tablets_in_zone.sort_unstable();
-        tally.tablets_in_zone.dedup();
-        self.visits.record_frame(&tally.tablets_in_zone);
+        sums.tablets_in_zone.sort_unstable();
+        sums.tablets_in_zone.dedup();
+        self.visits.record_frame(&sums.tablets_in_zone);
         let ray_hits = RayKind::ALL.map(|kind| {
             let (now, before) = (
                 self.hits.cap_band(kind, context.main),
@@ -486,12 +479,12 @@ impl SetupState {
             [now[0] - before[0], now[1] - before[1]]
         });
         let frame = FrameTally {
-            cap_pixels: tally.cap_pixels,
-            band_pixels: tally.band_pixels,
-            tablets_in_zone: tally.tablets_in_zone.len(),
+            cap_pixels: sums.cap_pixels,
+            band_pixels: sums.band_pixels,
+            tablets_in_zone: sums.tablets_in_zone.len(),
             bed_distance_m: first_bed,
             clearance: clearance.unwrap_or_default(),
-            pixels_behind_nozzle_plane: tally.pixels_behind_nozzle_plane,
+            pixels_behind_nozzle_plane: sums.pixels_behind_nozzle_plane,
             ray_hits,
         };
         let recording = Instant::now();
@@ -540,13 +533,20 @@ impl SetupState {
         }
     }
 
-    /// Eq. 18 for every triangle that holds pixels (their pattern weight
-    /// for a non-uniform spray); returns the main shape's cap and band
-    /// pixels and the tablets in the zone.
-    fn deposit(&mut self, scene: &Scene, counts: &PixelCounts, dt_s: f64, main: usize) -> GunTally {
+    /// Eq. 18 for every triangle that holds pixels of one gun (their
+    /// pattern weight for a non-uniform spray), adding the main shape's cap
+    /// and band pixels, the tablets in the zone and the pixels behind the
+    /// nozzle plane to the frame's `sums`.
+    fn deposit(
+        &mut self,
+        scene: &Scene,
+        counts: &PixelCounts,
+        dt_s: f64,
+        main: usize,
+        sums: &mut GunSums,
+    ) {
         let rate = self.setup.volume_rate_per_pixel_m3_s;
         let pixel_volume_m3 = rate * dt_s;
-        let mut tally = GunTally::default();
         for (&(id, pixels), &weight) in counts.per_triangle.iter().zip(&counts.per_triangle_weight)
         {
             let (tablet, triangle) = scene.locate(id);
@@ -565,18 +565,18 @@ impl SetupState {
             self.deposited_m3 += volume;
             if shape_index == main {
                 if shape.is_cap[triangle] {
-                    tally.cap_pixels += pixels as u64;
+                    sums.cap_pixels += pixels as u64;
                 } else {
-                    tally.band_pixels += pixels as u64;
+                    sums.band_pixels += pixels as u64;
                 }
             }
-            if tally.tablets_in_zone.last() != Some(&tablet) {
-                tally.tablets_in_zone.push(tablet);
+            if sums.tablets_in_zone.last() != Some(&tablet) {
+                sums.tablets_in_zone.push(tablet);
             }
         }
         self.sprayed_m3 += self.grid.pixels_in_zone as f64 * pixel_volume_m3;
         self.missed_m3 += counts.missed_weight * pixel_volume_m3;
-        tally
+        sums.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
     }
 
     /// Casts `rays_per_frame` rays of each kind through gun `g`'s zone

@@ -55,10 +55,9 @@ pub const MESH_CONTACTS_KEPT: usize = 4;
 pub struct MeshHistory {
     /// Contacts recorded.
     pub count: u8,
-    /// Their unit normals, towards the sphere.
-    pub normal: [DVec3; MESH_CONTACTS_KEPT],
-    /// Their shear displacements, m.
-    pub shear_m: [DVec3; MESH_CONTACTS_KEPT],
+    /// Each one's unit normal (towards the sphere) and shear displacement
+    /// (m), as [`crate::mesh_contact::carry_history`] takes them.
+    pub contacts: [(DVec3, DVec3); MESH_CONTACTS_KEPT],
 }
 
 /// Scratch space of the mesh-wall kernel, one per work item.
@@ -210,12 +209,10 @@ pub fn mesh_wall_contact(
         contact.point = turn.to_world(contact.point);
         contact.normal = turn.to_world(contact.normal);
     }
-    let previous: [(DVec3, DVec3); MESH_CONTACTS_KEPT] =
-        std::array::from_fn(|k| (history.normal[k], history.shear_m[k]));
     let kept = contacts.len().min(MESH_CONTACTS_KEPT);
     let mut shear = [DVec3::ZERO; MESH_CONTACTS_KEPT];
     carry_history_into(
-        &previous[..history.count as usize],
+        &history.contacts[..history.count as usize],
         &contacts[..kept],
         &mut shear[..kept],
     );
@@ -241,8 +238,7 @@ pub fn mesh_wall_contact(
         output.force += force;
         output.torque += (contact_point - tablets.position[t]).cross(force);
         if k < kept {
-            next.normal[k] = contact.normal;
-            next.shear_m[k] = spring;
+            next.contacts[k] = (contact.normal, spring);
             next.count += 1;
         }
     }

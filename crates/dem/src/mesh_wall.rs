@@ -25,6 +25,7 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 
 use glam::DVec3;
+use pancoat_geometry::mesh::vertex_bounds;
 use pancoat_geometry::pan::PanMesh;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -65,10 +66,8 @@ pub struct MeshWall {
     pub mesh: PanMesh,
     /// Its triangles as the contact code reads them.
     triangles: Vec<WallTriangle>,
-    /// Unit normals towards the tablets.
-    normals: Vec<DVec3>,
-    /// Each triangle's plane and bounding sphere, side by side for the
-    /// kernel's quick tests.
+    /// Each triangle's plane (its unit normal towards the tablets) and
+    /// bounding sphere, side by side for the kernel's quick tests.
     bounds: Vec<TriangleBounds>,
     /// Distance within which a cell lists a triangle, m.
     reach_m: f64,
@@ -105,11 +104,11 @@ impl MeshWall {
                 corners: mesh.corners(t),
             })
             .collect();
-        let normals: Vec<DVec3> = (0..mesh.triangles.len()).map(|t| mesh.normal(t)).collect();
         let bounds = triangles
             .iter()
-            .zip(&normals)
-            .map(|(t, &normal)| {
+            .enumerate()
+            .map(|(k, t)| {
+                let normal = mesh.normal(k);
                 let centroid = (t.corners[0] + t.corners[1] + t.corners[2]) / 3.0;
                 let radius = t
                     .corners
@@ -125,10 +124,7 @@ impl MeshWall {
             })
             .collect();
         let cell_m = CELL_PER_REACH * reach_m;
-        let (low, high) = mesh.vertices.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(low, high), v| (low.min(*v), high.max(*v)),
-        );
+        let (low, high) = vertex_bounds(&mesh.vertices);
         let origin = low - DVec3::splat(reach_m + cell_m);
         let extent = high + DVec3::splat(reach_m + cell_m) - origin;
         let dims = (extent / cell_m)
@@ -138,7 +134,6 @@ impl MeshWall {
         let mut wall = MeshWall {
             mesh,
             triangles,
-            normals,
             bounds,
             reach_m,
             origin,
@@ -260,7 +255,7 @@ impl MeshWall {
             .map(|&t| {
                 segment_crossing(
                     &self.triangles[t as usize],
-                    self.normals[t as usize],
+                    self.bounds[t as usize].normal,
                     from,
                     to,
                 )
@@ -356,10 +351,7 @@ impl MeshWall {
     /// The triangles that may lie within the reach of pan-frame point `p`.
     pub fn candidates(&self, p: DVec3) -> &[u32] {
         match self.cell_of(p) {
-            Some(cell) if self.class[cell] == CellClass::Surface => {
-                &self.cell_triangles
-                    [self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize]
-            }
+            Some(cell) if self.class[cell] == CellClass::Surface => self.cell_list(cell),
             _ => &[],
         }
     }
@@ -425,11 +417,7 @@ impl MeshWall {
         (0..360).all(|deg| {
             let angle = (deg as f64).to_radians();
             let p = DVec3::new(rho_m * angle.cos(), rho_m * angle.sin(), z_m);
-            match self.class_of(p) {
-                CellClass::Inside => true,
-                CellClass::Outside => false,
-                CellClass::Surface => self.clear_and_inside(p, clearance_m.min(self.reach_m)),
-            }
+            self.contains(p, clearance_m.min(self.reach_m), 0.0)
         })
     }
 }

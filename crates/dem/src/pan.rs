@@ -51,9 +51,7 @@ impl Pan {
         let mut pan = Pan::from_config(config);
         if let Some(mesh) = pan_mesh(config)? {
             if config.mesh_file.is_some() {
-                let (rho, low, high) = mesh.envelope();
-                pan.radius_m = rho;
-                pan.length_m = 2.0 * low.abs().max(high.abs());
+                (pan.radius_m, pan.length_m) = mesh_size_m(&mesh);
             }
             pan.mesh = Some(SharedMeshWall(std::sync::Arc::new(MeshWall::new(
                 mesh,
@@ -187,6 +185,14 @@ pub fn wall_overlap(pan: &Pan, wall: Wall, centre: DVec3, radius_m: f64) -> Wall
             normal: DVec3::NEG_Z,
         },
     }
+}
+
+/// The radius and length of a pan read from a file, m: its vertices'
+/// largest distance from the axis, and twice their largest distance from
+/// the mid-plane (the pan is centred on the origin).
+pub fn mesh_size_m(mesh: &pancoat_geometry::pan::PanMesh) -> (f64, f64) {
+    let (rho, low, high) = mesh.envelope();
+    (rho, 2.0 * low.abs().max(high.abs()))
 }
 
 /// The drum a config builds: its radius, length, ends and baffles.

@@ -16,7 +16,7 @@ use crate::material::{mix, Material};
 use crate::neighbour::NeighbourList;
 use crate::pan::{wall_overlap, Pan, Wall};
 use crate::scratch::StepScratch;
-use crate::state::{push_tablet, ShapeTemplate, Spheres, Tablets};
+use crate::state::{max_sphere_radius_m, push_tablet, ShapeTemplate, Spheres, Tablets};
 use crate::timestep::TimeScales;
 use crate::validate;
 
@@ -240,11 +240,7 @@ pub struct Preparation {
 /// The Verlet skin of `dem` for tablets of `shapes`: its fraction of the
 /// largest sphere radius, m.
 pub(crate) fn skin_m(dem: &DemConfig, shapes: &[ShapeTemplate]) -> f64 {
-    let max_radius = shapes
-        .iter()
-        .map(ShapeTemplate::max_radius_m)
-        .fold(0.0, f64::max);
-    dem.skin() * max_radius
+    dem.skin() * max_sphere_radius_m(shapes)
 }
 
 impl Simulation {
@@ -253,11 +249,7 @@ impl Simulation {
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
         let laws = ContactLaws::of(setup, setup.dem.stiffness());
-        let max_radius_m = setup
-            .shapes
-            .iter()
-            .map(ShapeTemplate::max_radius_m)
-            .fold(0.0, f64::max);
+        let max_radius_m = max_sphere_radius_m(&setup.shapes);
         let pan = Pan::with_walls(&setup.pan, max_radius_m)?;
         if pan.mesh_wall().is_some_and(|mesh| !mesh.has_room()) {
             return Err(DemError::InvalidPanWalls {

@@ -139,6 +139,14 @@ impl ShapeTemplate {
     }
 }
 
+/// The largest sphere radius of all of `shapes`, m (0 for none).
+pub fn max_sphere_radius_m(shapes: &[ShapeTemplate]) -> f64 {
+    shapes
+        .iter()
+        .map(ShapeTemplate::max_radius_m)
+        .fold(0.0, f64::max)
+}
+
 fn check_positive(key: &str, value: f64) -> Result<(), DemError> {
     if value > 0.0 && value.is_finite() {
         Ok(())

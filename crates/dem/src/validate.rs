@@ -1,6 +1,8 @@
 //! Checks of a set-up before any work: every error names the config key,
 //! the value and the allowed range.
 
+use pancoat_geometry::pan::PanMesh;
+
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::error::DemError;
 use crate::material::{mix, Material, PairCoefficients};
@@ -211,7 +213,7 @@ pub fn capacity(pan_volume_m3: f64, tablet_volume_m3: f64) -> usize {
     (MAX_SOLID_FRACTION * pan_volume_m3 / tablet_volume_m3).floor() as usize
 }
 
-fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
+fn check_count(setup: &SetupParts<'_>, mesh: Option<&PanMesh>) -> Result<(), DemError> {
     let density = setup.materials.tablet.density_kg_m3;
     let volume: f64 = setup
         .tablet_shapes
@@ -224,7 +226,7 @@ fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
         })
         .sum();
     let mean_volume = volume / setup.tablet_shapes.len().max(1) as f64;
-    let pan_volume_m3 = match crate::pan::pan_mesh(setup.pan)? {
+    let pan_volume_m3 = match mesh {
         Some(mesh) => mesh.tablet_space_volume_m3(),
         None => setup.pan.volume_m3(),
     };
@@ -240,7 +242,7 @@ fn check_count(setup: &SetupParts<'_>) -> Result<(), DemError> {
     Ok(())
 }
 
-fn check_shapes(setup: &SetupParts<'_>) -> Result<(), DemError> {
+fn check_shapes(setup: &SetupParts<'_>, mesh: Option<&PanMesh>) -> Result<(), DemError> {
     if setup.shapes.is_empty() {
         return Err(DemError::NoShapes);
     }
@@ -254,7 +256,7 @@ fn check_shapes(setup: &SetupParts<'_>) -> Result<(), DemError> {
             shapes: setup.shapes.len(),
         });
     }
-    let smallest_pan_mm = match crate::pan::pan_mesh(setup.pan)? {
+    let smallest_pan_mm = match mesh {
         Some(mesh) if setup.pan.mesh_file.is_some() => {
             let (rho, low, high) = mesh.envelope();
             (2e3 * rho).min(1e3 * (high - low))
@@ -298,8 +300,10 @@ pub fn validate(setup: SetupParts<'_>) -> Result<TimeScales, DemError> {
     check_pan(setup.pan)?;
     check_materials(setup.materials)?;
     check_dem(setup.dem)?;
-    check_shapes(&setup)?;
-    check_count(&setup)?;
+    // The pan's mesh (read or built) once, for both checks.
+    let mesh = crate::pan::pan_mesh(setup.pan)?;
+    check_shapes(&setup, mesh.as_ref())?;
+    check_count(&setup, mesh.as_ref())?;
     check_time_step(&setup)
 }
 

@@ -137,13 +137,7 @@ impl TabletMesh {
 
     /// Axis-aligned bounding box `(min, max)` in metres.
     pub fn bounds(&self) -> (DVec3, DVec3) {
-        let mut lo = DVec3::splat(f64::INFINITY);
-        let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for v in &self.vertices {
-            lo = lo.min(*v);
-            hi = hi.max(*v);
-        }
-        (lo, hi)
+        vertex_bounds(&self.vertices)
     }
 
     /// Moves every vertex by `offset`.
@@ -199,6 +193,17 @@ impl TabletMesh {
         }
         Ok(())
     }
+}
+
+/// The lowest and highest corner of the box around `vertices`.
+pub fn vertex_bounds(vertices: &[DVec3]) -> (DVec3, DVec3) {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for v in vertices {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    (lo, hi)
 }
 
 /// Checks that every directed edge of `triangles` appears exactly once and

@@ -82,13 +82,16 @@ impl PanMesh {
     /// The signed volume enclosed by the triangles of `part` (positive for
     /// outward normals, so negative for the drum, whose normals point in).
     pub fn signed_volume(&self, part: usize) -> f64 {
-        self.triangles[self.parts[part].clone()]
-            .iter()
-            .map(|tri| {
-                let [a, b, c] = tri.map(|i| self.vertices[i as usize]);
-                a.dot(b.cross(c)) / 6.0
-            })
+        self.parts[part]
+            .clone()
+            .map(|t| self.triangle_signed_volume(t))
             .sum()
+    }
+
+    /// The signed volume of the tetrahedron of triangle `t` and the origin.
+    fn triangle_signed_volume(&self, t: usize) -> f64 {
+        let [a, b, c] = self.corners(t);
+        a.dot(b.cross(c)) / 6.0
     }
 }
 
@@ -362,10 +365,7 @@ impl PanMesh {
     /// a pan whose normals point towards the tablets).
     pub fn tablet_space_volume_m3(&self) -> f64 {
         -(0..self.triangles.len())
-            .map(|t| {
-                let [a, b, c] = self.corners(t);
-                a.dot(b.cross(c)) / 6.0
-            })
+            .map(|t| self.triangle_signed_volume(t))
             .sum::<f64>()
     }
 
@@ -434,10 +434,7 @@ impl PanMesh {
                 allowed: "a non-zero vector along the pan's axis, e.g. [1, 0, 0]".into(),
             })?;
         let centre = placement.centre_m.unwrap_or_else(|| {
-            let (low, high) = self.vertices.iter().fold(
-                (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-                |(low, high), v| (low.min(*v), high.max(*v)),
-            );
+            let (low, high) = crate::mesh::vertex_bounds(&self.vertices);
             0.5 * (low + high)
         });
         let turn = DQuat::from_rotation_arc(axis, DVec3::Z);
@@ -447,8 +444,8 @@ impl PanMesh {
         Ok(self)
     }
 
-    /// Checks that the pan can hold tablets: every coordinate finite, no
-    /// triangle repeating a vertex, every edge shared by exactly two
+    /// Checks that the pan can hold tablets: every coordinate finite, every
+    /// triangle's vertices there, every edge shared by exactly two
     /// triangles that run along it in opposite directions (closed, manifold
     /// and consistently wound), and the normals facing into a space of
     /// positive volume. `source` names the mesh in errors, which say what

@@ -166,9 +166,7 @@ impl StudyConfig {
         };
         if self.pan.mesh_file.is_some() {
             if let Ok(Some(mesh)) = pancoat_dem::pan::pan_mesh(&self.pan) {
-                let (rho, low, high) = mesh.envelope();
-                record.radius_m = rho;
-                record.length_m = 2.0 * low.abs().max(high.abs());
+                (record.radius_m, record.length_m) = pancoat_dem::pan::mesh_size_m(&mesh);
             }
         }
         record

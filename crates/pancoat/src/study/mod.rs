@@ -240,11 +240,7 @@ fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<Spr
 /// the pan turns (the ring its distance from the axis sweeps meets no
 /// baffle).
 fn check_spray_in_mesh(dem: &SimulationSetup, spray: &[SpraySetup]) -> anyhow::Result<()> {
-    let max_radius_m = dem
-        .shapes
-        .iter()
-        .map(ShapeTemplate::max_radius_m)
-        .fold(0.0, f64::max);
+    let max_radius_m = pancoat_dem::state::max_sphere_radius_m(&dem.shapes);
     let pan = pancoat_dem::pan::Pan::with_walls(&dem.pan, max_radius_m)?;
     let Some(mesh) = pan.mesh_wall() else {
         return Ok(());
