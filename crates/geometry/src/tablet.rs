@@ -235,17 +235,24 @@ pub fn builtin_tablet(name: &str) -> Option<BuiltinTablet> {
 }
 
 impl BuiltinTablet {
-    /// Builds the tablet at its default resolution and density 1300 kg/m^3.
+    /// Builds the tablet at its default resolution, density 1300 kg/m^3 and
+    /// its default clump.
     pub fn build(&self) -> Result<Tablet, GeometryError> {
+        self.build_with(ClumpOptions {
+            sphere_count: self.spheres,
+            ..ClumpOptions::default()
+        })
+    }
+
+    /// Builds the tablet at its default resolution and density 1300 kg/m^3
+    /// with the clump `clump` asks for.
+    pub fn build_with(&self, clump: ClumpOptions) -> Result<Tablet, GeometryError> {
         Tablet::from_shape(
             self.name,
             self.shape.clone(),
             self.shape.default_resolution(),
             STUDY_DENSITY_KG_M3,
-            ClumpOptions {
-                sphere_count: self.spheres,
-                ..ClumpOptions::default()
-            },
+            clump,
         )
     }
 }

@@ -115,9 +115,16 @@ impl ImportArgs {
             Some(name) if ShapeName::parse(name).is_some() => {
                 Some(ShapeChoice::Builtin(name.clone()))
             }
-            Some(file) if Path::new(file).exists() => Some(ShapeChoice::Tablet(Box::new(
-                mesh_file_tablet(Path::new(file), IMPORTED_TABLET_SPHERES, 60.0)?,
-            ))),
+            Some(file) if Path::new(file).exists() => {
+                Some(ShapeChoice::Tablet(Box::new(mesh_file_tablet(
+                    Path::new(file),
+                    ClumpOptions {
+                        sphere_count: IMPORTED_TABLET_SPHERES,
+                        ..ClumpOptions::default()
+                    },
+                    60.0,
+                )?)))
+            }
             Some(other) => bail!(
                 "--shape {other}: not a built-in tablet ({}) nor an existing STL/OBJ file",
                 ShapeName::list()
@@ -174,17 +181,17 @@ fn parse_pan(text: &str) -> anyhow::Result<PanRecord> {
 
 /// Loads a tablet from a closed mesh file in millimetres, with a clump of
 /// `spheres` and cap triangles within `cap_angle_deg` of the tablet axis.
-pub fn mesh_file_tablet(path: &Path, spheres: usize, cap_angle_deg: f64) -> anyhow::Result<Tablet> {
+pub fn mesh_file_tablet(
+    path: &Path,
+    clump: ClumpOptions,
+    cap_angle_deg: f64,
+) -> anyhow::Result<Tablet> {
     if !(0.0..=90.0).contains(&cap_angle_deg) {
         bail!("--cap-angle {cap_angle_deg} is out of range: allowed 0 to 90 degrees");
     }
     let options = MeshImportOptions {
         cap_angle_deg,
         ..MeshImportOptions::default()
-    };
-    let clump = ClumpOptions {
-        sphere_count: spheres,
-        ..ClumpOptions::default()
     };
     Ok(Tablet::from_mesh_file(
         path,

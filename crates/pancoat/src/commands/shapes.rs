@@ -7,7 +7,7 @@ use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use pancoat::report::ShapeRow;
 use pancoat::study::IMPORTED_TABLET_SPHERES;
-use pancoat_geometry::clump::write_template;
+use pancoat_geometry::clump::{write_template, DEFAULT_MIN_RADIUS_FRACTION};
 use pancoat_geometry::{
     builtin_tablet, builtin_tablets, export_mesh, ClumpOptions, MeshFormat, ShapeName, Tablet,
     STUDY_DENSITY_KG_M3,
@@ -25,9 +25,14 @@ pub struct ShapesArgs {
     /// Also list a tablet imported from a closed STL or OBJ file (in mm).
     #[arg(long = "tablet", value_name = "FILE")]
     tablets: Vec<PathBuf>,
-    /// Spheres in the clump of imported tablets.
-    #[arg(long, default_value_t = IMPORTED_TABLET_SPHERES)]
-    spheres: usize,
+    /// Spheres in every tablet's clump (default: each built-in tablet's own
+    /// count, and 7 for imported tablets), to see the fit at that count.
+    #[arg(long)]
+    spheres: Option<usize>,
+    /// The smallest sphere of a clump as a fraction of the tablet's
+    /// inscribed sphere (docs/tablets.md).
+    #[arg(long, value_name = "FRACTION", default_value_t = DEFAULT_MIN_RADIUS_FRACTION)]
+    min_radius_fraction: f64,
     /// Cap/band threshold for imported tablets: a triangle whose normal is
     /// within this angle of the tablet axis is cap.
     #[arg(long, default_value_t = 60.0, value_name = "DEGREES")]
@@ -69,18 +74,27 @@ pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
     if let Some(ShapesAction::Export(export)) = args.action {
         return run_export(export);
     }
-    let mut tablets = Vec::new();
+    let mut rows = Vec::new();
     for builtin in builtin_tablets() {
-        tablets.push(
-            builtin
-                .build()
-                .with_context(|| format!("building the {} tablet", builtin.name))?,
-        );
+        let clump = ClumpOptions {
+            sphere_count: args.spheres.unwrap_or(builtin.spheres),
+            min_radius_fraction: args.min_radius_fraction,
+            ..ClumpOptions::default()
+        };
+        let tablet = builtin
+            .build_with(clump)
+            .with_context(|| format!("building the {} tablet", builtin.name))?;
+        rows.push(ShapeRow::of(&tablet).with_default_spheres(builtin.spheres));
     }
     for path in &args.tablets {
-        tablets.push(mesh_file_tablet(path, args.spheres, args.cap_angle)?);
+        let clump = ClumpOptions {
+            sphere_count: args.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),
+            min_radius_fraction: args.min_radius_fraction,
+            ..ClumpOptions::default()
+        };
+        let tablet = mesh_file_tablet(path, clump, args.cap_angle)?;
+        rows.push(ShapeRow::of(&tablet).with_default_spheres(IMPORTED_TABLET_SPHERES));
     }
-    let rows: Vec<ShapeRow> = tablets.iter().map(ShapeRow::of).collect();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     } else {
@@ -91,33 +105,42 @@ pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
 
 fn print_table(rows: &[ShapeRow]) {
     println!(
-        "{:<10} {:<40} {:>9} {:>7} {:>11} {:>12} {:>13} {:>7} {:>12} {:>9}",
+        "{:<10} {:<40} {:>9} {:>11} {:>7} {:>7} {:>7} | {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}",
         "name",
         "dimensions (mm)",
         "triangles",
-        "spheres",
         "volume mm3",
         "cap mm2",
         "band mm2",
         "beta",
-        "clump vol err",
-        "coverage"
+        "spheres",
+        "vol err",
+        "coverage",
+        "max dev",
+        "rms dev",
+        "rim rec"
     );
     for r in rows {
         println!(
-            "{:<10} {:<40} {:>9} {:>7} {:>11.2} {:>12.2} {:>13.2} {:>7.4} {:>12.1}% {:>8.1}%",
+            "{:<10} {:<40} {:>9} {:>11.2} {:>7.2} {:>7.2} {:>7.4} | {:>7} {:>7.1}% {:>7.1}% {:>5.3} mm {:>5.3} mm {:>5.3} mm",
             r.name,
             r.dimensions_mm,
             r.triangles,
-            r.spheres,
             r.volume_mm3,
             r.cap_area_mm2,
             r.band_area_mm2,
             r.cap_band_area_ratio,
+            r.spheres,
             r.clump_volume_error * 100.0,
-            r.clump_coverage * 100.0
+            r.clump_coverage * 100.0,
+            r.clump_max_deviation_mm,
+            r.clump_rms_deviation_mm,
+            r.clump_rim_recess_mm,
         );
     }
+    println!(
+        "clump: spheres (default count per shape: `--json` key default_spheres), volume error and coverage of the true solid, the largest and RMS gap between the surface and the spheres, the rim recess at mid-height (docs/tablets.md)"
+    );
 }
 
 fn run_export(args: ExportArgs) -> anyhow::Result<()> {
@@ -138,7 +161,10 @@ fn run_export(args: ExportArgs) -> anyhow::Result<()> {
         }
         None if std::path::Path::new(&args.name).exists() => mesh_file_tablet(
             std::path::Path::new(&args.name),
-            args.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),
+            ClumpOptions {
+                sphere_count: args.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),
+                ..ClumpOptions::default()
+            },
             60.0,
         )?,
         None => bail!(

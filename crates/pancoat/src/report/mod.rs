@@ -88,6 +88,18 @@ pub struct ShapeRow {
     pub clump_volume_error: f64,
     /// The fraction of the mesh's volume the clump covers.
     pub clump_coverage: f64,
+    /// The largest gap between the surface and the clump, mm.
+    pub clump_max_deviation_mm: f64,
+    /// The RMS gap between the surface and the clump, mm.
+    pub clump_rms_deviation_mm: f64,
+    /// The largest gap between the mid-height outline and the clump, mm.
+    pub clump_rim_recess_mm: f64,
+    /// The smallest and largest sphere radius of the clump, mm.
+    pub clump_radius_range_mm: [f64; 2],
+    /// The shape's default sphere count (`pancoat shapes`; absent in a run's
+    /// results, whose `spheres` is the count it used).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub default_spheres: Option<usize>,
 }
 
 impl ShapeRow {
@@ -110,8 +122,27 @@ impl ShapeRow {
             cap_band_area_ratio: areas.cap_band_ratio(),
             clump_volume_error: tablet.clump.volume_error,
             clump_coverage: tablet.clump.coverage,
+            clump_max_deviation_mm: tablet.clump.max_surface_deviation_m * 1e3,
+            clump_rms_deviation_mm: tablet.clump.rms_surface_deviation_m * 1e3,
+            clump_rim_recess_mm: tablet.clump.rim_recess_m * 1e3,
+            clump_radius_range_mm: radius_range_mm(&tablet.clump.spheres),
+            default_spheres: None,
         }
     }
+
+    /// The same row, naming the shape's default sphere count.
+    pub fn with_default_spheres(mut self, spheres: usize) -> Self {
+        self.default_spheres = Some(spheres);
+        self
+    }
+}
+
+fn radius_range_mm(spheres: &[pancoat_geometry::ClumpSphere]) -> [f64; 2] {
+    let radii = spheres.iter().map(|s| s.radius * 1e3);
+    [
+        radii.clone().fold(f64::INFINITY, f64::min),
+        radii.fold(0.0, f64::max),
+    ]
 }
 
 /// The pan's cross-section at mid-length, as the report draws it.

@@ -21,6 +21,10 @@ fn nan_from_null<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f6
     Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
 }
 
+fn not_a_number() -> f64 {
+    f64::NAN
+}
+
 /// How to sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOptions {
@@ -52,6 +56,14 @@ pub struct SweepPoint {
     /// Normalised sample ratio of the cylinder rays (Eq. 7).
     #[serde(deserialize_with = "nan_from_null")]
     pub normalised_sample_ratio_cylinder: f64,
+    /// Normalised sample ratio of the cone rays (Eq. 7).
+    #[serde(default = "not_a_number", deserialize_with = "nan_from_null")]
+    pub normalised_sample_ratio_cone: f64,
+    /// The share of the zone's pixels, over all frames, where the image
+    /// method saw through tablets at the nozzle plane (`docs/coating.md`,
+    /// "Nozzle clearance").
+    #[serde(default)]
+    pub fraction_of_zone_behind_nozzle_plane: Option<f64>,
     /// Cap-to-band RSD (Eq. 12).
     #[serde(deserialize_with = "nan_from_null")]
     pub rsd_cap_band: f64,
@@ -159,6 +171,10 @@ fn point(result: &SetupResult, blocks: usize) -> SweepPoint {
             blocks,
         ),
         normalised_sample_ratio_cylinder: result.main.normalised_sample_ratio_cylinder,
+        normalised_sample_ratio_cone: result.main.normalised_sample_ratio_cone,
+        fraction_of_zone_behind_nozzle_plane: result
+            .nozzle_clearance
+            .fraction_of_zone_behind_nozzle_plane,
         rsd_cap_band: result.main.rsd_cap_band,
         inter_tablet_cov: result.main.inter_tablet_cov,
     }
