@@ -864,6 +864,7 @@ impl SetupState {
                         / self.visits.visits(t) as f64,
                 })
                 .collect(),
+            replicas: None,
         }
     }
 }

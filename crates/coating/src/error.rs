@@ -17,6 +17,9 @@ pub enum CoatingError {
         /// What is wrong and what would work.
         problem: String,
     },
+    /// Replicas that cannot be taken together.
+    #[error("replicas: {0}")]
+    Replicas(String),
     /// No spray set-up was given.
     #[error("no spray set-up given: pass at least one (e.g. `--spray-angle 30`)")]
     NoSetup,

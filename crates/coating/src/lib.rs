@@ -41,6 +41,7 @@ pub mod occlusion;
 pub mod pattern;
 pub mod raster;
 pub mod rays;
+pub mod replicas;
 pub mod results;
 pub mod rng;
 pub mod scene;

@@ -206,6 +206,10 @@ pub struct SetupResult {
     pub average_tablet: AverageTablet,
     /// Per tablet.
     pub tablets: Vec<TabletCoating>,
+    /// When the set-up is the mean of independent replicas: each quantity
+    /// over the replicas ([`crate::replicas`]); absent for one run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replicas: Option<crate::replicas::ReplicaStats>,
 }
 
 /// The results of a coating run.

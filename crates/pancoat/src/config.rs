@@ -87,6 +87,12 @@ impl Default for DesignConfig {
 pub struct StudyConfig {
     /// Seed of the random filling.
     pub seed: u64,
+    /// Independent beds, filled from the seeds `seed`, `seed + 1`, ..., each
+    /// settled, rotated and coated alike; every number is then their mean
+    /// with a standard error that holds for a rerun (left out of a written
+    /// config at 1, so the hash of a config without it is what it was).
+    #[serde(skip_serializing_if = "is_one")]
+    pub replicas: usize,
     /// The tablets.
     pub tablets: TabletsConfig,
     /// The pan.
@@ -104,10 +110,18 @@ pub struct StudyConfig {
     pub design: Option<DesignConfig>,
 }
 
+fn is_one(value: &usize) -> bool {
+    *value == 1
+}
+
+/// The most replicas a study may ask for.
+pub const MAX_REPLICAS: usize = 100;
+
 impl Default for StudyConfig {
     fn default() -> Self {
         StudyConfig {
             seed: 1,
+            replicas: 1,
             tablets: TabletsConfig::default(),
             pan: PanConfig::default(),
             materials: MaterialsConfig::default(),
@@ -190,12 +204,28 @@ impl StudyConfig {
         if let Some(seed) = overrides.seed {
             self.seed = seed;
         }
+        if let Some(replicas) = overrides.replicas {
+            self.replicas = replicas;
+        }
+        if let Some(spheres) = overrides.spheres {
+            self.tablets.spheres = Some(spheres);
+        }
         self
+    }
+
+    /// The config of replica `index` (0 for the first) of this study: its
+    /// seed `seed + index`, one replica.
+    pub fn replica(&self, index: usize) -> StudyConfig {
+        StudyConfig {
+            seed: self.seed.wrapping_add(index as u64),
+            replicas: 1,
+            ..self.clone()
+        }
     }
 }
 
-/// Values that replace a config's (the flags of `pancoat run`, `simulate`
-/// and `reproduce`); `None` keeps the config's value.
+/// Values that replace a config's (the flags of `pancoat run`, `simulate`,
+/// `reproduce` and `design`); `None` keeps the config's value.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StudyOverrides {
     /// `dem.preset`.
@@ -208,6 +238,10 @@ pub struct StudyOverrides {
     pub shape: Option<ShapeName>,
     /// `seed`.
     pub seed: Option<u64>,
+    /// `replicas`.
+    pub replicas: Option<usize>,
+    /// `tablets.spheres`.
+    pub spheres: Option<usize>,
 }
 
 #[cfg(test)]

@@ -57,10 +57,21 @@ fn checkpoint_state(out: &Path) -> Option<(String, String, u64)> {
 /// Runs the study into `out` and kills it once `reached` holds of its
 /// checkpoint; panics if the run ends first.
 fn kill_when(config: &Path, out: &Path, reached: impl Fn(&str, &str, u64) -> bool) {
+    kill_when_in(config, out, out, reached);
+}
+
+/// As [`kill_when`], watching the checkpoint in `watched` (a replica's
+/// folder).
+fn kill_when_in(
+    config: &Path,
+    out: &Path,
+    watched: &Path,
+    reached: impl Fn(&str, &str, u64) -> bool,
+) {
     let mut child = start_run(config, out);
     let started = Instant::now();
     loop {
-        if let Some((stage, dem, frames)) = checkpoint_state(out) {
+        if let Some((stage, dem, frames)) = checkpoint_state(watched) {
             if reached(&stage, &dem, frames) {
                 child.kill().expect("SIGKILL");
                 let _ = child.wait();
@@ -120,9 +131,13 @@ fn assert_same_outputs(reference: &Path, resumed: &Path, what: &str) {
         .map(|e| e.expect("entry").file_name().to_string_lossy().to_string())
         .collect();
     names.sort();
-    assert!(names.len() >= 10, "{names:?}");
+    assert!(names.len() >= 8, "{names:?}");
     for name in &names {
         let (a, b) = (reference.join(name), resumed.join(name));
+        if a.is_dir() {
+            assert_same_outputs(&a, &b, &format!("{what}, {name}"));
+            continue;
+        }
         let (a, b) = (
             std::fs::read(&a).expect("reference file"),
             std::fs::read(&b).unwrap_or_else(|_| panic!("{what}: {name} missing after resume")),
@@ -216,6 +231,73 @@ fn a_killed_run_resumed_writes_what_the_uninterrupted_run_writes() {
         !over.status.success() && message.contains("--force"),
         "{message}"
     );
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A study of three replicas killed in the second replica's rotation and
+/// resumed: the first replica is read again, the second continued, the
+/// third run, and every file of the folder and of each replica's is what
+/// the uninterrupted study writes.
+#[test]
+fn a_study_of_replicas_resumes_at_the_replica_it_was_in() {
+    let root = temp("replicas");
+    let config = root.join("study.toml");
+    let study = "replicas = 3\n[tablets]\nshape = \"flat\"\ncount = 60\n[pan]\nradius_mm = 20.0\nlength_mm = 60.0\n\
+[dem]\nduration_s = 0.4\n[[spray]]\nspray_angle_deg = 45\npixels_across = 200\n";
+    std::fs::write(&config, study).expect("config");
+    let reference = root.join("reference");
+    let status = pancoat()
+        .arg("run")
+        .arg(&config)
+        .arg("--out")
+        .arg(&reference)
+        .args(["--checkpoint-every", "0", "--quiet"])
+        .stdout(Stdio::null())
+        .status()
+        .expect("pancoat runs");
+    assert!(status.success());
+    let out = root.join("killed");
+    kill_when_in(
+        &config,
+        &out,
+        &out.join("replica-2"),
+        |stage, dem, frames| stage == "dem" && dem == "rotate" && frames >= 3,
+    );
+    assert!(
+        !out.join("replica-3").exists(),
+        "killed before the third replica"
+    );
+    let resumed = pancoat()
+        .arg("resume")
+        .arg(&out)
+        .args(["--checkpoint-every", "0", "--quiet"])
+        .output()
+        .expect("pancoat resumes");
+    let said = String::from_utf8_lossy(&resumed.stderr);
+    assert!(resumed.status.success(), "{said}");
+    assert!(
+        said.contains("continuing the DEM at t = ") && said.contains("(rotate, "),
+        "{said}"
+    );
+    assert_same_outputs(&reference, &out, "replicas");
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("coating.json")).expect("coating.json"),
+    )
+    .expect("json");
+    let setup = &json["setups"][0];
+    let replicas: Vec<f64> = setup["thickness_ratio_replicas"]
+        .as_array()
+        .expect("each replica's ratio")
+        .iter()
+        .map(|v| v.as_f64().expect("number"))
+        .collect();
+    assert_eq!(replicas.len(), 3);
+    let mean = replicas.iter().sum::<f64>() / 3.0;
+    assert!((setup["thickness_ratio"].as_f64().expect("mean") - mean).abs() < 1e-12);
+    assert!(setup["thickness_ratio_between_replica_stderr"]
+        .as_f64()
+        .is_some());
+    assert!(setup["thickness_ratio_stderr"].as_f64().is_some());
     let _ = std::fs::remove_dir_all(&root);
 }
 

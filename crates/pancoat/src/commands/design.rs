@@ -36,6 +36,11 @@ pub struct DesignArgs {
     /// Rotating time of each point, s (overrides `dem.duration_s`).
     #[arg(long, value_name = "SECONDS")]
     pub duration: Option<f64>,
+    /// Independent beds per point (seeds `seed`, `seed + 1`, ...): each
+    /// point's ratios are their mean, its best angle where the mean crosses
+    /// 1 (overrides `replicas`).
+    #[arg(long, value_name = "N")]
+    pub replicas: Option<usize>,
     /// Pan speeds, rpm, comma-separated (overrides `design.speeds_rpm`).
     #[arg(long, value_name = "RPM,RPM,..", value_delimiter = ',')]
     pub speeds: Vec<f64>,
@@ -72,6 +77,8 @@ pub fn run(args: DesignArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         shape: None,
         seed: None,
+        replicas: args.replicas,
+        spheres: None,
     };
     let base = match &args.config {
         Some(path) => StudyConfig::load(path)?.with(&overrides),

@@ -31,6 +31,11 @@ pub struct ReproduceArgs {
     /// `quick` (default) or `paper`.
     #[arg(long, value_parser = preset_parser())]
     preset: Option<Preset>,
+    /// Independent beds per shape (seeds 1, 2, ...), each in
+    /// `DIR/SHAPE/replica-K`; every claim is judged on their mean and its
+    /// combined standard error.
+    #[arg(long, value_name = "N")]
+    replicas: Option<usize>,
     /// Reuse trajectories already in the output folders.
     #[arg(long)]
     reuse_trajectory: bool,
@@ -51,6 +56,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     let overrides = StudyOverrides {
         preset: args.preset,
         duration_s: args.duration,
+        replicas: args.replicas,
         ..StudyOverrides::default()
     };
     let reuse = args.reuse_trajectory;

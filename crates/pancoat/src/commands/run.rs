@@ -39,6 +39,14 @@ pub struct RunArgs {
     /// Seed of the random filling (overrides `seed`).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Independent beds (seeds `seed`, `seed + 1`, ...), each run in
+    /// `DIR/replica-K`; the numbers are their mean with a standard error
+    /// that holds for a rerun (overrides `replicas`).
+    #[arg(long, value_name = "N")]
+    pub replicas: Option<usize>,
+    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
+    #[arg(long, value_name = "N")]
+    pub spheres: Option<usize>,
     /// Reuse `DIR/trajectory.pctraj` when it exists instead of simulating.
     #[arg(long)]
     pub reuse_trajectory: bool,
@@ -63,6 +71,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         shape: None,
         seed: args.seed,
+        replicas: args.replicas,
+        spheres: args.spheres,
     };
     let study = Study::load(args.config.as_deref(), &overrides)?;
     let reused = args.reuse_trajectory && args.out.join("trajectory.pctraj").exists();

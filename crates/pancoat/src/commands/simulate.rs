@@ -35,6 +35,9 @@ pub struct SimulateArgs {
     /// Seed of the random filling (overrides `seed`).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
+    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
+    #[arg(long, value_name = "N")]
+    pub spheres: Option<usize>,
     /// `quick` (reduced stiffness, minutes) or `paper` (E 5 GPa, dt 1e-6 s, 60 s).
     #[arg(long, value_parser = preset_parser())]
     pub preset: Option<Preset>,
@@ -67,6 +70,8 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<()> {
         duration_s: args.duration,
         shape: args.shape,
         seed: args.seed,
+        replicas: None,
+        spheres: args.spheres,
     };
     let study = Study::load(args.config.as_deref(), &overrides)?;
     claim_output_folder(&args.out, &SIMULATE_OUTPUTS, args.force)?;
@@ -95,6 +100,7 @@ mod tests {
             duration: Some(0.1),
             shape: None,
             seed: None,
+            spheres: None,
             preset: None,
             save_bed: None,
             bed: None,

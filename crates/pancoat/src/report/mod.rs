@@ -192,6 +192,9 @@ pub struct ReportInput<'a> {
     /// The pan's walls, to draw the bed in them (`None`: not known, e.g.
     /// a trajectory from another code).
     pub pan: Option<&'a PanSection>,
+    /// With replicas, each replica's own results (their spread is drawn);
+    /// empty for one run.
+    pub replicas: &'a [RunResults],
 }
 
 /// Writes `results.json` and `report.html` into `dir`.

@@ -45,13 +45,26 @@ pub enum Job {
         /// Where the settled bed came from and goes to.
         bed: BedFiles,
     },
+    /// `pancoat run` of a study of several replicas, each a `run` in its
+    /// folder `replica-K` with its own checkpoint.
+    Replicas {
+        /// Replicas.
+        count: usize,
+    },
 }
+
+/// No bed files: what a study of replicas uses (each fills its own bed).
+static NO_BED: BedFiles = BedFiles {
+    load: None,
+    save: None,
+};
 
 impl Job {
     /// The bed files of the job.
     pub fn bed(&self) -> &BedFiles {
         match self {
             Job::Simulate { bed } | Job::Run { bed } => bed,
+            Job::Replicas { .. } => &NO_BED,
         }
     }
 }

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use pancoat_coating::id_png::write_id_png;
+use pancoat_coating::replicas::ReplicaStats;
 use pancoat_coating::results::{AverageTabletSpread, ShapeSummary, Uncertainty};
 use pancoat_coating::{
     Coater, CoatingOptions, CoatingResults, NozzleClearance, Scene, SetupResult, ShapeModel,
@@ -251,12 +252,33 @@ pub struct CoatingFileSetup<'a> {
     pub uncertainty: &'a Uncertainty,
     /// Eq. 9 taken apart.
     pub average_tablet_spread: &'a AverageTabletSpread,
+    /// With replicas: the thickness ratio's errors and each replica's, its
+    /// keys beside these (absent for one run).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub thickness_ratio_over_replicas: Option<RatioOverReplicas<'a>>,
+    /// With replicas: every quantity over them (absent for one run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replicas: Option<&'a ReplicaStats>,
     /// The time series file.
     pub series_csv: String,
     /// The average tablet file.
     pub average_tablet_csv: String,
     /// The per-tablet file.
     pub tablets_csv: String,
+}
+
+/// The thickness ratio of a set-up over its replicas, as keys of
+/// `coating.json` beside `thickness_ratio` (their mean).
+#[derive(Debug, Clone, Serialize)]
+pub struct RatioOverReplicas<'a> {
+    /// The combined standard error of the mean ratio.
+    pub thickness_ratio_stderr: f64,
+    /// The replicas' standard deviation over sqrt(n).
+    pub thickness_ratio_between_replica_stderr: f64,
+    /// The error of the mean from the replicas' batch means alone.
+    pub thickness_ratio_within_replica_stderr: f64,
+    /// Each replica's ratio, in seed order.
+    pub thickness_ratio_replicas: &'a [f64],
 }
 
 impl<'a> CoatingFileSetup<'a> {
@@ -281,6 +303,13 @@ impl<'a> CoatingFileSetup<'a> {
             nozzle_clearance: &result.nozzle_clearance,
             uncertainty: &result.uncertainty,
             average_tablet_spread: &result.average_tablet_spread,
+            thickness_ratio_over_replicas: result.replicas.as_ref().map(|r| RatioOverReplicas {
+                thickness_ratio_stderr: r.thickness_ratio.stderr,
+                thickness_ratio_between_replica_stderr: r.thickness_ratio.between_replica_stderr,
+                thickness_ratio_within_replica_stderr: r.thickness_ratio.within_replica_stderr,
+                thickness_ratio_replicas: &r.thickness_ratio.replicas,
+            }),
+            replicas: result.replicas.as_ref(),
             series_csv: format!("{stem}_series.csv"),
             average_tablet_csv: format!("{stem}_average_tablet.csv"),
             tablets_csv: format!("{stem}_tablets.csv"),

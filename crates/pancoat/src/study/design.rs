@@ -23,7 +23,7 @@ use pancoat_geometry::ShapeName;
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{Checkpoint, Stage, CHECKPOINT_FILE};
-use super::sweep::{sweep, SweepOptions, SweepResult};
+use super::sweep::{combine_sweeps, sweep, SweepOptions, SweepResult};
 use super::{resume, DemOptions, FrameSource, Study};
 pub use crate::config::DesignConfig;
 use crate::config::StudyConfig;
@@ -140,7 +140,8 @@ pub struct DesignPoint {
     pub config_hash: String,
     /// `omega^2 R / g` of the pan.
     pub froude_number: f64,
-    /// The first angle at which the thickness ratio crosses 1, degrees.
+    /// The first angle at which the thickness ratio (with replicas, their
+    /// mean) crosses 1, degrees.
     pub best_angle_deg: Option<f64>,
     /// Its standard uncertainty, degrees.
     pub best_angle_uncertainty_deg: Option<f64>,
@@ -228,7 +229,36 @@ fn run_point(
         return Ok(done);
     }
     let started = Instant::now();
-    let trajectory = dem_for_point(study, &dir, &hash, checkpoint_every_s, progress)?;
+    let replicas = study.config().replicas;
+    let mut trajectories = Vec::with_capacity(replicas);
+    for k in 0..replicas {
+        if replicas == 1 {
+            trajectories.push(dem_for_point(
+                study,
+                &dir,
+                &hash,
+                checkpoint_every_s,
+                progress,
+            )?);
+            continue;
+        }
+        let replica = Study::try_from(study.config().replica(k))?;
+        let replica_dir = dir.join(super::replicas::replica_folder(k));
+        progress.note(&format!(
+            "{}: replica {} of {replicas} (seed {})",
+            spec.label(),
+            k + 1,
+            replica.config().seed
+        ));
+        let replica_hash = replica.config().hash();
+        trajectories.push(dem_for_point(
+            &replica,
+            &replica_dir,
+            &replica_hash,
+            checkpoint_every_s,
+            progress,
+        )?);
+    }
     let dem_s = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let options = SweepOptions {
@@ -243,8 +273,12 @@ fn run_point(
             .cloned()
             .unwrap_or_else(SpraySetup::default),
     };
-    let mut source = FrameSource::native(&trajectory)?;
-    let swept = sweep(&mut source, &trajectory, &options, progress)?;
+    let mut sweeps = Vec::with_capacity(trajectories.len());
+    for trajectory in &trajectories {
+        let mut source = FrameSource::native(trajectory)?;
+        sweeps.push(sweep(&mut source, trajectory, &options, progress)?);
+    }
+    let swept = combine_sweeps(&sweeps)?;
     let pan = study.pan_record();
     let omega = pan.speed_rpm * std::f64::consts::TAU / 60.0;
     let best = swept.crossings.first();

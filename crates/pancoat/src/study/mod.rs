@@ -28,6 +28,7 @@ pub mod checkpoint;
 pub mod coat;
 pub mod design;
 pub mod outputs;
+pub mod replicas;
 pub mod reproduction;
 pub mod run;
 pub mod simulate;
@@ -73,6 +74,13 @@ impl TryFrom<StudyConfig> for Study {
     fn try_from(config: StudyConfig) -> anyhow::Result<Self> {
         if config.tablets.count == 0 {
             bail!("`tablets.count` = 0 is out of range: allowed 1 or more");
+        }
+        if !(1..=crate::config::MAX_REPLICAS).contains(&config.replicas) {
+            bail!(
+                "`replicas` = {} is out of range: allowed 1 to {} (independent beds, seeds `seed`, `seed + 1`, ...)",
+                config.replicas,
+                crate::config::MAX_REPLICAS
+            );
         }
         let tablet = build_tablet(&config)?;
         let template = clump_template(&config)?;
@@ -207,7 +215,18 @@ pub fn resume(
                 Stage::Dem => run::RunStart::Dem(saved.dem.map(Box::new)),
                 _ => run::RunStart::Coating,
             };
-            let results = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
+            let outcome = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
+            Ok(Resumed::Ran(Box::new(outcome.results)))
+        }
+        (Job::Replicas { .. }, _) => {
+            let options = RunOptions {
+                reuse_trajectory: false,
+                dem: DemOptions {
+                    checkpoint_every_s,
+                    ..DemOptions::default()
+                },
+            };
+            let results = replicas::run_replicas(&study, dir, &options, true, progress)?;
             Ok(Resumed::Ran(Box::new(results)))
         }
     }

@@ -15,6 +15,7 @@ use pancoat_geometry::ShapeName;
 use serde::Serialize;
 
 use super::coat::sorted_json;
+use super::sweep::{combine_sweeps, sweep, SweepOptions, SweepResult};
 use super::{RunOptions, Study};
 use crate::config::{StudyConfig, StudyOverrides};
 use crate::progress::Progress;
@@ -30,11 +31,20 @@ pub fn builtin_study(shape: ShapeName) -> anyhow::Result<StudyConfig> {
     toml::from_str(text).with_context(|| format!("built-in study {shape}"))
 }
 
+/// The spray angles of each shape's sweep (where its ratio crosses 1).
+pub const SWEEP_ANGLES_DEG: [f64; 15] = [
+    20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0, 75.0, 80.0, 85.0, 90.0,
+];
+
 /// The rows and claims of a reproduction (`reproduction.json`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Reproduction {
+    /// Independent beds per shape (their mean is judged).
+    pub replicas: usize,
     /// One row per shape and spray angle.
     pub rows: Vec<Row>,
+    /// Each shape's sweep from 20 to 90 degrees (over its replicas).
+    pub sweeps: Vec<SweepResult>,
     /// Every claim checked.
     pub checks: Vec<Check>,
     /// Each shape's run summary ([`super::run::summary`]), not in the file.
@@ -53,16 +63,20 @@ pub fn reproduce(
 ) -> anyhow::Result<Reproduction> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut reproduction = Reproduction {
+        replicas: 1,
         rows: Vec::new(),
+        sweeps: Vec::new(),
         checks: Vec::new(),
         summaries: Vec::new(),
     };
     for &shape in shapes {
         let study = Study::try_from(builtin_study(shape)?.with(overrides))?;
+        reproduction.replicas = study.config().replicas;
         progress.warn(&format!("== {shape}"));
         let started = Instant::now();
         let shape_out = out.join(shape.as_str());
         let results = study.run(&shape_out, options, progress)?;
+        let swept = sweep_shape(&study, &shape_out, progress)?;
         let wall_s = started.elapsed().as_secs_f64();
         reproduction
             .summaries
@@ -70,10 +84,47 @@ pub fn reproduce(
         let shape_rows = rows(shape, &results.coating);
         reproduction
             .checks
-            .extend(checks(shape.as_str(), &shape_rows));
+            .extend(checks(shape.as_str(), &shape_rows, Some(&swept)));
         reproduction.rows.extend(shape_rows);
+        reproduction.sweeps.push(swept);
     }
+    reproduction
+        .checks
+        .extend(across_shapes(&reproduction.rows));
     Ok(reproduction)
+}
+
+/// The run of `study` in `out` (each replica's trajectory) swept at
+/// [`SWEEP_ANGLES_DEG`] with its first spray set-up, taken together.
+fn sweep_shape(
+    study: &Study,
+    out: &Path,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<SweepResult> {
+    let replicas = study.config().replicas;
+    let trajectories: Vec<std::path::PathBuf> = if replicas > 1 {
+        (0..replicas)
+            .map(|k| {
+                out.join(super::replicas::replica_folder(k))
+                    .join("trajectory.pctraj")
+            })
+            .collect()
+    } else {
+        vec![out.join("trajectory.pctraj")]
+    };
+    let options = SweepOptions {
+        spray_angles_deg: SWEEP_ANGLES_DEG.to_vec(),
+        pixels_across: 400,
+        rays_per_frame: 6,
+        blocks: pancoat_coating::results::BLOCKS,
+        template: study.spray_setups()[0].clone(),
+    };
+    let mut sweeps = Vec::with_capacity(trajectories.len());
+    for trajectory in &trajectories {
+        let mut source = super::FrameSource::native(trajectory)?;
+        sweeps.push(sweep(&mut source, trajectory, &options, progress)?);
+    }
+    combine_sweeps(&sweeps)
 }
 
 /// Writes `reproduction.md` (made by `command`) and `reproduction.json`
@@ -83,7 +134,7 @@ pub fn write_reproduction(
     reproduction: &Reproduction,
     command: &str,
 ) -> anyhow::Result<String> {
-    let table = markdown(&reproduction.rows, &reproduction.checks, command);
+    let table = markdown(reproduction, command);
     write_atomically(&out.join("reproduction.md"), table.as_bytes())?;
     write_atomically(
         &out.join("reproduction.json"),
@@ -114,6 +165,20 @@ impl Verdict {
         } else if high <= limit {
             Verdict::Holds
         } else if low > limit {
+            Verdict::Fails
+        } else {
+            Verdict::Undecided
+        }
+    }
+
+    /// From an interval `[low, high]` of a quantity that must lie within
+    /// `[from, to]`.
+    fn inside(low: f64, high: f64, from: f64, to: f64) -> Self {
+        if !(low.is_finite() && high.is_finite()) {
+            Verdict::Undecided
+        } else if low >= from && high <= to {
+            Verdict::Holds
+        } else if high < from || low > to {
             Verdict::Fails
         } else {
             Verdict::Undecided
@@ -229,7 +294,15 @@ pub fn rows(shape: ShapeName, results: &CoatingResults) -> Vec<Row> {
 ///   sqrt(Eq. 12^2 + P), over P +- 2 s_P (P the within-region pattern's
 ///   variance from the even/odd split, s_P its standard error from the
 ///   other pairings of quarters).
-pub fn checks(shape: &str, shape_rows: &[Row]) -> Vec<Check> {
+///
+/// With the shape's sweep, also: the flat tablet's optimum (ratio 1) at
+/// 40-50 deg (Section 4.2), both where the swept ratio crosses 1 and by the
+/// study's linear interpolation between 30 and 60 deg; the RSD of Eq. 12
+/// larger at 30 than at 60 deg for the biconvex tablet and smaller for the
+/// flat and star tablets (Section 4.3); the biconvex tablet's alpha within
+/// 1.7-2.2 (Fig. 10). Every interval is two standard errors wide on each
+/// side (with replicas, their combined errors).
+pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> Vec<Check> {
     let mut out = Vec::new();
     let mut add = |claim: String, pancoat: String, verdict: Verdict| {
         out.push(Check {
@@ -306,6 +379,122 @@ pub fn checks(shape: &str, shape_rows: &[Row]) -> Vec<Check> {
             ),
             eq12_verdict(r),
         );
+        if shape == "biconvex" {
+            let (alpha, sigma) = (r.alpha, r.thickness_ratio_stderr * r.beta);
+            add(
+                format!("{angle:.0} deg: alpha within 1.7-2.2 (Fig. 10)"),
+                format!("{alpha:.3} +- {sigma:.3}"),
+                Verdict::inside(alpha - 2.0 * sigma, alpha + 2.0 * sigma, 1.7, 2.2),
+            );
+        }
+    }
+    let at = |angle: f64| {
+        shape_rows
+            .iter()
+            .find(|r| (r.spray_angle_deg - angle).abs() < 1e-9)
+    };
+    if let (Some(r30), Some(r60)) = (at(30.0), at(60.0)) {
+        let larger_at_30 = match shape {
+            "biconvex" => Some(true),
+            "flat" | "star" => Some(false),
+            _ => None,
+        };
+        if let Some(larger) = larger_at_30 {
+            let difference = r30.rsd_cap_band - r60.rsd_cap_band;
+            let sigma = r30.rsd_cap_band_stderr.hypot(r60.rsd_cap_band_stderr);
+            let signed = if larger { difference } else { -difference };
+            add(
+                format!(
+                    "RSD of Eq. 12 {} at 30 deg than at 60 deg (Section 4.3)",
+                    if larger { "larger" } else { "smaller" }
+                ),
+                format!(
+                    "{:.4} vs {:.4} ({difference:+.4} +- {sigma:.4})",
+                    r30.rsd_cap_band, r60.rsd_cap_band
+                ),
+                Verdict::at_most(-signed - 2.0 * sigma, -signed + 2.0 * sigma, 0.0),
+            );
+        }
+        if shape == "flat" {
+            let (angle, sigma) = interpolated_optimum(r30, r60);
+            add(
+                "optimum spray angle (ratio 1) at 40-50 deg, by linear interpolation between 30 and 60 deg as the study".into(),
+                format!("{angle:.1} +- {sigma:.1} deg"),
+                Verdict::inside(angle - 2.0 * sigma, angle + 2.0 * sigma, 40.0, 50.0),
+            );
+        }
+    }
+    if let (true, Some(swept)) = (shape == "flat", sweep) {
+        let (shown, verdict) = match swept.crossings.first() {
+            Some(c) => (
+                format!(
+                    "{:.1} +- {:.1} deg (swept every 5 deg)",
+                    c.spray_angle_deg, c.uncertainty_deg
+                ),
+                Verdict::inside(
+                    c.spray_angle_deg - 2.0 * c.uncertainty_deg,
+                    c.spray_angle_deg + 2.0 * c.uncertainty_deg,
+                    40.0,
+                    50.0,
+                ),
+            ),
+            None => ("no crossing of 1 from 20 to 90 deg".into(), Verdict::Fails),
+        };
+        add(
+            "optimum spray angle (ratio 1) at 40-50 deg, where the swept ratio crosses 1".into(),
+            shown,
+            verdict,
+        );
+    }
+    out
+}
+
+/// Where the line through the ratios at 30 and 60 deg reaches 1 (the
+/// study's "linear approximation", Section 4.2), with its standard
+/// uncertainty from theirs.
+fn interpolated_optimum(r30: &Row, r60: &Row) -> (f64, f64) {
+    let (a, b) = (r30.thickness_ratio, r60.thickness_ratio);
+    let (sa, sb) = (r30.thickness_ratio_stderr, r60.thickness_ratio_stderr);
+    let angle = 30.0 + 30.0 * (1.0 - a) / (b - a);
+    // d angle / d a = 30 (1 - b) / (b - a)^2, d angle / d b = -30 (1 - a) / (b - a)^2.
+    let scale = 30.0 / (b - a).powi(2);
+    let sigma = scale * ((1.0 - b) * sa).hypot((1.0 - a) * sb);
+    (angle, sigma)
+}
+
+/// The claims that compare shapes: the elliptic tablet's ratio at 30 deg
+/// close to 1 (within 0.05) and the flat tablet's smaller (Section 4.2).
+pub fn across_shapes(rows: &[Row]) -> Vec<Check> {
+    let at = |shape: &str| {
+        rows.iter()
+            .find(|r| r.shape == shape && (r.spray_angle_deg - 30.0).abs() < 1e-9)
+    };
+    let mut out = Vec::new();
+    if let Some(e) = at("ellipse") {
+        let (gap, sigma) = ((e.thickness_ratio - 1.0).abs(), e.thickness_ratio_stderr);
+        out.push(Check {
+            shape: "ellipse".into(),
+            claim: "thickness ratio at 30 deg close to 1 (within 0.05)".into(),
+            pancoat: format!("{:.3} +- {sigma:.3}", e.thickness_ratio),
+            verdict: Verdict::at_most(gap - 2.0 * sigma, gap + 2.0 * sigma, 0.05),
+        });
+        if let Some(f) = at("flat") {
+            let difference = e.thickness_ratio - f.thickness_ratio;
+            let sigma = e.thickness_ratio_stderr.hypot(f.thickness_ratio_stderr);
+            out.push(Check {
+                shape: "flat".into(),
+                claim: "thickness ratio at 30 deg smaller than the elliptic tablet's".into(),
+                pancoat: format!(
+                    "{:.3} vs {:.3} ({:+.3} +- {sigma:.3})",
+                    f.thickness_ratio, e.thickness_ratio, -difference
+                ),
+                verdict: Verdict::at_most(
+                    -difference - 2.0 * sigma,
+                    -difference + 2.0 * sigma,
+                    0.0,
+                ),
+            });
+        }
     }
     out
 }
@@ -322,15 +511,28 @@ fn eq12_verdict(r: &Row) -> Verdict {
     Verdict::at_most(gap(pattern - margin), gap(pattern + margin), 0.02)
 }
 
-/// The table of `reproduction.md`: the rows, then the claims with their
-/// verdicts and a count; `command` is the command line that made it.
-pub fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
+/// The table of `reproduction.md`: the rows, each shape's sweep, then the
+/// claims with their verdicts and a count; `command` is the command line
+/// that made it.
+pub fn markdown(reproduction: &Reproduction, command: &str) -> String {
+    let (rows, checks) = (&reproduction.rows, &reproduction.checks);
+    let errors = if reproduction.replicas > 1 {
+        format!(
+            "Every number is the mean over {} independent beds (replicas, seeds 1, 2, ...); its \
+             standard error combines their scatter with each run's batch means \
+             (docs/config.md, \"Replicas\")",
+            reproduction.replicas
+        )
+    } else {
+        "Each ratio carries its standard error (batch means over 8 blocks of frames of one run; \
+         a rerun with another seed scatters more, docs/config.md, \"Replicas\")"
+            .to_string()
+    };
     let mut text = format!(
         "# The study reproduced\n\nMade by `{command}`. The study's values: beta (Table 1 / Fig. 11 caption) and its claims \
-         (Sections 4.2-4.3, Fig. 7-9, 11, Appendix A). An honest miss is a result.\n\n\
-         Each ratio carries its standard error (batch means over 8 blocks of frames); Eq. 9 \
-         is also given without its sampling noise (even/odd tablet split, docs/coating.md). A claim \
-         is undecided when two standard errors straddle its limit.\n\n\
+         (Sections 4.2-4.3, Fig. 7-10, 11, Appendix A). An honest miss is a result.\n\n\
+         {errors}; Eq. 9 is also given without its sampling noise (even/odd tablet split, \
+         docs/coating.md). A claim is undecided when two standard errors straddle its limit.\n\n\
          | shape | angle (deg) | beta (study) | beta | alpha | thickness ratio | norm. sample ratio cyl | cone | RSD Eq. 9 | Eq. 9 without noise | RSD Eq. 12 |\n\
          | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
     );
@@ -354,6 +556,39 @@ pub fn markdown(rows: &[Row], checks: &[Check], command: &str) -> String {
             r.rsd_cap_band,
             r.rsd_cap_band_stderr
         );
+    }
+    if !reproduction.sweeps.is_empty() {
+        text.push_str(
+            "\nWhere caps and bands coat equally (the thickness ratio crosses 1, swept every 5 deg from 20 to 90):\n\n\
+             | shape | angle (deg) | each replica |\n| --- | --- | --- |\n",
+        );
+        for swept in &reproduction.sweeps {
+            let crossing = swept
+                .crossings
+                .first()
+                .map_or("no crossing".to_string(), |c| {
+                    format!("{:.1} +- {:.1}", c.spray_angle_deg, c.uncertainty_deg)
+                });
+            let each: Vec<String> = swept
+                .replica_crossings
+                .iter()
+                .map(|own| {
+                    own.first().map_or("none".to_string(), |c| {
+                        format!("{:.1} +- {:.1}", c.spray_angle_deg, c.uncertainty_deg)
+                    })
+                })
+                .collect();
+            let _ = writeln!(
+                text,
+                "| {} | {crossing} | {} |",
+                swept.shape,
+                if each.is_empty() {
+                    "-".to_string()
+                } else {
+                    each.join(", ")
+                }
+            );
+        }
     }
     text.push_str(
         "\n| shape | the study's claim | pancoat | verdict |\n| --- | --- | --- | --- |\n",
@@ -413,7 +648,7 @@ mod tests {
             row(30.0, 0.81, 0.82, 0.10, 0.09),
             row(60.0, 0.99, 1.10, 0.05, 0.001),
         ];
-        let found = checks("flat", &rows);
+        let found = checks("flat", &rows, None);
         let verdict = |needle: &str| {
             found
                 .iter()
@@ -436,6 +671,60 @@ mod tests {
         );
         assert_eq!(verdict("30 deg: RSD"), [Holds]);
         assert_eq!(verdict("60 deg: RSD"), [Fails]);
+    }
+
+    #[test]
+    fn the_optimum_the_rsd_order_and_the_shapes_compared() {
+        let rows = [
+            row(30.0, 0.85, 0.85, 0.10, 0.09),
+            row(60.0, 1.10, 1.10, 0.05, 0.001),
+        ];
+        let crossing = |angle: f64| SweepResult {
+            shape: "flat".into(),
+            cap_band_area_ratio: 1.321,
+            frames: 10,
+            points: Vec::new(),
+            crossings: vec![super::super::sweep::Crossing {
+                spray_angle_deg: angle,
+                uncertainty_deg: 1.0,
+            }],
+            replicas: 1,
+            replica_crossings: Vec::new(),
+        };
+        let verdict = |found: &[Check], needle: &str| {
+            found
+                .iter()
+                .filter(|c| c.claim.contains(needle))
+                .map(|c| c.verdict)
+                .collect::<Vec<_>>()
+        };
+        use Verdict::{Fails, Holds, Undecided};
+        // 30 + 30 x 0.15 / 0.25 = 48 deg, +- 0.9: inside 40-50.
+        let found = checks("flat", &rows, Some(&crossing(55.0)));
+        assert_eq!(verdict(&found, "linear interpolation"), [Holds]);
+        assert_eq!(verdict(&found, "swept ratio crosses 1"), [Fails]);
+        assert_eq!(verdict(&found, "smaller at 30 deg"), [Fails]);
+        let found = checks("flat", &rows, Some(&crossing(49.0)));
+        assert_eq!(verdict(&found, "swept ratio crosses 1"), [Undecided]);
+        let found = checks("flat", &rows, Some(&crossing(45.0)));
+        assert_eq!(verdict(&found, "swept ratio crosses 1"), [Holds]);
+        // The biconvex tablet: larger at 30 holds here; alpha = ratio x beta.
+        // alpha 1.72 +- 2 x 0.0132 straddles 1.7; 1.95 lies inside; 1.5 below.
+        let mut biconvex = rows.clone();
+        (biconvex[0].alpha, biconvex[1].alpha) = (1.72, 1.95);
+        let found = checks("biconvex", &biconvex, None);
+        assert_eq!(verdict(&found, "larger at 30 deg"), [Holds]);
+        assert_eq!(verdict(&found, "alpha within 1.7-2.2"), [Undecided, Holds]);
+        biconvex[1].alpha = 1.5;
+        let found = checks("biconvex", &biconvex, None);
+        assert_eq!(verdict(&found, "alpha within 1.7-2.2"), [Undecided, Fails]);
+        // Across shapes: the ellipse near 1 at 30 deg, the flat tablet below it.
+        let mut ellipse = row(30.0, 0.975, 0.975, 0.05, 0.02);
+        ellipse.shape = "ellipse".into();
+        let all = [rows[0].clone(), ellipse];
+        let found = across_shapes(&all);
+        assert_eq!(verdict(&found, "close to 1"), [Holds]);
+        assert_eq!(verdict(&found, "smaller than the elliptic"), [Holds]);
     }
 
     #[test]

@@ -43,6 +43,11 @@ pub struct RunOptions {
 /// What a run produced: the numbers of `results.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunResults {
+    /// With replicas: which beds the numbers are the mean of (absent for
+    /// one run). Every set-up of `coating` then holds the replicas' mean
+    /// and, under `replicas`, each quantity over them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replicas: Option<super::replicas::ReplicaRuns>,
     /// Where the numbers came from.
     pub provenance: Provenance,
     /// The tablet's summary.
@@ -68,6 +73,19 @@ pub fn run(
     options: &RunOptions,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<RunResults> {
+    if study.config().replicas > 1 {
+        return super::replicas::run_replicas(study, out, options, false, progress);
+    }
+    Ok(run_one(study, out, options, progress)?.results)
+}
+
+/// One run of `study` into `out` (a study of one replica).
+pub(crate) fn run_one(
+    study: &Study,
+    out: &Path,
+    options: &RunOptions,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<RunOutcome> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     let job = Job::Run {
@@ -97,6 +115,15 @@ pub(crate) enum RunStart {
     Reuse,
 }
 
+/// A finished run: its numbers, and the bed pictures its report drew.
+#[derive(Debug, Clone)]
+pub(crate) struct RunOutcome {
+    /// The numbers of `results.json`.
+    pub results: RunResults,
+    /// The bed at a few times (Fig. 5).
+    pub snapshots: Vec<BedSnapshot>,
+}
+
 /// The run of `study` into `out` from `start` on.
 pub(crate) fn continue_run(
     study: &Study,
@@ -104,7 +131,7 @@ pub(crate) fn continue_run(
     start: RunStart,
     checkpoints: &mut Checkpointer,
     progress: &mut dyn Progress,
-) -> anyhow::Result<RunResults> {
+) -> anyhow::Result<RunOutcome> {
     let dem_note = match start {
         RunStart::Dem(state) => {
             let t = Instant::now();
@@ -133,6 +160,7 @@ pub(crate) fn continue_run(
     checkpoints.save(Stage::Report, None)?;
     let t = Instant::now();
     let results = RunResults {
+        replicas: None,
         provenance: provenance(
             study,
             dem_note,
@@ -151,6 +179,7 @@ pub(crate) fn continue_run(
         tablet: study.tablet(),
         snapshots: &coated.snapshots,
         pan: Some(&section),
+        replicas: &[],
     };
     write_report(out, &input)?;
     progress.note(&format!(
@@ -158,21 +187,26 @@ pub(crate) fn continue_run(
         t.elapsed().as_secs_f64()
     ));
     checkpoints.save(Stage::Finished, None)?;
-    Ok(results)
+    Ok(RunOutcome {
+        results,
+        snapshots: coated.snapshots,
+    })
 }
 
-/// The run in a few lines for the terminal: each set-up's ratios and RSDs,
-/// then where the outputs are, after `wall_s` seconds.
+/// The run in a few lines for the terminal: each set-up's ratios and RSDs
+/// (with replicas, each mean with its combined standard error and every
+/// replica's ratio), then where the outputs are, after `wall_s` seconds.
 pub fn summary(out: &Path, results: &RunResults, wall_s: f64) -> String {
     let mut text = String::new();
     for s in &results.coating.setups {
         let m = &s.main;
         let _ = writeln!(
             text,
-            "spray {:>5.1} deg: thickness ratio {:.3}, alpha {:.3}, normalised sample ratio {:.3} (cylinder) {:.3} (cone), \
+            "spray {:>5.1} deg: thickness ratio {:.3} +- {:.3}, alpha {:.3}, normalised sample ratio {:.3} (cylinder) {:.3} (cone), \
              RSD {:.4} (Eq. 9) {:.4} (Eq. 12), inter-tablet CoV {:.3}",
             s.spray_angle_deg,
             m.thickness_ratio,
+            s.uncertainty.thickness_ratio_stderr,
             m.projected_area_ratio,
             m.normalised_sample_ratio_cylinder,
             m.normalised_sample_ratio_cone,
@@ -180,14 +214,35 @@ pub fn summary(out: &Path, results: &RunResults, wall_s: f64) -> String {
             m.rsd_cap_band,
             m.inter_tablet_cov
         );
+        if let Some(r) = &s.replicas {
+            let each: Vec<String> = r
+                .thickness_ratio
+                .replicas
+                .iter()
+                .map(|v| format!("{v:.3}"))
+                .collect();
+            let _ = writeln!(
+                text,
+                "             {} replicas (seeds {:?}): thickness ratio {}; between-replica SE {:.3}, batch means alone {:.3}",
+                r.count,
+                r.seeds,
+                each.join(", "),
+                r.thickness_ratio.between_replica_stderr,
+                r.thickness_ratio.within_replica_stderr
+            );
+        }
     }
+    let trajectory = match &results.replicas {
+        Some(_) => out.join("replica-*").join("trajectory.pctraj"),
+        None => out.join("trajectory.pctraj"),
+    };
     let _ = writeln!(
         text,
         "done in {:.0} s: {} (report), {} (numbers), {} (trajectory)",
         wall_s,
         out.join("report.html").display(),
         out.join("results.json").display(),
-        out.join("trajectory.pctraj").display()
+        trajectory.display()
     );
     text
 }
@@ -297,7 +352,7 @@ fn coat(
     })
 }
 
-fn provenance(
+pub(crate) fn provenance(
     study: &Study,
     dem_note: String,
     coating: &CoatingResults,

@@ -55,6 +55,12 @@ pub fn simulate(
     options: &DemOptions,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<SimulationOutcome> {
+    if study.config().replicas > 1 {
+        anyhow::bail!(
+            "`replicas` = {}: `pancoat simulate` runs one bed; run the replicas with `pancoat run`, or one of them with `--seed` and `replicas = 1`",
+            study.config().replicas
+        );
+    }
     let job = Job::Simulate {
         bed: options.bed.clone(),
     };

@@ -8,6 +8,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use pancoat_coating::analysis::{block_ratio_stderr, unit_crossings, RatioPoint};
+use pancoat_coating::replicas::combine;
 use pancoat_coating::{SetupResult, SpraySetup};
 use pancoat_geometry::io::write_atomically;
 use serde::{Deserialize, Serialize};
@@ -70,6 +71,12 @@ pub struct SweepPoint {
     /// The coefficient of variation of the coat between tablets.
     #[serde(deserialize_with = "nan_from_null")]
     pub inter_tablet_cov: f64,
+    /// With replicas: each replica's thickness ratio (absent for one).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub thickness_ratio_replicas: Vec<f64>,
+    /// With replicas: the replicas' standard deviation over sqrt(n).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_ratio_between_replica_stderr: Option<f64>,
 }
 
 /// Where the ratio crosses 1.
@@ -95,8 +102,85 @@ pub struct SweepResult {
     pub frames: usize,
     /// Every angle.
     pub points: Vec<SweepPoint>,
-    /// Every crossing of 1 (usually one), in angle order.
+    /// Every crossing of 1 (usually one), in angle order; with replicas,
+    /// of their mean ratio.
     pub crossings: Vec<Crossing>,
+    /// Replicas swept (1 for one trajectory).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub replicas: usize,
+    /// With replicas: each replica's own crossings.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub replica_crossings: Vec<Vec<Crossing>>,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
+}
+
+/// Sweeps of independent replicas (the same angles) taken together: at
+/// every angle the mean ratio with its combined standard error
+/// ([`pancoat_coating::replicas::combine`]), the other quantities their
+/// means; the crossings are those of the mean ratio, and each replica's
+/// own are kept.
+pub fn combine_sweeps(sweeps: &[SweepResult]) -> anyhow::Result<SweepResult> {
+    let first = sweeps.first().context("no sweeps to combine")?;
+    if sweeps.len() == 1 {
+        return Ok(first.clone());
+    }
+    let angles: Vec<f64> = first.points.iter().map(|p| p.spray_angle_deg).collect();
+    for s in sweeps {
+        let theirs: Vec<f64> = s.points.iter().map(|p| p.spray_angle_deg).collect();
+        anyhow::ensure!(
+            theirs == angles,
+            "the replicas were swept at different angles"
+        );
+    }
+    let mean = |values: Vec<f64>| -> f64 {
+        let finite: Vec<f64> = values.into_iter().filter(|v| v.is_finite()).collect();
+        if finite.is_empty() {
+            f64::NAN
+        } else {
+            finite.iter().sum::<f64>() / finite.len() as f64
+        }
+    };
+    let points: Vec<SweepPoint> = (0..angles.len())
+        .map(|k| {
+            let at = |f: fn(&SweepPoint) -> f64| -> Vec<f64> {
+                sweeps.iter().map(|s| f(&s.points[k])).collect()
+            };
+            let ratios = at(|p| p.thickness_ratio);
+            let stat = combine(&ratios, &at(|p| p.thickness_ratio_stderr));
+            let behind: Vec<f64> = sweeps
+                .iter()
+                .filter_map(|s| s.points[k].fraction_of_zone_behind_nozzle_plane)
+                .collect();
+            SweepPoint {
+                spray_angle_deg: angles[k],
+                thickness_ratio: stat.mean,
+                thickness_ratio_stderr: stat.stderr,
+                normalised_sample_ratio_cylinder: mean(at(|p| p.normalised_sample_ratio_cylinder)),
+                normalised_sample_ratio_cone: mean(at(|p| p.normalised_sample_ratio_cone)),
+                fraction_of_zone_behind_nozzle_plane: (!behind.is_empty()).then(|| mean(behind)),
+                rsd_cap_band: mean(at(|p| p.rsd_cap_band)),
+                inter_tablet_cov: mean(at(|p| p.inter_tablet_cov)),
+                thickness_ratio_between_replica_stderr: Some(stat.between_replica_stderr),
+                thickness_ratio_replicas: ratios,
+            }
+        })
+        .collect();
+    Ok(SweepResult {
+        shape: first.shape.clone(),
+        cap_band_area_ratio: first.cap_band_area_ratio,
+        frames: sweeps.iter().map(|s| s.frames).sum(),
+        crossings: crossings(&points),
+        points,
+        replicas: sweeps.len(),
+        replica_crossings: sweeps.iter().map(|s| s.crossings.clone()).collect(),
+    })
 }
 
 /// Coats every frame of `source` (named `trajectory` in errors) at each
@@ -136,6 +220,8 @@ pub fn sweep(
         frames: count,
         crossings: crossings(&points),
         points,
+        replicas: 1,
+        replica_crossings: Vec::new(),
     })
 }
 
@@ -177,13 +263,23 @@ fn point(result: &SetupResult, blocks: usize) -> SweepPoint {
             .fraction_of_zone_behind_nozzle_plane,
         rsd_cap_band: result.main.rsd_cap_band,
         inter_tablet_cov: result.main.inter_tablet_cov,
+        thickness_ratio_replicas: Vec::new(),
+        thickness_ratio_between_replica_stderr: None,
     }
 }
 
 /// The sweep as a table for the terminal.
 pub fn table(sweep: &SweepResult) -> String {
+    let replicas = if sweep.replicas > 1 {
+        format!(
+            " over {} replicas (their mean; stderr combines their scatter and batch means)",
+            sweep.replicas
+        )
+    } else {
+        String::new()
+    };
     let mut text = format!(
-        "{} (beta {:.3}), {} frames\n theta_deg  mu_c/mu_b   stderr   m/beta(cyl)  rsd_eq12\n",
+        "{} (beta {:.3}), {} frames{replicas}\n theta_deg  mu_c/mu_b   stderr   m/beta(cyl)  rsd_eq12\n",
         sweep.shape, sweep.cap_band_area_ratio, sweep.frames
     );
     for p in &sweep.points {
@@ -205,6 +301,22 @@ pub fn table(sweep: &SweepResult) -> String {
             text,
             "cap and band coat equally (ratio 1) at {:.1} +- {:.1} deg",
             c.spray_angle_deg, c.uncertainty_deg
+        );
+    }
+    for (k, own) in sweep.replica_crossings.iter().enumerate() {
+        let each: Vec<String> = own
+            .iter()
+            .map(|c| format!("{:.1} +- {:.1}", c.spray_angle_deg, c.uncertainty_deg))
+            .collect();
+        let _ = writeln!(
+            text,
+            "  replica {}: {}",
+            k + 1,
+            if each.is_empty() {
+                "no crossing".to_string()
+            } else {
+                each.join(", ")
+            }
         );
     }
     text
