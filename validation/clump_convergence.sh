@@ -7,7 +7,10 @@
 #   (bed centre of mass and dynamic angle of repose from t = 1 s) and sweeps it from 20 to 90
 #   degrees (thickness ratio with its batch-means standard error, the angle where it crosses 1).
 #   EXTRA_TOML is appended to every config (e.g. '[pan]\nlength_mm = 200').
-#   A case whose sweep.json exists is skipped, so a stopped study goes on where it stopped.
+#   A case whose sweep.json exists is skipped, so a stopped study goes on where it stopped; a case
+#   another worker holds (its folder's .lock) is skipped too, so several workers may share OUT
+#   (e.g. two with RAYON_NUM_THREADS=1 on a 2-core machine, seeds in opposite orders). A worker that
+#   was killed leaves its .lock: remove it before starting again.
 #   Outputs: OUT/SHAPE-nN-sS/{config.toml,trajectory.pctraj,diagnostics.csv,bed.json,sweep.json,wall_s}
 #   Tabulate with: python3 validation/clump_convergence.py OUT
 #   PANCOAT=path runs another build (e.g. a copy, so that rebuilding does not change a running study).
@@ -15,7 +18,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 if [[ $# -lt 1 ]]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out="$1"
@@ -33,6 +36,7 @@ for seed in $seeds; do
       dir="$out/$shape-n$count-s$seed"
       [[ -f "$dir/sweep.json" ]] && continue
       mkdir -p "$dir"
+      mkdir "$dir/.lock" 2>/dev/null || continue
       printf 'seed = %s\n[tablets]\nshape = "%s"\nspheres = %s\n[dem]\nduration_s = %s\n%b\n' \
         "$seed" "$shape" "$count" "$duration" "$extra" > "$dir/config.toml"
       start=$(date +%s.%N)
@@ -43,6 +47,7 @@ for seed in $seeds; do
       rm "$dir/trajectory.csv"
       "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 20:90:5 --out "$dir" --force \
         > "$dir/sweep.txt" 2> "$dir/sweep.log"
+      rmdir "$dir/.lock"
       echo "clump_convergence.sh: $shape, $count spheres, seed $seed: $(cat "$dir/wall_s") s"
     done
   done

@@ -315,18 +315,30 @@ impl Coater {
         Ok((buffer, state.grid.clone()))
     }
 
-    /// For every set-up in which the bed reached the nozzle so far, a
-    /// warning naming it ([`NozzleClearance::warning`]); set-ups that differ
-    /// only in what the warning does not name share one.
+    /// For every spray in which the bed reached the nozzle so far, one
+    /// warning naming it ([`NozzleClearance::warning`]).
     pub fn nozzle_warnings(&self) -> Vec<String> {
+        let mut sprays: Vec<SpraySetup> = Vec::new();
         let mut warnings: Vec<String> = Vec::new();
         for state in &self.states {
-            let warning = state
-                .nozzle_clearance()
-                .warning(self.frames, &state.setup.label());
-            if let Some(text) = warning.filter(|w| !warnings.contains(w)) {
+            // One warning per spray: set-ups that differ only in their
+            // resolution (pixels, rays, the rays' seed; e.g. the ray-count
+            // study's copies of a set-up) are the same nozzle, said once,
+            // by the first of them.
+            let spray = SpraySetup {
+                pixels_across: 0,
+                rays_per_frame: 0,
+                seed: 0,
+                ..state.setup.clone()
+            };
+            if sprays.contains(&spray) {
+                continue;
+            }
+            let label = state.setup.label();
+            if let Some(text) = state.nozzle_clearance().warning(self.frames, &label) {
                 warnings.push(text);
             }
+            sprays.push(spray);
         }
         warnings
     }

@@ -536,3 +536,47 @@ fn a_design_maps_the_best_angle_and_goes_on_where_it_stopped() {
         .count();
     assert_eq!(reused, 2, "{stderr}");
 }
+
+/// The clump in use is written out and reported: `config --print-default`
+/// names the default shape's sphere count, `shapes --json` gives every
+/// shape's default count with the fit's volume error, coverage and surface
+/// gaps, and `shapes --spheres N` fits every shape at N (inside the tablet,
+/// closer to the surface than the default's at a larger N).
+#[test]
+fn the_clump_in_use_is_written_out_and_reported() {
+    let printed = pancoat(&["config", "--print-default"]);
+    assert!(printed.status.success());
+    let text = String::from_utf8_lossy(&printed.stdout);
+    let config: toml::Value = toml::from_str(&text).expect("TOML");
+    let spheres = config["tablets"]["spheres"]
+        .as_integer()
+        .expect("spheres written");
+    let shapes = pancoat(&["shapes", "--json"]);
+    let rows: serde_json::Value = serde_json::from_slice(&shapes.stdout).expect("json");
+    let rows = rows.as_array().expect("array");
+    assert_eq!(rows.len(), 4);
+    let biconvex = &rows[0];
+    assert_eq!(biconvex["name"], "biconvex");
+    assert_eq!(biconvex["default_spheres"].as_i64(), Some(spheres));
+    for row in rows {
+        assert_eq!(row["spheres"], row["default_spheres"], "{row}");
+        let error = row["clump_volume_error"].as_f64().expect("volume error");
+        let coverage = row["clump_coverage"].as_f64().expect("coverage");
+        assert!(
+            error < 0.0 && error > -0.5 && coverage > 0.5 && coverage <= 1.0,
+            "{row}"
+        );
+        assert!(row["clump_max_deviation_mm"].as_f64().expect("max gap") > 0.0);
+        assert!(row["clump_rim_recess_mm"].as_f64().is_some());
+    }
+    let finer = pancoat(&["shapes", "--json", "--spheres", "40"]);
+    let finer: serde_json::Value = serde_json::from_slice(&finer.stdout).expect("json");
+    for (coarse, fine) in rows.iter().zip(finer.as_array().expect("array")) {
+        assert_eq!(fine["spheres"], 40);
+        let rms = |r: &serde_json::Value| r["clump_rms_deviation_mm"].as_f64().expect("rms");
+        assert!(rms(fine) < rms(coarse), "{fine} vs {coarse}");
+    }
+    let bad = pancoat(&["shapes", "--spheres", "0"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("spheres"));
+}

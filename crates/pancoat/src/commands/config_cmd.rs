@@ -29,6 +29,11 @@ pub fn run(args: ConfigArgs) -> anyhow::Result<()> {
     if config.spray.is_empty() {
         config.spray = study.spray_setups().to_vec();
     }
+    // The clump's sphere count in use, written out (the shape's default
+    // unless the config names one), unless a template file gives the clump.
+    if config.tablets.clump_file.is_none() {
+        config.tablets.spheres = Some(study.tablet().clump.spheres.len());
+    }
     let text = toml::to_string_pretty(&config).context("writing the config as TOML")?;
     println!("# pancoat study config (keys: docs/config.md)\n{text}");
     if let Some(path) = &args.check {

@@ -75,7 +75,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         spheres: args.spheres,
     };
     let study = Study::load(args.config.as_deref(), &overrides)?;
-    let reused = args.reuse_trajectory && args.out.join("trajectory.pctraj").exists();
+    let reused = args.reuse_trajectory
+        && ["trajectory.pctraj", "replica-1/trajectory.pctraj"]
+            .iter()
+            .any(|t| args.out.join(t).exists());
     // Reusing a trajectory is consent to coating it again in its folder.
     claim_output_folder(&args.out, &RUN_OUTPUTS, args.force || reused)?;
     let options = RunOptions {

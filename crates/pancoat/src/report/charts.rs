@@ -14,7 +14,7 @@ use super::ReportInput;
 pub(super) fn ratio_over_time(input: &ReportInput<'_>) -> Result<Figure> {
     let mut series = Vec::new();
     let mut t_end: f64 = 0.0;
-    for s in &input.results.coating.setups {
+    for (k, s) in input.results.coating.setups.iter().enumerate() {
         let points: Vec<(f64, f64)> = s
             .series
             .time_s
@@ -23,7 +23,34 @@ pub(super) fn ratio_over_time(input: &ReportInput<'_>) -> Result<Figure> {
             .zip(s.series.thickness_ratio.iter().copied())
             .collect();
         t_end = t_end.max(points.last().map(|p| p.0).unwrap_or(0.0));
-        series.push(Series::line(label(s), points));
+        let replicas: Vec<Vec<(f64, f64)>> = input
+            .replicas
+            .iter()
+            .filter_map(|r| r.coating.setups.get(k))
+            .map(|r| {
+                r.series
+                    .time_s
+                    .iter()
+                    .copied()
+                    .zip(r.series.thickness_ratio.iter().copied())
+                    .collect()
+            })
+            .collect();
+        let mut line = Series::line(label(s), points.clone());
+        if replicas.is_empty() {
+            // One run: its batch-means error, at the end.
+            let mut errors = vec![(0.0, 0.0); points.len()];
+            if let Some(last) = errors.last_mut() {
+                *last = (0.0, 2.0 * s.uncertainty.thickness_ratio_stderr);
+            }
+            line = line.with_errors(errors);
+        }
+        series.push(line);
+        if !replicas.is_empty() {
+            let (lower, upper) = replica_band(&points, &replicas);
+            series.push(Series::band(&lower, &upper));
+            series.extend(replicas.into_iter().map(Series::thin));
+        }
     }
     series.push(Series::reference("ratio 1", vec![(0.0, 1.0), (t_end, 1.0)]));
     let c = chart(
@@ -32,11 +59,53 @@ pub(super) fn ratio_over_time(input: &ReportInput<'_>) -> Result<Figure> {
         "mu_c / mu_b (-)",
         series,
     );
+    let spread = if input.replicas.is_empty() {
+        "The bar at the end is +- 2 standard errors (batch means over blocks of frames of this one run; a rerun with another seed scatters more, docs/config.md, \"Replicas\")."
+            .to_string()
+    } else {
+        format!(
+            "Thick: the mean over {} replicas; thin: each replica; band: the mean +- 2 between-replica standard errors at each time.",
+            input.replicas.len()
+        )
+    };
     svg_figure(
         "Fig. 7: thickness ratio over time",
-        "mu_c / mu_b of the average tablet (Eqs. 19-21) as coating proceeds.",
+        &format!("mu_c / mu_b of the average tablet (Eqs. 19-21) as coating proceeds. {spread}"),
         &c,
     )
+}
+
+/// Points of a curve, (x, y).
+type Curve = Vec<(f64, f64)>;
+
+/// The band `mean +- 2 sd / sqrt(n)` of the replicas' curves, frame by
+/// frame (over the frames every replica has): its lower and upper edges.
+fn replica_band(mean: &[(f64, f64)], replicas: &[Curve]) -> (Curve, Curve) {
+    let n = replicas.len() as f64;
+    let frames = replicas
+        .iter()
+        .map(Vec::len)
+        .min()
+        .unwrap_or(0)
+        .min(mean.len());
+    (0..frames)
+        .filter_map(|i| {
+            let values: Vec<f64> = replicas
+                .iter()
+                .map(|r| r[i].1)
+                .filter(|v| v.is_finite())
+                .collect();
+            if values.len() < 2 {
+                return None;
+            }
+            let m = values.iter().sum::<f64>() / values.len() as f64;
+            let variance =
+                values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (values.len() as f64 - 1.0);
+            let half = 2.0 * (variance / n).sqrt();
+            let (t, y) = mean[i];
+            Some(((t, y - half), (t, y + half)))
+        })
+        .unzip()
 }
 
 fn samples_axis(s: &SetupResult) -> Vec<f64> {
@@ -85,8 +154,8 @@ pub(super) fn sample_ratio_over_samples(input: &ReportInput<'_>) -> Result<Figur
 pub(super) fn ratio_against_sample_ratio(input: &ReportInput<'_>) -> Result<Figure> {
     let mut series = Vec::new();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in &input.results.coating.setups {
-        let m = &s.main;
+    for (k, s) in input.results.coating.setups.iter().enumerate() {
+        let (m, u) = (&s.main, &s.uncertainty);
         for v in [
             m.thickness_ratio,
             m.normalised_sample_ratio_cylinder,
@@ -97,14 +166,39 @@ pub(super) fn ratio_against_sample_ratio(input: &ReportInput<'_>) -> Result<Figu
                 hi = hi.max(v);
             }
         }
-        series.push(Series::dots(
-            format!("{} cylinder", label(s)),
-            vec![(m.thickness_ratio, m.normalised_sample_ratio_cylinder)],
-        ));
-        series.push(Series::dots(
-            format!("{} cone", label(s)),
-            vec![(m.thickness_ratio, m.normalised_sample_ratio_cone)],
-        ));
+        let rays = [
+            (
+                "cylinder",
+                m.normalised_sample_ratio_cylinder,
+                u.normalised_sample_ratio_cylinder_stderr,
+                (|r: &SetupResult| r.main.normalised_sample_ratio_cylinder)
+                    as fn(&SetupResult) -> f64,
+            ),
+            (
+                "cone",
+                m.normalised_sample_ratio_cone,
+                u.normalised_sample_ratio_cone_stderr,
+                |r: &SetupResult| r.main.normalised_sample_ratio_cone,
+            ),
+        ];
+        for (kind, value, stderr, of_replica) in rays {
+            series.push(
+                Series::dots(
+                    format!("{} {kind}", label(s)),
+                    vec![(m.thickness_ratio, value)],
+                )
+                .with_errors(vec![(2.0 * u.thickness_ratio_stderr, 2.0 * stderr)]),
+            );
+            let each: Vec<(f64, f64)> = input
+                .replicas
+                .iter()
+                .filter_map(|r| r.coating.setups.get(k))
+                .map(|r| (r.main.thickness_ratio, of_replica(r)))
+                .collect();
+            if !each.is_empty() {
+                series.push(Series::dots("", each));
+            }
+        }
     }
     if lo.is_finite() {
         series.push(Series::reference(
@@ -118,9 +212,14 @@ pub(super) fn ratio_against_sample_ratio(input: &ReportInput<'_>) -> Result<Figu
         "(m_c / m_b) / beta (-)",
         series,
     );
+    let spread = if input.replicas.is_empty() {
+        "Bars: +- 2 standard errors of both ratios (batch means of this one run)."
+    } else {
+        "Dots with bars: the replicas' mean +- 2 combined standard errors; dots without: each replica, in the same colour."
+    };
     svg_figure(
         "Fig. 9: thickness ratio and normalised sample ratio",
-        "Eq. 7 says the two are equal.",
+        &format!("Eq. 7 says the two are equal. {spread}"),
         &c,
     )
 }

@@ -26,7 +26,9 @@ fn angle_colour(angle_deg: f64) -> String {
 
 /// The map of one shape (and friction): a cell per speed and fill.
 fn map_svg(points: &[&DesignPoint], speeds: &[f64], counts: &[usize]) -> String {
-    let (cell_w, cell_h, left, top) = (120.0, 60.0, 90.0, 30.0);
+    let replicas = points.iter().any(|p| !p.sweep.replica_crossings.is_empty());
+    let cell_h = if replicas { 78.0 } else { 60.0 };
+    let (cell_w, left, top) = (140.0, 90.0, 30.0);
     let width = left + cell_w * speeds.len() as f64 + 10.0;
     let height = top + cell_h * counts.len() as f64 + 40.0;
     let mut svg = format!(
@@ -66,6 +68,26 @@ fn map_svg(points: &[&DesignPoint], speeds: &[f64], counts: &[usize]) -> String 
                 None => ("#ddd".to_string(), "no crossing".to_string()),
             };
             let froude = point.map_or(String::new(), |p| format!("Fr {:.4}", p.froude_number));
+            // With replicas, each one's own crossing: the spread behind the mean.
+            let each = point.map_or(String::new(), |p| {
+                p.sweep
+                    .replica_crossings
+                    .iter()
+                    .map(|c| {
+                        c.first()
+                            .map_or("none".to_string(), |c| format!("{:.0}", c.spray_angle_deg))
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            });
+            if !each.is_empty() {
+                let _ = write!(
+                    svg,
+                    "<text x=\"{:.0}\" y=\"{:.0}\" text-anchor=\"middle\" font-size=\"10\" class=\"replicas\">each: {each}</text>",
+                    x + cell_w / 2.0,
+                    y + cell_h / 2.0 + 30.0
+                );
+            }
             let _ = write!(
                 svg,
                 "<rect x=\"{x:.0}\" y=\"{y:.0}\" width=\"{cell_w:.0}\" height=\"{cell_h:.0}\" fill=\"{fill}\" stroke=\"#fff\"/>\
@@ -197,7 +219,8 @@ pub fn design_html(results: &DesignResults) -> Result<String> {
             "<figure class=\"fig\" id=\"map{k}\"><h3>The best spray angle: {}</h3>{}\
              <figcaption>Best spray angle (degrees, +- its standard uncertainty) over pan speed and \
              fill, coloured from 20 (blue) to 70 degrees (red); grey: no crossing of 1 in the \
-             sweep's range.</figcaption></figure>",
+             sweep's range. With replicas: where their mean ratio crosses 1, the uncertainty from \
+             their combined standard errors, and (\"each\") every replica's own crossing.</figcaption></figure>",
             escape(&title),
             map_svg(&points, &speeds, &counts)
         );

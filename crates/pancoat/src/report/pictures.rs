@@ -8,7 +8,9 @@ use glam::DVec3;
 use pancoat_geometry::{Surface, Tablet};
 
 use super::figure::{escape, image_figure, label, Figure};
-use super::render::{coating_colour, render, tag_colour, Camera, ColouredTriangle};
+use super::render::{
+    coating_colour, perceptual_colour, render, tag_colour, Camera, ColouredTriangle,
+};
 use super::{PanSection, ReportInput};
 
 fn tablet_triangles(tablet: &Tablet, colour: impl Fn(usize) -> [u8; 3]) -> Vec<ColouredTriangle> {
@@ -108,24 +110,49 @@ pub(super) fn bed_figure(input: &ReportInput<'_>, setup_index: usize) -> Result<
 
 pub(super) fn average_tablet_figure(input: &ReportInput<'_>) -> Result<Figure> {
     let mut uris = Vec::new();
+    let mut ranges = Vec::new();
     for setup in &input.results.coating.setups {
-        let h = &setup.average_tablet.thickness_m;
+        let average = &setup.average_tablet;
+        let h = &average.thickness_m;
         if h.len() != input.tablet.mesh.triangle_count() {
             continue;
         }
-        let max = h.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
-        let triangles = tablet_triangles(input.tablet, |t| coating_colour(h[t] / max));
+        // Eq. 8: the area-weighted mean thickness of the average tablet.
+        let area: f64 = average.area_m2.iter().sum();
+        let mean = h
+            .iter()
+            .zip(&average.area_m2)
+            .map(|(h, a)| h * a)
+            .sum::<f64>()
+            / area.max(f64::MIN_POSITIVE);
+        let (lo, hi) = h
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let span = (hi - lo).max(f64::MIN_POSITIVE);
+        let triangles = tablet_triangles(input.tablet, |t| perceptual_colour((h[t] - lo) / span));
         for (name, camera) in tablet_views() {
             uris.push((
                 format!("{} {name}", label(setup)),
                 render(&triangles, camera, 260).to_data_uri()?,
             ));
         }
+        ranges.push(format!(
+            "{}: {:.3} (purple) to {:.3} (yellow) times the mean, {:.3e} m",
+            label(setup),
+            lo / mean.max(f64::MIN_POSITIVE),
+            hi / mean.max(f64::MIN_POSITIVE),
+            mean
+        ));
     }
-    let caption =
-        "Coating thickness on the average tablet (Eq. 19), normalised by its thickest triangle, \
-                   as the study's Fig. 6.";
-    Ok(image_figure("Fig. 6: the average tablet", caption, &uris))
+    let caption = format!(
+        "Coating thickness on the average tablet (Eq. 19), as the study's Fig. 6: each set-up's \
+         map spans its own range, from its thinnest triangle (dark purple) to its thickest \
+         (yellow), on a perceptual scale (viridis); {}.",
+        ranges.join("; ")
+    );
+    Ok(image_figure("Fig. 6: the average tablet", &caption, &uris))
 }
 
 /// The bed in the pan at each snapshot, seen along the axis from +z (the

@@ -26,6 +26,13 @@ pub enum Mark {
     Reference,
     /// Dots at the points.
     Dots,
+    /// A thin line in the colour of the series before it (one replica of
+    /// a mean).
+    Thin,
+    /// A filled band: the points run along its upper edge and back along
+    /// its lower edge (an uncertainty band), lightly in the colour of the
+    /// series before it.
+    Band,
 }
 
 /// One named series of (x, y) points.
@@ -37,33 +44,52 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How to draw it.
     pub mark: Mark,
+    /// Error bars, one `(x half-width, y half-width)` per point (empty:
+    /// none).
+    pub errors: Vec<(f64, f64)>,
 }
 
 impl Series {
     /// A line series.
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: label.into(),
-            points,
-            mark: Mark::Line,
-        }
+        Series::of(label, points, Mark::Line)
     }
 
     /// A dot series.
     pub fn dots(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: label.into(),
-            points,
-            mark: Mark::Dots,
-        }
+        Series::of(label, points, Mark::Dots)
     }
 
     /// A thin reference line.
     pub fn reference(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series::of(label, points, Mark::Reference)
+    }
+
+    /// A thin line in the previous series' colour, without a legend entry.
+    pub fn thin(points: Vec<(f64, f64)>) -> Self {
+        Series::of("", points, Mark::Thin)
+    }
+
+    /// A band between `lower` and `upper` (the same x), in the previous
+    /// series' colour, without a legend entry.
+    pub fn band(lower: &[(f64, f64)], upper: &[(f64, f64)]) -> Self {
+        let mut points = upper.to_vec();
+        points.extend(lower.iter().rev());
+        Series::of("", points, Mark::Band)
+    }
+
+    /// The same series with error bars, `(x, y)` half-widths per point.
+    pub fn with_errors(mut self, errors: Vec<(f64, f64)>) -> Self {
+        self.errors = errors;
+        self
+    }
+
+    fn of(label: impl Into<String>, points: Vec<(f64, f64)>, mark: Mark) -> Self {
         Series {
             label: label.into(),
             points,
-            mark: Mark::Reference,
+            mark,
+            errors: Vec::new(),
         }
     }
 }
@@ -114,8 +140,16 @@ impl Chart {
             let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
             root.fill(&WHITE).map_err(|e| anyhow!("{e:?}"))?;
             let points = || self.series.iter().flat_map(|s| s.points.iter());
-            let (x0, x1) = padded_range(points().map(|p| p.0));
-            let (y0, y1) = padded_range(points().map(|p| p.1));
+            let ends = || {
+                self.series.iter().flat_map(|s| {
+                    s.points
+                        .iter()
+                        .zip(&s.errors)
+                        .flat_map(|(p, e)| [(p.0 - e.0, p.1 - e.1), (p.0 + e.0, p.1 + e.1)])
+                })
+            };
+            let (x0, x1) = padded_range(points().map(|p| p.0).chain(ends().map(|p| p.0)));
+            let (y0, y1) = padded_range(points().map(|p| p.1).chain(ends().map(|p| p.1)));
             if self.log_x {
                 let lo = points()
                     .map(|p| p.0)
@@ -182,11 +216,34 @@ impl Chart {
                 .copied()
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
+            let bars: Vec<PathElement<(f64, f64)>> = series
+                .points
+                .iter()
+                .zip(&series.errors)
+                .filter(|(p, e)| {
+                    p.0.is_finite() && p.1.is_finite() && e.0.is_finite() && e.1.is_finite()
+                })
+                .flat_map(|(&(x, y), &(ex, ey))| {
+                    let style = colour.stroke_width(1);
+                    [
+                        PathElement::new(vec![(x, y - ey), (x, y + ey)], style),
+                        PathElement::new(vec![(x - ex, y), (x + ex, y)], style),
+                    ]
+                })
+                .collect();
+            chart.draw_series(bars).map_err(|e| anyhow!("{e:?}"))?;
             let anno = match series.mark {
                 Mark::Line => chart.draw_series(LineSeries::new(points, colour.stroke_width(2))),
                 Mark::Reference => {
                     chart.draw_series(LineSeries::new(points, colour.mix(0.7).stroke_width(1)))
                 }
+                Mark::Thin => {
+                    chart.draw_series(LineSeries::new(points, colour.mix(0.45).stroke_width(1)))
+                }
+                Mark::Band => chart.draw_series(std::iter::once(Polygon::new(
+                    points,
+                    colour.mix(0.18).filled(),
+                ))),
                 Mark::Dots => chart.draw_series(
                     points
                         .into_iter()

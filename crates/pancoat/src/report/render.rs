@@ -131,6 +131,34 @@ pub fn coating_colour(fraction: f64) -> [u8; 3] {
     [lerp(235.0, 8.0), lerp(240.0, 32.0), lerp(250.0, 120.0)]
 }
 
+/// A perceptual colour (viridis: dark purple, blue, green, yellow; even in
+/// lightness and readable by the colour-blind) for `fraction` in [0, 1].
+pub fn perceptual_colour(fraction: f64) -> [u8; 3] {
+    // matplotlib's viridis at 0, 0.1, ..., 1.
+    const STOPS: [[f64; 3]; 11] = [
+        [68.0, 1.0, 84.0],
+        [72.0, 36.0, 117.0],
+        [65.0, 68.0, 135.0],
+        [53.0, 95.0, 141.0],
+        [42.0, 120.0, 142.0],
+        [33.0, 145.0, 140.0],
+        [34.0, 168.0, 132.0],
+        [68.0, 191.0, 112.0],
+        [122.0, 209.0, 81.0],
+        [189.0, 223.0, 38.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let t = if fraction.is_finite() {
+        fraction.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } * 10.0;
+    let k = (t.floor() as usize).min(9);
+    let f = t - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    [0, 1, 2].map(|c| (a[c] + (b[c] - a[c]) * f).round() as u8)
+}
+
 /// A diverging colour for values around 1: blue below, red above.
 pub fn tag_colour(is_cap: bool) -> [u8; 3] {
     if is_cap {

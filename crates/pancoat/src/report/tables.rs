@@ -41,12 +41,22 @@ pub(super) fn summary_table(input: &ReportInput<'_>) -> String {
             100.0 * s.deposited_volume_m3 / s.sprayed_volume_m3.max(f64::MIN_POSITIVE)
         );
     }
-    out.push_str(
-        "</table><p>&plusmn;: standard errors by batch means over 8 blocks of frames. \
-         Eq. 9 splits exactly as Eq. 9&sup2; = Eq. 12&sup2; + w&sup2;; the within-region spread w is split \
+    let errors = match &input.results.replicas {
+        Some(r) => format!(
+            "every number is the mean over {} replicas (seeds {:?}, folders replica-1 ...); \
+             &plusmn;: its standard error, combining the replicas' scatter with each run's batch \
+             means (docs/config.md, \"Replicas\")",
+            r.count, r.seeds
+        ),
+        None => "&plusmn;: standard errors by batch means over 8 blocks of frames of this one run \
+                 (a rerun with another seed scatters more: `replicas = N`, docs/config.md)"
+            .to_string(),
+    };
+    out.push_str(&format!(
+        "</table><p>{errors}. Eq. 9 splits exactly as Eq. 9&sup2; = Eq. 12&sup2; + w&sup2;; the within-region spread w is split \
          into a pattern and sampling noise by comparing the average tablets of the even and the odd \
-         tablet ids (the noise falls as the run grows; docs/coating.md).</p>",
-    );
+         tablet ids (the noise falls as the run grows; docs/coating.md).</p>"
+    ));
     out
 }
 
@@ -69,7 +79,7 @@ pub(super) fn clearance_table(input: &ReportInput<'_>) -> String {
             "<tr><td>{:.1} deg</td><td>{} of {}</td><td>{:.2} / {}</td><td>{seen}</td><td>{} / {}</td></tr>",
             s.spray_angle_deg,
             c.frames_with_buried_nozzle,
-            input.results.coating.frames,
+            frames_in_all(input),
             c.mean_tablets_at_nozzle_plane,
             c.max_tablets_at_nozzle_plane,
             mm(c.min_bed_clearance_mm),
@@ -80,12 +90,21 @@ pub(super) fn clearance_table(input: &ReportInput<'_>) -> String {
     out
 }
 
+/// Frames coated in all: with replicas, every replica's.
+fn frames_in_all(input: &ReportInput<'_>) -> usize {
+    let replicas = input.results.replicas.as_ref().map_or(1, |r| r.count);
+    input.results.coating.frames * replicas
+}
+
 pub(super) fn verdict(input: &ReportInput<'_>) -> String {
     let mut lines = Vec::new();
+    if let Some(warning) = crate::study::flow_regime_warning(&input.results.pan) {
+        lines.push(format!("<li class=\"warning\">{}</li>", escape(&warning)));
+    }
     for s in &input.results.coating.setups {
         if let Some(warning) = s
             .nozzle_clearance
-            .warning(input.results.coating.frames, &s.setup.label())
+            .warning(frames_in_all(input), &s.setup.label())
         {
             lines.push(format!("<li class=\"warning\">{}</li>", escape(&warning)));
         }
@@ -97,10 +116,23 @@ pub(super) fn verdict(input: &ReportInput<'_>) -> String {
         } else {
             "bands get more coating than caps"
         };
+        let over = s.replicas.as_ref().map_or(String::new(), |rep| {
+            format!(
+                ", the mean of {} replicas (each: {})",
+                rep.count,
+                rep.thickness_ratio
+                    .replicas
+                    .iter()
+                    .map(|v| format!("{v:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        });
         lines.push(format!(
-            "<li>At {}: cap-to-band thickness ratio {:.3} ({side}); intra-tablet RSD {:.3}; tablet-to-tablet CoV {:.3}.</li>",
+            "<li>At {}: cap-to-band thickness ratio {:.3} +- {:.3}{over} ({side}); intra-tablet RSD {:.3}; tablet-to-tablet CoV {:.3}.</li>",
             label(s),
             r,
+            s.uncertainty.thickness_ratio_stderr,
             s.main.rsd_average_tablet,
             s.main.inter_tablet_cov
         ));

@@ -280,13 +280,12 @@ fn run_point(
     }
     let swept = combine_sweeps(&sweeps)?;
     let pan = study.pan_record();
-    let omega = pan.speed_rpm * std::f64::consts::TAU / 60.0;
     let best = swept.crossings.first();
     let point = DesignPoint {
         spec: *spec,
         label: spec.label(),
         config_hash: hash,
-        froude_number: omega * omega * pan.radius_m / 9.81,
+        froude_number: super::froude_number(&pan),
         best_angle_deg: best.map(|c| c.spray_angle_deg),
         best_angle_uncertainty_deg: best.map(|c| c.uncertainty_deg),
         inter_tablet_cov_at_best: best.and_then(|c| cov_at(&swept, c.spray_angle_deg)),

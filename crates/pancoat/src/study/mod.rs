@@ -62,6 +62,40 @@ pub struct Study {
     tablet: Tablet,
     dem: SimulationSetup,
     spray: Vec<SpraySetup>,
+    warnings: Vec<String>,
+}
+
+/// The Froude number omega^2 R / g of a pan (Section 3.1: 0.016 at 20 rpm
+/// and R = 35.8 mm).
+pub fn froude_number(pan: &PanRecord) -> f64 {
+    let omega = pan.speed_rpm * std::f64::consts::TAU / 60.0;
+    omega * omega * pan.radius_m / 9.81
+}
+
+/// The bed's regime for a Froude number, from Mellmann (2001): slumping
+/// below 1e-4, rolling and cascading up to 0.1 (the study's, Section 4.3),
+/// cataracting up to 1, centrifuging above.
+pub fn flow_regime(froude: f64) -> &'static str {
+    match froude {
+        f if f < 1e-4 => "slumping",
+        f if f <= 0.1 => "rolling/cascading",
+        f if f < 1.0 => "cataracting",
+        _ => "centrifuging",
+    }
+}
+
+/// A warning when the pan runs outside the study's rolling/cascading
+/// regime, where its spray zone, bed surface and results do not apply.
+pub fn flow_regime_warning(pan: &PanRecord) -> Option<String> {
+    let froude = froude_number(pan);
+    let regime = flow_regime(froude);
+    (regime != "rolling/cascading").then(|| {
+        format!(
+            "warning: the pan's Froude number omega^2 R / g is {froude:.3} ({} rpm, radius {:.1} mm): the bed is {regime} (Mellmann 2001), outside the rolling/cascading regime (1e-4 to 0.1) of the study (0.016); the free surface the spray sees and the study's results do not apply there (`pan.speed_rpm`, `pan.radius_mm`)",
+            pan.speed_rpm,
+            pan.radius_m * 1e3
+        )
+    })
 }
 
 impl TryFrom<StudyConfig> for Study {
@@ -100,11 +134,15 @@ impl TryFrom<StudyConfig> for Study {
         dem.validate()?;
         let spray = spray_setups(&config, &config.pan_record())?;
         check_spray_in_mesh(&dem, &spray)?;
+        let warnings = flow_regime_warning(&config.pan_record())
+            .into_iter()
+            .collect();
         Ok(Study {
             config,
             tablet,
             dem,
             spray,
+            warnings,
         })
     }
 }
@@ -140,6 +178,12 @@ impl Study {
     /// (30 and 60 degrees, Table 2) when none is configured.
     pub fn spray_setups(&self) -> &[SpraySetup] {
         &self.spray
+    }
+
+    /// What the user should know before the study runs (a pan outside the
+    /// study's flow regime); each stage prints them.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The pan as recorded in trajectories (SI units).

@@ -73,6 +73,9 @@ pub fn run(
     options: &RunOptions,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<RunResults> {
+    for warning in study.warnings() {
+        progress.warn(warning);
+    }
     if study.config().replicas > 1 {
         return super::replicas::run_replicas(study, out, options, false, progress);
     }

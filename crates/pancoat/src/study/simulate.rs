@@ -61,6 +61,9 @@ pub fn simulate(
             study.config().replicas
         );
     }
+    for warning in study.warnings() {
+        progress.warn(warning);
+    }
     let job = Job::Simulate {
         bed: options.bed.clone(),
     };
