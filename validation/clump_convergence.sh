@@ -13,12 +13,13 @@
 #   was killed leaves its .lock: remove it before starting again.
 #   Outputs: OUT/SHAPE-nN-sS/{config.toml,trajectory.pctraj,diagnostics.csv,bed.json,sweep.json,wall_s}
 #   Tabulate with: python3 validation/clump_convergence.py OUT
-#   PANCOAT=path runs another build (e.g. a copy, so that rebuilding does not change a running study).
+#   PANCOAT=path runs another build (e.g. a copy, so that rebuilding does not change a running study);
+#   RAYS=n sweeps with n rays of each type per frame (default 6, the study's).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 if [[ $# -lt 1 ]]; then
-  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out="$1"
@@ -45,7 +46,7 @@ for seed in $seeds; do
       "$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv" > /dev/null
       python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start 1.0 > "$dir/bed.json"
       rm "$dir/trajectory.csv"
-      "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 20:90:5 --out "$dir" --force \
+      "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 20:90:5 --rays "${RAYS:-6}" --out "$dir" --force \
         > "$dir/sweep.txt" 2> "$dir/sweep.log"
       rmdir "$dir/.lock"
       echo "clump_convergence.sh: $shape, $count spheres, seed $seed: $(cat "$dir/wall_s") s"
