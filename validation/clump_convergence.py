@@ -24,6 +24,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from replica_stats import combine  # noqa: E402
+
 QUANTITIES = [
     ("com_angle_deg", "COM angle (deg)"),
     ("repose_angle_deg", "repose (deg)"),
@@ -31,29 +34,6 @@ QUANTITIES = [
     ("ratio60", "ratio 60 deg"),
     ("best_angle_deg", "best angle (deg)"),
 ]
-
-
-def combine(values, errors):
-    """Mean over replicas and its combined standard error (DerSimonian-Laird)."""
-    pairs = [(y, s * s if s and math.isfinite(s) else 0.0) for y, s in zip(values, errors)
-             if y is not None and math.isfinite(y)]
-    n = len(pairs)
-    if n == 0:
-        return float("nan"), float("nan")
-    mean = sum(y for y, _ in pairs) / n
-    within = sum(v for _, v in pairs)
-    if n == 1:
-        return mean, math.sqrt(within)
-    sample_var = sum((y - mean) ** 2 for y, _ in pairs) / (n - 1)
-    if any(v <= 0 for _, v in pairs):
-        tau2 = sample_var
-    else:
-        w = [1.0 / v for _, v in pairs]
-        total = sum(w)
-        wmean = sum(wi * y for wi, (y, _) in zip(w, pairs)) / total
-        q = sum(wi * (y - wmean) ** 2 for wi, (y, _) in zip(w, pairs))
-        tau2 = max(0.0, (q - (n - 1)) / (total - sum(wi * wi for wi in w) / total))
-    return mean, math.sqrt(within + n * tau2) / n
 
 
 def crossing(points):

@@ -4,12 +4,21 @@ same settled bed, per shape. Bed metrics (bed_metrics.py, from t = 1 s) agree wh
 differ by at most two combined standard errors (std / sqrt(neff)); thickness ratios (pancoat
 sweep, batch-means standard errors) likewise.
 
+With several seeds (quick_vs_study.sh ... SEED: folders SHAPE-sSEED-{quick,study}), each pair of
+beds is a replica: per shape and quantity, the mean paired difference (quick - study) over the seeds
+with its standard error combining the pairs' scatter with each pair's own error (DerSimonian-Laird,
+as crates/coating/src/replicas.rs; written here again in Python).
+
 usage: quick_vs_study.py OUT        (prints a markdown table; exit 0 always)
 """
 import json
 import math
+import os
 import pathlib
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from replica_stats import combine  # noqa: E402
 
 
 def load(path):
@@ -55,6 +64,59 @@ def ratio_rows(quick, study):
     return rows
 
 
+def paired_differences(quick, study):
+    """(quantity, difference, its standard error) of one pair of beds."""
+    out = []
+    for key in ("com_angle_deg", "repose_angle_deg"):
+        a, b = quick["bed"].get(key), study["bed"].get(key)
+        if a is None or b is None:
+            continue
+        sa = (quick["bed"][key + "_std"] or 0.0) / math.sqrt(quick["bed"][key + "_neff"] or 1.0)
+        sb = (study["bed"][key + "_std"] or 0.0) / math.sqrt(study["bed"][key + "_neff"] or 1.0)
+        out.append((key, a - b, math.hypot(sa, sb)))
+    by_angle = {p["spray_angle_deg"]: p for p in study["sweep"]["points"]}
+    for p in quick["sweep"]["points"]:
+        q = by_angle.get(p["spray_angle_deg"])
+        if q is None or None in (p["thickness_ratio"], q["thickness_ratio"]):
+            continue
+        out.append(("thickness ratio at %g deg" % p["spray_angle_deg"],
+                    p["thickness_ratio"] - q["thickness_ratio"],
+                    math.hypot(p["thickness_ratio_stderr"], q["thickness_ratio_stderr"])))
+    return out
+
+
+def replicated(out):
+    """Per shape with seeds: the mean paired difference over the seeds."""
+    import re
+    shapes = {}
+    for quick_dir in sorted(out.glob("*-s*-quick")):
+        m = re.match(r"(.+)-s(\d+)-quick$", quick_dir.name)
+        study_dir = out / (quick_dir.name[:-len("-quick")] + "-study")
+        if not m or not (study_dir / "sweep.json").exists():
+            continue
+        pair = [{"bed": load(d / "bed.json"), "sweep": load(d / "sweep.json")}
+                for d in (quick_dir, study_dir)]
+        shapes.setdefault(m.group(1), []).append((int(m.group(2)), paired_differences(*pair)))
+    if not shapes:
+        return
+    print()
+    print("| shape | quantity | seeds | each pair's difference (quick - study) | mean difference | combined SE | 2 SE |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for shape, pairs in shapes.items():
+        quantities = [q for q, _, _ in pairs[0][1]]
+        for quantity in quantities:
+            values, errors = [], []
+            for _, diffs in pairs:
+                for q, d, s in diffs:
+                    if q == quantity:
+                        values.append(d)
+                        errors.append(s)
+            mean, se = combine(values, errors)
+            each = ", ".join("%+.3f" % v for v in values)
+            print("| %s | %s | %d | %s | %+.3f | %.3f | %.3f |" % (
+                shape, quantity, len(values), each, mean, se, 2 * se))
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -73,6 +135,7 @@ def main():
         rows += ratio_rows(load(quick_dir / "sweep.json"), load(study_dir / "sweep.json"))
         for row in rows:
             print("| %s | %s |" % (shape, " | ".join(row)))
+    replicated(out)
     return 0
 
 

@@ -1,12 +1,14 @@
 #!/bin/bash
 # The quick preset against the study's stiffness on the same settled bed.
-# usage: quick_vs_study.sh OUT SHAPE [ROTATION_S] [COUNT]
+# usage: quick_vs_study.sh OUT SHAPE [ROTATION_S] [COUNT] [SEED]
 #   Fills and settles SHAPE tablets (default 1000) at the quick preset, saves the bed, rotates it
 #   for ROTATION_S (default 3) at the quick preset (E x 1e-3, dt 2.5e-5 s), then carries the same
 #   bed over to the study's stiffness (E 5 GPa / 210 GPa, dt 1e-6 s; stiffness ramped in steps of
 #   10) and rotates it as long. Each trajectory is converted to CSV for bed_metrics.py and swept
 #   at 30 and 60 degrees (thickness ratio with its batch-means standard error).
-#   Outputs: OUT/SHAPE-{quick,study}/{trajectory.pctraj,trajectory.csv,bed.json,sweep.json}.
+#   Outputs: OUT/SHAPE-{quick,study}/{trajectory.pctraj,trajectory.csv,bed.json,sweep.json}; with
+#   SEED, OUT/SHAPE-sSEED-{quick,study}/ (one pair of beds per seed: the pairs are replicas).
+#   PANCOAT=path runs another build.
 #   Tabulate with: python3 validation/quick_vs_study.py OUT
 #   Run time at the study's stiffness: 3 s of rotation of 1000 tablets is 3e6 steps x 7000
 #   spheres, about 40 minutes on one core of the 2-core reference machine.
@@ -14,23 +16,24 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 if [[ $# -lt 2 ]]; then
-  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
-out="$1"; shape="$2"; rotation="${3:-3}"; count="${4:-1000}"
-pancoat="$root/target/release/pancoat"
+out="$1"; shape="$2"; rotation="${3:-3}"; count="${4:-1000}"; seed="${5:-}"
+pancoat="${PANCOAT:-$root/target/release/pancoat}"
+name="$shape${seed:+-s$seed}"
 [[ -x "$pancoat" ]] || (cd "$root" && cargo build --release -p pancoat --locked)
 mkdir -p "$out"
-bed="$out/$shape-bed.json"
+bed="$out/$name-bed.json"
 start="$(python3 -c "print(min(1.0, $rotation / 3.0))")"   # bed metrics from 1 s (the bed's start-up excluded)
+tag="$name"
 run_case() {
-  local name="$1"; shift
-  local dir="$out/$shape-$name"
-  "$pancoat" simulate --shape "$shape" --tablets "$count" --duration "$rotation" --out "$dir" --quiet --force "$@"
+  local dir="$out/$tag-$1"; shift
+  "$pancoat" simulate --shape "$shape" --tablets "$count" --duration "$rotation" --out "$dir" --quiet --force ${seed:+--seed "$seed"} "$@"
   "$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv"
   python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start "$start" > "$dir/bed.json"
   "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
 }
 run_case quick --save-bed "$bed"
 run_case study --preset paper --bed "$bed"
-echo "quick_vs_study.sh: $shape done in $out"
+echo "quick_vs_study.sh: $name done in $out"

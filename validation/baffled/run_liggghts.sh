@@ -16,10 +16,4 @@ python3 "$here/stl_to_liggghts.py" "$work/pan_pancoat.stl" "$work/pan.stl"
 cp "$anchors/common/tablet7.multisphere" "$work/"
 sed 's#file ../common/drum_coarse.stl#file pan.stl#' "$anchors/liggghts/in.common" > "$work/in.common"
 cp "$anchors/liggghts/in.rotate" "$here/in.settle" "$work/"
-cd "$work"
-T() { /usr/bin/time -f "TIME wall=%e user=%U sys=%S" -o "$1" "${@:2}"; }
-T out/time.settle liggghts -in in.settle -log out/log.settle > out/screen.settle 2>&1
-T out/time.soft3s liggghts -in in.rotate -log out/log.soft3s -var E1 5.0e6 -var E2 2.1e8 -var dt 1.0e-5 \
-   -var nwarm 0 -var nmeas 300000 -var dumpevery 5000 -var tag soft3s > out/screen.soft3s 2>&1
-gzip -f out/tablets_soft3s.dump
-cat out/time.settle out/time.soft3s
+"$root/validation/liggghts_soft3s.sh" "$work"

@@ -40,6 +40,22 @@ fn start_run(config: &Path, out: &Path) -> Child {
         .expect("pancoat starts")
 }
 
+/// The study of `config` run into `out` without a stop, the reference.
+fn run_uninterrupted(config: &Path, out: &Path) {
+    let status = start_run(config, out).wait().expect("pancoat runs");
+    assert!(status.success());
+}
+
+/// `pancoat resume out`, checkpointing at every interval.
+fn resume(out: &Path) -> std::process::Output {
+    pancoat()
+        .arg("resume")
+        .arg(out)
+        .args(["--checkpoint-every", "0", "--quiet"])
+        .output()
+        .expect("pancoat resumes")
+}
+
 /// The checkpoint's stage and, in the DEM, the engine's stage and the
 /// frames written.
 fn checkpoint_state(out: &Path) -> Option<(String, String, u64)> {
@@ -167,16 +183,7 @@ fn a_killed_run_resumed_writes_what_the_uninterrupted_run_writes() {
     let config = root.join("study.toml");
     std::fs::write(&config, STUDY).expect("config");
     let reference = root.join("reference");
-    let status = pancoat()
-        .arg("run")
-        .arg(&config)
-        .arg("--out")
-        .arg(&reference)
-        .args(["--checkpoint-every", "0", "--quiet"])
-        .stdout(Stdio::null())
-        .status()
-        .expect("pancoat runs");
-    assert!(status.success());
+    run_uninterrupted(&config, &reference);
     type Point = fn(&str, &str, u64) -> bool;
     let points: [(&str, Point); 3] = [
         ("filling", |stage, dem, _| stage == "dem" && dem == "fill"),
@@ -188,12 +195,7 @@ fn a_killed_run_resumed_writes_what_the_uninterrupted_run_writes() {
     for (what, reached) in points {
         let out = root.join(what);
         kill_when(&config, &out, reached);
-        let resumed = pancoat()
-            .arg("resume")
-            .arg(&out)
-            .args(["--checkpoint-every", "0", "--quiet"])
-            .output()
-            .expect("pancoat resumes");
+        let resumed = resume(&out);
         assert!(
             resumed.status.success(),
             "{what}: {}",
@@ -246,16 +248,7 @@ fn a_study_of_replicas_resumes_at_the_replica_it_was_in() {
 [dem]\nduration_s = 0.4\n[[spray]]\nspray_angle_deg = 45\npixels_across = 200\n";
     std::fs::write(&config, study).expect("config");
     let reference = root.join("reference");
-    let status = pancoat()
-        .arg("run")
-        .arg(&config)
-        .arg("--out")
-        .arg(&reference)
-        .args(["--checkpoint-every", "0", "--quiet"])
-        .stdout(Stdio::null())
-        .status()
-        .expect("pancoat runs");
-    assert!(status.success());
+    run_uninterrupted(&config, &reference);
     let out = root.join("killed");
     kill_when_in(
         &config,
@@ -267,12 +260,7 @@ fn a_study_of_replicas_resumes_at_the_replica_it_was_in() {
         !out.join("replica-3").exists(),
         "killed before the third replica"
     );
-    let resumed = pancoat()
-        .arg("resume")
-        .arg(&out)
-        .args(["--checkpoint-every", "0", "--quiet"])
-        .output()
-        .expect("pancoat resumes");
+    let resumed = resume(&out);
     let said = String::from_utf8_lossy(&resumed.stderr);
     assert!(resumed.status.success(), "{said}");
     assert!(
