@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Tabulates validation/clump_convergence.sh: per shape and sphere count, the bed (centre-of-mass
 angle, dynamic angle of repose), the thickness ratios at 30 and 60 degrees and the angle where the
-ratio crosses 1, each the mean over the seeds with its standard error, and the cost.
+ratio crosses 1, each the mean over the seeds with its standard error, and the cost (wall seconds
+per run and sphere-steps per second over the whole simulation: fill, settle and rotation).
 
 usage: clump_convergence.py OUT [--markdown]
 
@@ -62,8 +63,18 @@ def load(out):
         wall = float(open(os.path.join(path, "wall_s")).read())
         cases.setdefault((shape, count), []).append({
             "seed": seed, "bed": bed, "points": points, "wall_s": wall,
+            "sphere_steps_per_s": sphere_steps(path, count) / wall,
         })
     return cases
+
+
+def sphere_steps(path, count):
+    """Sphere-steps of the whole simulation (fill, settle, rotation): the last diagnostics row's
+    step count times the spheres of the bed."""
+    with open(os.path.join(path, "diagnostics.csv")) as f:
+        rows = [line.strip().split(",") for line in f if line.strip()]
+    header, last = rows[0], rows[-1]
+    return float(last[header.index("steps")]) * float(last[header.index("tablets")]) * count
 
 
 def bed_value(bed, key):
@@ -76,7 +87,8 @@ def bed_value(bed, key):
 
 
 def summarise(runs):
-    row = {"seeds": len(runs), "wall_s": sum(r["wall_s"] for r in runs) / len(runs)}
+    row = {"seeds": len(runs), "wall_s": sum(r["wall_s"] for r in runs) / len(runs),
+           "sphere_steps_per_s": sorted(r["sphere_steps_per_s"] for r in runs)[len(runs) // 2]}
     for key in ("com_angle_deg", "repose_angle_deg"):
         vals = [bed_value(r["bed"], key) for r in runs]
         row[key] = combine([v for v, _ in vals], [s for _, s in vals])
@@ -118,8 +130,9 @@ def main():
                     if s in ["biconvex", "flat", "ellipse", "star"] else 9)
     defaults = {}
     print("| shape | spheres | seeds | " + " | ".join(label for _, label in QUANTITIES)
-          + " | zone behind nozzle plane, 60 deg | wall s per run | agrees with every larger count |")
-    print("|" + " --- |" * (len(QUANTITIES) + 6))
+          + " | zone behind nozzle plane, 60 deg | wall s per run | sphere-steps/s (median)"
+          + " | agrees with every larger count |")
+    print("|" + " --- |" * (len(QUANTITIES) + 7))
     for shape in shapes:
         counts = sorted(c for s, c in cases if s == shape)
         rows = {c: summarise(cases[(shape, c)]) for c in counts}
@@ -135,7 +148,8 @@ def main():
                 cells.append("-" if not math.isfinite(m) else f"{m:.{digits}f} +- {s:.{digits}f}")
             verdict = "(largest)" if c == counts[-1] else ("yes" if converged[c] else "no")
             print(f"| {shape} | {c} | {r['seeds']} | " + " | ".join(cells)
-                  + f" | {100 * r['behind_nozzle_60']:.2f} % | {r['wall_s']:.0f} | {verdict} |")
+                  + f" | {100 * r['behind_nozzle_60']:.2f} % | {r['wall_s']:.0f}"
+                  + f" | {r['sphere_steps_per_s']:.2e} | {verdict} |")
     print()
     for shape, count in defaults.items():
         print(f"{shape}: smallest converged count {count if count else 'none below the largest'}")

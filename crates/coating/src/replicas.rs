@@ -23,36 +23,13 @@
 //! standard error sd / sqrt(n), the within-replica one sqrt(sum s_i^2) / n,
 //! and every replica's value.
 
-use serde::{Deserialize, Serialize};
-
 use crate::clearance::{FrameClearance, NozzleClearance};
 use crate::results::{
     AverageTablet, AverageTabletSpread, CoatingResults, SetupResult, ShapeSummary, TimeSeries,
     Uncertainty,
 };
+pub use crate::results::{ReplicaStat, ReplicaStats};
 use crate::CoatingError;
-
-/// One quantity over the replicas.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReplicaStat {
-    /// The mean over the replicas with a finite value.
-    pub mean: f64,
-    /// Its combined standard error (between-replica scatter and each run's
-    /// batch means, see the module's doc).
-    pub stderr: f64,
-    /// The replicas' sample standard deviation over sqrt(n) (`NaN` for one
-    /// replica).
-    pub between_replica_stderr: f64,
-    /// sqrt(sum s_i^2) / n: the error of the mean if the runs' batch means
-    /// told all.
-    pub within_replica_stderr: f64,
-    /// tau^2, the bed-to-bed variance beyond the runs' own noise.
-    pub between_replica_variance: f64,
-    /// Each replica's value, in seed order.
-    pub replicas: Vec<f64>,
-    /// Each replica's own standard error (0 where it has none).
-    pub replica_stderrs: Vec<f64>,
-}
 
 /// Combines the replicas' `values` and their own standard errors `stderrs`
 /// (0 or `NaN` where a quantity has none); non-finite values are left out
@@ -117,32 +94,6 @@ fn between_variance(pairs: &[(f64, f64)], sample_variance: f64) -> f64 {
         .sum();
     let scale = total - weights.iter().map(|w| w * w).sum::<f64>() / total;
     ((q - (pairs.len() as f64 - 1.0)) / scale).max(0.0)
-}
-
-/// The quantities of one spray set-up over the replicas (`results.json`
-/// and `coating.json`, key `replicas` of each set-up).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReplicaStats {
-    /// Replicas combined.
-    pub count: usize,
-    /// Their filling seeds.
-    pub seeds: Vec<u64>,
-    /// mu_c / mu_b (Eqs. 19-21).
-    pub thickness_ratio: ReplicaStat,
-    /// alpha (Eq. 4).
-    pub projected_area_ratio: ReplicaStat,
-    /// The cylinder rays' normalised sample ratio (Eq. 7).
-    pub normalised_sample_ratio_cylinder: ReplicaStat,
-    /// The cone rays' normalised sample ratio (Eq. 7).
-    pub normalised_sample_ratio_cone: ReplicaStat,
-    /// The cap-to-band RSD (Eq. 12).
-    pub rsd_cap_band: ReplicaStat,
-    /// The average tablet's RSD (Eq. 9).
-    pub rsd_average_tablet: ReplicaStat,
-    /// The coefficient of variation between tablets.
-    pub inter_tablet_cov: ReplicaStat,
-    /// Visits to the zone per tablet.
-    pub mean_visits_per_tablet: ReplicaStat,
 }
 
 impl ReplicaStats {

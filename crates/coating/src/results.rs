@@ -209,7 +209,7 @@ pub struct SetupResult {
     /// When the set-up is the mean of independent replicas: each quantity
     /// over the replicas ([`crate::replicas`]); absent for one run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub replicas: Option<crate::replicas::ReplicaStats>,
+    pub replicas: Option<ReplicaStats>,
 }
 
 /// The results of a coating run.
@@ -223,4 +223,52 @@ pub struct CoatingResults {
     pub tablets: usize,
     /// One entry per spray set-up, in the order given.
     pub setups: Vec<SetupResult>,
+}
+
+/// One quantity over the replicas.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplicaStat {
+    /// The mean over the replicas with a finite value.
+    pub mean: f64,
+    /// Its combined standard error (between-replica scatter and each run's
+    /// batch means; the combination is that of the `replicas` module).
+    pub stderr: f64,
+    /// The replicas' sample standard deviation over sqrt(n) (`NaN` for one
+    /// replica).
+    pub between_replica_stderr: f64,
+    /// sqrt(sum s_i^2) / n: the error of the mean if the runs' batch means
+    /// told all.
+    pub within_replica_stderr: f64,
+    /// tau^2, the bed-to-bed variance beyond the runs' own noise.
+    pub between_replica_variance: f64,
+    /// Each replica's value, in seed order.
+    pub replicas: Vec<f64>,
+    /// Each replica's own standard error (0 where it has none).
+    pub replica_stderrs: Vec<f64>,
+}
+
+/// The quantities of one spray set-up over the replicas (`results.json`
+/// and `coating.json`, key `replicas` of each set-up).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplicaStats {
+    /// Replicas combined.
+    pub count: usize,
+    /// Their filling seeds.
+    pub seeds: Vec<u64>,
+    /// mu_c / mu_b (Eqs. 19-21).
+    pub thickness_ratio: ReplicaStat,
+    /// alpha (Eq. 4).
+    pub projected_area_ratio: ReplicaStat,
+    /// The cylinder rays' normalised sample ratio (Eq. 7).
+    pub normalised_sample_ratio_cylinder: ReplicaStat,
+    /// The cone rays' normalised sample ratio (Eq. 7).
+    pub normalised_sample_ratio_cone: ReplicaStat,
+    /// The cap-to-band RSD (Eq. 12).
+    pub rsd_cap_band: ReplicaStat,
+    /// The average tablet's RSD (Eq. 9).
+    pub rsd_average_tablet: ReplicaStat,
+    /// The coefficient of variation between tablets.
+    pub inter_tablet_cov: ReplicaStat,
+    /// Visits to the zone per tablet.
+    pub mean_visits_per_tablet: ReplicaStat,
 }

@@ -21,9 +21,12 @@ pub struct PanConfig {
     /// `omega^2 R / g = 0.016` at 20 rpm, as the study. With `mesh_file`,
     /// the mesh's own (its largest distance from the axis) is used.
     pub radius_mm: f64,
-    /// Inner length between the end walls, mm. Default 150 mm: 1000 of the
-    /// study's tablets (153.8 mm^3 each) fill about 42-46 % of the
-    /// cross-section at rest (as the LIGGGHTS anchor case). With
+    /// Inner length between the end walls, mm (the study gives none).
+    /// Default 200 mm: 1000 of the study's tablets (153.8 mm^3 each) fill
+    /// about a third of the cross-section at rest and stay below the
+    /// study's nozzle at the centre of the drum (in 150 mm, the LIGGGHTS
+    /// anchor case, they reach its plane over about 5 % of the spray zone;
+    /// docs/reproduction.md, "The cone rays and the pan's length"). With
     /// `mesh_file`, the mesh's own extent along the axis is used.
     pub length_mm: f64,
     /// Rotation speed about +z, rpm (positive lifts the bed on the +x side).
@@ -170,7 +173,7 @@ impl Default for PanConfig {
     fn default() -> Self {
         PanConfig {
             radius_mm: 35.8,
-            length_mm: 150.0,
+            length_mm: 200.0,
             speed_rpm: 20.0,
             walls: None,
             mesh_file: None,

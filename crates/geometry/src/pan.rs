@@ -95,11 +95,12 @@ impl PanMesh {
     }
 }
 
-/// The study's pan (Section 3.1): radius 35.8 mm, length 150 mm, flat ends.
+/// The study's pan (Section 3.1): radius 35.8 mm, flat ends, and the default
+/// length of 200 mm (the study gives none; `PanConfig`'s default).
 pub fn study_pan() -> PanShape {
     PanShape {
         radius_m: 0.0358,
-        length_m: 0.150,
+        length_m: 0.200,
         end: PanEnd::Flat,
         baffles: None,
     }

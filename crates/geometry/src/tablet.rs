@@ -159,13 +159,19 @@ impl ShapeName {
         }
     }
 
-    /// The built-in tablet of this name.
+    /// The built-in tablet of this name, with the default sphere count of its
+    /// clump: the smallest count at which the bed (centre of mass, dynamic
+    /// angle of repose), the thickness ratios at 30 and 60 degrees and the
+    /// best spray angle agree, within two combined standard errors over three
+    /// seeds, with every larger count measured (`validation/clump_convergence.sh`;
+    /// docs/reproduction.md, "Convergence in the sphere count"); the study
+    /// used 6 to 14 (Table 1), the biconvex tablet needs 19.
     pub fn builtin(self) -> BuiltinTablet {
         let (shape, spheres) = match self {
-            ShapeName::Biconvex => (TabletShape::study_biconvex(), 7),
-            ShapeName::Flat => (TabletShape::study_flat(), 7),
-            ShapeName::Ellipse => (TabletShape::study_ellipse(), 9),
-            ShapeName::Star => (TabletShape::study_star(), 11),
+            ShapeName::Biconvex => (TabletShape::study_biconvex(), SPHERES_BICONVEX),
+            ShapeName::Flat => (TabletShape::study_flat(), SPHERES_FLAT),
+            ShapeName::Ellipse => (TabletShape::study_ellipse(), SPHERES_ELLIPSE),
+            ShapeName::Star => (TabletShape::study_star(), SPHERES_STAR),
         };
         BuiltinTablet {
             name: self.as_str(),
@@ -209,6 +215,21 @@ impl<'de> Deserialize<'de> for ShapeName {
     }
 }
 
+/// Spheres of the biconvex tablet's default clump ([`ShapeName::builtin`]).
+const SPHERES_BICONVEX: usize = 19;
+/// Spheres of the flat-faced tablet's default clump.
+const SPHERES_FLAT: usize = 13;
+/// Spheres of the elliptical tablet's default clump.
+const SPHERES_ELLIPSE: usize = 13;
+/// Spheres of the star tablet's default clump.
+const SPHERES_STAR: usize = 11;
+
+/// Spheres of a clump fitted to an imported tablet mesh when no count is
+/// given: the count at which the flat-faced and elliptical tablets converged
+/// (the biconvex needed 19, the star 11; check another shape with
+/// `validation/clump_convergence.sh`).
+pub const CONVERGED_CLUMP_SPHERES: usize = 13;
+
 /// One of the study's four tablets (Table 1), with its default clump size.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BuiltinTablet {
@@ -220,7 +241,7 @@ pub struct BuiltinTablet {
     pub shape: TabletShape,
     /// The study's cap-to-band surface area ratio beta for this shape.
     pub study_beta: f64,
-    /// Spheres in the default clump (within Table 1's 6 to 14).
+    /// Spheres in the default clump (converged, [`ShapeName::builtin`]).
     pub spheres: usize,
 }
 

@@ -263,7 +263,7 @@ mod tests {
         let text = "seed = 3\n[tablets]\nshape = \"flat\"\ncount = 500\nclump_file = \"t.ms\"\n[pan]\nradius_mm = 40.0\n[dem]\npreset = \"paper\"\n[[spray]]\nspray_angle_deg = 45\n";
         let config: StudyConfig = toml::from_str(text).expect("valid");
         assert_eq!(config.tablets.count, 500);
-        assert_eq!(config.pan.length_mm, 150.0);
+        assert_eq!(config.pan.length_mm, 200.0);
         assert_eq!(config.dem.preset, pancoat_dem::Preset::Paper);
         assert_eq!(config.spray.len(), 1);
         let error =

@@ -39,8 +39,8 @@ struct BuildArgs {
     /// Radius of the cylinder, mm (the study's: 35.8).
     #[arg(long, default_value_t = 35.8)]
     radius_mm: f64,
-    /// Length of the cylinder without the ends, mm (the study's: 150).
-    #[arg(long, default_value_t = 150.0)]
+    /// Length of the cylinder without the ends, mm (the default pan's: 200).
+    #[arg(long, default_value_t = 200.0)]
     length_mm: f64,
     /// The ends.
     #[arg(long, value_enum, default_value = "flat")]

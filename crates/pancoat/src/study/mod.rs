@@ -51,8 +51,8 @@ pub use run::{RunOptions, RunResults};
 pub use simulate::{BedFiles, DemOptions, SimulationOutcome};
 
 /// Spheres of the clump fitted to an imported mesh when `tablets.spheres` is
-/// not set (Table 1's biconvex and flat tablets use 7).
-pub const IMPORTED_TABLET_SPHERES: usize = 7;
+/// not set (the built-in tablets' converged count).
+pub const IMPORTED_TABLET_SPHERES: usize = pancoat_geometry::tablet::CONVERGED_CLUMP_SPHERES;
 
 /// A study whose config has been checked and whose tablet, clump and DEM
 /// set-up have been built, once; made with `Study::try_from(config)`.
@@ -201,14 +201,23 @@ impl Study {
         simulate::simulate(self, out, options, progress)
     }
 
-    /// The whole study: see [`run::run`].
+    /// The whole study into `out`: one run (`run::run_one`), or with
+    /// `replicas` above 1 each replica's run and their combination
+    /// ([`replicas::run_replicas`]). Warnings about the set-up go to
+    /// `progress` first.
     pub fn run(
         &self,
         out: &Path,
         options: &RunOptions,
         progress: &mut dyn Progress,
     ) -> anyhow::Result<RunResults> {
-        run::run(self, out, options, progress)
+        for warning in self.warnings() {
+            progress.warn(warning);
+        }
+        if self.config().replicas > 1 {
+            return replicas::run_replicas(self, out, options, false, progress);
+        }
+        Ok(run::run_one(self, out, options, progress)?.results)
     }
 }
 

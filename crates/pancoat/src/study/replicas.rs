@@ -15,31 +15,17 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use pancoat_coating::replicas::combine_results;
-use serde::Serialize;
 
 use super::checkpoint::{stage_of, Checkpoint, Checkpointer, Job, Stage};
 use super::coat::write_coating_files;
 use super::outputs::{claim_output_folder, RUN_OUTPUTS};
 use super::run::{
-    continue_run, cov_fits, provenance, run_one, RunOptions, RunOutcome, RunResults, RunStart,
+    continue_run, cov_fits, provenance, run_one, ReplicaRuns, RunOptions, RunOutcome, RunResults,
+    RunStart,
 };
 use super::Study;
 use crate::progress::Progress;
 use crate::report::{write_report, PanSection, RayCountPoint, ReportInput, ShapeRow};
-
-/// Which runs a study's numbers are the mean of (`results.json`, key
-/// `replicas`).
-#[derive(Debug, Clone, Serialize)]
-pub struct ReplicaRuns {
-    /// Replicas.
-    pub count: usize,
-    /// Their filling seeds.
-    pub seeds: Vec<u64>,
-    /// Their folders, relative to the study's.
-    pub folders: Vec<String>,
-    /// How each quantity's standard error combines the replicas, in words.
-    pub combination: String,
-}
 
 /// How the combined standard error is made (`docs/config.md`, "Replicas").
 pub const COMBINATION: &str = "mean over the replicas; standard error sqrt(sum(s_i^2 + tau^2)) / n, with s_i each replica's batch-means error and tau^2 the DerSimonian-Laird estimate of the bed-to-bed variance beyond them";

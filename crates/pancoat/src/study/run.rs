@@ -40,6 +40,20 @@ pub struct RunOptions {
     pub dem: DemOptions,
 }
 
+/// Which runs a study's numbers are the mean of (`results.json`, key
+/// `replicas`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ReplicaRuns {
+    /// Replicas.
+    pub count: usize,
+    /// Their filling seeds.
+    pub seeds: Vec<u64>,
+    /// Their folders, relative to the study's.
+    pub folders: Vec<String>,
+    /// How each quantity's standard error combines the replicas, in words.
+    pub combination: String,
+}
+
 /// What a run produced: the numbers of `results.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunResults {
@@ -47,7 +61,7 @@ pub struct RunResults {
     /// one run). Every set-up of `coating` then holds the replicas' mean
     /// and, under `replicas`, each quantity over them.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub replicas: Option<super::replicas::ReplicaRuns>,
+    pub replicas: Option<ReplicaRuns>,
     /// Where the numbers came from.
     pub provenance: Provenance,
     /// The tablet's summary.
@@ -63,26 +77,10 @@ pub struct RunResults {
     pub inter_tablet_cov_fit: Vec<Option<PowerLaw>>,
 }
 
-/// The whole pipeline of `study` into `out`: DEM (unless
+/// One run of `study` into `out` (a study of one replica): DEM (unless
 /// `options.reuse_trajectory` finds a trajectory there), coating,
 /// `coating.json`, `results.json`, `report.html`, with a checkpoint at the
 /// start, when one is due, and at the end of each stage.
-pub fn run(
-    study: &Study,
-    out: &Path,
-    options: &RunOptions,
-    progress: &mut dyn Progress,
-) -> anyhow::Result<RunResults> {
-    for warning in study.warnings() {
-        progress.warn(warning);
-    }
-    if study.config().replicas > 1 {
-        return super::replicas::run_replicas(study, out, options, false, progress);
-    }
-    Ok(run_one(study, out, options, progress)?.results)
-}
-
-/// One run of `study` into `out` (a study of one replica).
 pub(crate) fn run_one(
     study: &Study,
     out: &Path,
