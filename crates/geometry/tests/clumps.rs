@@ -42,7 +42,7 @@ fn default_clumps_lie_inside_and_follow_the_surface() {
         );
         assert!(clump.volume_error < 0.0, "{}", clump.volume_error);
         assert_eq!(clump.max_protrusion_m, 0.0);
-        // The converged defaults (11-19 spheres) follow the surface within
+        // The converged defaults (13-19 spheres) follow the surface within
         // 0.4 mm RMS and the rim within 0.45 mm (7 spheres: 0.44-0.46 mm and
         // 0.54-0.69 mm, docs/tablets.md).
         assert!(
