@@ -25,7 +25,7 @@ pub struct PanConfig {
     /// Default 200 mm: 1000 of the study's tablets (153.8 mm^3 each) fill
     /// about a third of the cross-section at rest and stay below the
     /// study's nozzle at the centre of the drum (in 150 mm, the LIGGGHTS
-    /// anchor case, they reach its plane over about 5 % of the spray zone;
+    /// anchor case, they reach its plane over 2-4 % of the spray zone;
     /// docs/reproduction.md, "The cone rays and the pan's length"). With
     /// `mesh_file`, the mesh's own extent along the axis is used.
     pub length_mm: f64,
