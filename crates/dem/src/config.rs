@@ -53,6 +53,13 @@ pub struct PanConfig {
     /// the tablets).
     #[serde(skip_serializing_if = "is_default")]
     pub mesh_flip_normals: bool,
+    /// A point in the tablets' space in `mesh_file`'s frame and units, for
+    /// a mesh that is not one closed, consistently wound surface (open
+    /// baffle shells, ends wound alike): its walls are two-sided and the
+    /// tablets' space is what can be reached from here without crossing a
+    /// wall. Default `mesh_centre` (the middle of the pan's axis).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh_inside: Option<[f64; 3]>,
     /// The ends of a built mesh: `flat`, `conical` or `dished`.
     #[serde(skip_serializing_if = "is_default")]
     pub end: EndShape,
@@ -181,6 +188,7 @@ impl Default for PanConfig {
             mesh_axis: MeshAxis::default(),
             mesh_centre: None,
             mesh_flip_normals: false,
+            mesh_inside: None,
             end: EndShape::Flat,
             end_depth_mm: DEFAULT_END_DEPTH_MM,
             baffles: 0,

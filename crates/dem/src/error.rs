@@ -51,6 +51,15 @@ pub enum DemError {
         /// What is wrong with it.
         problem: pancoat_geometry::GeometryError,
     },
+    /// A pan mesh read as a two-sided soup holds no enclosed space at its
+    /// point inside.
+    #[error("the pan's mesh is not one closed, consistently wound surface, so its walls are taken as two-sided and the tablets' space as what is reached from ({:.1}, {:.1}, {:.1}) mm in the pan's frame without crossing a wall: {problem}", inside_mm[0], inside_mm[1], inside_mm[2])]
+    PanSpace {
+        /// The point inside, mm, pan frame.
+        inside_mm: [f64; 3],
+        /// What is wrong and the fix.
+        problem: String,
+    },
     /// The wall settings contradict each other.
     #[error("{reason}")]
     InvalidPanWalls {

@@ -20,15 +20,25 @@
 //! (a triangle crossed along its normal takes 1 off); a point then takes its
 //! cell centre's and counts the crossings on its way from it, all among the
 //! cell's own triangles. A cell that lists no triangle is wholly on one side.
+//!
+//! A pan read as a soup ([`TabletSide::ReachableFrom`]: open shells, ends
+//! wound alike) has no winding number to go by: its walls are two-sided,
+//! as the contact code takes every wall, and its tablets' space is found by
+//! a flood fill of the cells from the given point, stepping from a cell's
+//! centre to a neighbour's only where the step crosses no triangle. A point
+//! is in that space when a straight line from the centre of a reached cell
+//! next to it (or its own) crosses no triangle. A fill that reaches the
+//! grid's border has leaked out through a hole, and the pan is refused.
 
 use std::collections::VecDeque;
 use std::sync::Arc;
 
 use glam::DVec3;
 use pancoat_geometry::mesh::vertex_bounds;
-use pancoat_geometry::pan::PanMesh;
+use pancoat_geometry::pan::{PanMesh, TabletSide};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::error::DemError;
 use crate::mesh_contact::{closest_point, sphere_mesh_contacts_into, MeshContact, WallTriangle};
 
 /// The reach of the grid as a multiple of the largest sphere radius (it
@@ -95,9 +105,11 @@ impl PartialEq for MeshWall {
 }
 
 impl MeshWall {
-    /// The wall of `mesh` (pan frame, normals towards the tablets) for
-    /// spheres up to `max_radius_m`.
-    pub fn new(mesh: PanMesh, max_radius_m: f64) -> Self {
+    /// The wall of `mesh` (pan frame; see [`TabletSide`] for which side
+    /// holds the tablets) for spheres up to `max_radius_m`. A closed mesh
+    /// always makes a wall; a soup fails when its point inside is too near
+    /// the walls or its space leaks out (the error says where).
+    pub fn new(mesh: PanMesh, max_radius_m: f64) -> Result<Self, DemError> {
         let reach_m = REACH_PER_RADIUS * max_radius_m;
         let triangles: Vec<WallTriangle> = (0..mesh.triangles.len())
             .map(|t| WallTriangle {
@@ -145,8 +157,11 @@ impl MeshWall {
             winding: Vec::new(),
         };
         wall.bin_triangles();
-        wall.classify_cells();
-        wall
+        match wall.mesh.tablet_side {
+            TabletSide::Normals => wall.classify_cells(),
+            TabletSide::ReachableFrom(inside) => wall.flood_cells(inside)?,
+        }
+        Ok(wall)
     }
 
     /// The grid's reach, m.
@@ -308,6 +323,189 @@ impl MeshWall {
         self.winding = winding;
     }
 
+    /// The cells reached from `inside` by steps that cross no triangle
+    /// (winding -1, the rest 0) and the cells' classes, for a soup (see the
+    /// module doc).
+    fn flood_cells(&mut self, inside: DVec3) -> Result<(), DemError> {
+        let count = self.cell_count();
+        let refuse = |problem: String| DemError::PanSpace {
+            inside_mm: (inside * 1e3).to_array(),
+            problem,
+        };
+        let start = self.cell_of(inside).ok_or_else(|| {
+            refuse("the point is outside the mesh's bounds; give `pan.mesh_inside` (the mesh file's units and frame) a point in the pan's open space".into())
+        })?;
+        let first = self.neighbourhood(start).find(|&cell| {
+            !self.blocked(inside, self.cell_centre(cell), start, cell)
+        }).ok_or_else(|| refuse(format!(
+            "the point is walled in within {:.2} mm on every side; give `pan.mesh_inside` (the mesh file's units and frame) a point in the pan's open space",
+            1e3 * self.cell_m
+        )))?;
+        let mut winding = vec![0i32; count];
+        let mut parent = vec![u32::MAX; count];
+        winding[first] = -1;
+        parent[first] = first as u32;
+        let mut queue = VecDeque::from([first]);
+        while let Some(cell) = queue.pop_front() {
+            if self.on_border(cell) {
+                return Err(refuse(self.leak_report(cell, &parent)));
+            }
+            for next in self.face_neighbours(cell) {
+                if winding[next] == -1
+                    || self.blocked(self.cell_centre(cell), self.cell_centre(next), cell, next)
+                {
+                    continue;
+                }
+                winding[next] = -1;
+                parent[next] = cell as u32;
+                queue.push_back(next);
+            }
+        }
+        self.class = (0..count)
+            .map(|cell| {
+                if self.cell_start[cell] != self.cell_start[cell + 1] {
+                    CellClass::Surface
+                } else if winding[cell] == -1 {
+                    CellClass::Inside
+                } else {
+                    CellClass::Outside
+                }
+            })
+            .collect();
+        self.winding = winding;
+        Ok(())
+    }
+
+    /// Where a flood fill that reached the border at `cell` left the mesh:
+    /// the last cell on its way there that is near a triangle or within
+    /// the mesh's bounding box.
+    fn leak_report(&self, cell: usize, parent: &[u32]) -> String {
+        let (low, high) = vertex_bounds(&self.mesh.vertices);
+        let within = |c: usize| {
+            let p = self.cell_centre(c);
+            p.cmpge(low).all() && p.cmple(high).all()
+        };
+        let mut at = cell;
+        while parent[at] as usize != at && self.cell_list(at).is_empty() && !within(at) {
+            at = parent[at] as usize;
+        }
+        let p = self.cell_centre(at) * 1e3;
+        format!(
+            "that space is not enclosed: it leaks out of the mesh near ({:.1}, {:.1}, {:.1}) mm in the pan's frame (axis z, centre at the origin), through a hole or gap wider than about {:.2} mm; close the surface there, or give `pan.mesh_inside` a point in the pan",
+            p.x, p.y, p.z, 1e3 * self.cell_m
+        )
+    }
+
+    fn cell_coordinates(&self, cell: usize) -> [usize; 3] {
+        let [nx, ny, _] = self.dims;
+        [cell % nx, (cell / nx) % ny, cell / (nx * ny)]
+    }
+
+    fn on_border(&self, cell: usize) -> bool {
+        let ijk = self.cell_coordinates(cell);
+        (0..3).any(|a| ijk[a] == 0 || ijk[a] + 1 == self.dims[a])
+    }
+
+    /// The cells sharing a face with `cell`.
+    fn face_neighbours(&self, cell: usize) -> impl Iterator<Item = usize> {
+        let ijk = self.cell_coordinates(cell);
+        let dims = self.dims;
+        let stride = [1, dims[0], dims[0] * dims[1]];
+        (0..3)
+            .flat_map(move |a| {
+                [
+                    (ijk[a] > 0).then(|| cell - stride[a]),
+                    (ijk[a] + 1 < dims[a]).then(|| cell + stride[a]),
+                ]
+            })
+            .flatten()
+    }
+
+    /// `cell` itself, then the cells sharing a face with it, then the rest
+    /// of the 3 x 3 x 3 block about it.
+    fn neighbourhood(&self, cell: usize) -> impl Iterator<Item = usize> + '_ {
+        let [i, j, k] = self.cell_coordinates(cell).map(|x| x as isize);
+        let dims = self.dims.map(|n| n as isize);
+        let block = (0..27isize).map(|n| [n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1]);
+        let offsets = (0..=3isize).flat_map(move |steps| {
+            block
+                .clone()
+                .filter(move |o| o.iter().map(|x| x.abs()).sum::<isize>() == steps)
+        });
+        offsets.filter_map(move |[di, dj, dk]| {
+            let (a, b, c) = (i + di, j + dj, k + dk);
+            let inside = a >= 0 && b >= 0 && c >= 0 && a < dims[0] && b < dims[1] && c < dims[2];
+            inside.then(|| self.cell_index([a as usize, b as usize, c as usize]))
+        })
+    }
+
+    /// Whether the segment `from -> to` (from in cell `a`, to in cell `b`,
+    /// at most one cell apart along each axis) crosses a triangle: every
+    /// triangle it may cross is listed in a cell of the block spanned by
+    /// the two cells, which holds the segment.
+    fn blocked(&self, from: DVec3, to: DVec3, a: usize, b: usize) -> bool {
+        let (ca, cb) = (self.cell_coordinates(a), self.cell_coordinates(b));
+        let [ri, rj, rk] = [0, 1, 2].map(|x| ca[x].min(cb[x])..=ca[x].max(cb[x]));
+        rk.flat_map(|k| {
+            let ri = ri.clone();
+            rj.clone()
+                .flat_map(move |j| ri.clone().map(move |i| [i, j, k]))
+        })
+        .any(|ijk| {
+            self.cell_list(self.cell_index(ijk)).iter().any(|&t| {
+                segment_crossing(
+                    &self.triangles[t as usize],
+                    self.bounds[t as usize].normal,
+                    from,
+                    to,
+                ) != 0
+            })
+        })
+    }
+
+    /// Whether pan-frame point `p` (in `cell`) is in a soup's tablets'
+    /// space: seen without crossing a triangle from a reached cell's centre
+    /// next to it.
+    fn reached(&self, p: DVec3, cell: usize) -> bool {
+        self.neighbourhood(cell).any(|near| {
+            self.winding[near] == -1 && !self.blocked(self.cell_centre(near), p, near, cell)
+        })
+    }
+
+    /// The volume of the tablets' space, m^3: the mesh's own for a closed
+    /// pan; for a soup, the reached cells' and, in each cell by a wall, the
+    /// share of a 4 x 4 x 4 lattice of points in that space.
+    pub fn tablet_space_volume_m3(&self) -> f64 {
+        if let Some(volume_m3) = self.mesh.tablet_space_volume_m3() {
+            return volume_m3;
+        }
+        const SIDE: usize = 4;
+        let cell_volume = self.cell_m.powi(3);
+        let mut volume_m3 = 0.0;
+        for cell in 0..self.cell_count() {
+            match self.class[cell] {
+                CellClass::Inside => volume_m3 += cell_volume,
+                CellClass::Outside => {}
+                CellClass::Surface => {
+                    let corner = self.cell_centre(cell) - DVec3::splat(0.5 * self.cell_m);
+                    let step = self.cell_m / SIDE as f64;
+                    let inside = (0..SIDE.pow(3))
+                        .filter(|n| {
+                            let q = DVec3::new(
+                                (n % SIDE) as f64,
+                                ((n / SIDE) % SIDE) as f64,
+                                (n / (SIDE * SIDE)) as f64,
+                            );
+                            self.reached(corner + (q + 0.5) * step, cell)
+                        })
+                        .count();
+                    volume_m3 += cell_volume * inside as f64 / SIDE.pow(3) as f64;
+                }
+            }
+        }
+        volume_m3
+    }
+
     /// The triangles listed in both cells (counted once in a step between
     /// them).
     fn shared(&self, a: usize, b: usize) -> Vec<u32> {
@@ -332,13 +530,15 @@ impl MeshWall {
     }
 
     /// The winding number of the mesh about pan-frame point `p` (see the
-    /// module doc; outside the grid 0).
+    /// module doc; outside the grid 0); of a soup, -1 in the tablets' space
+    /// and 0 elsewhere.
     pub fn winding_at(&self, p: DVec3) -> i32 {
-        match self.cell_of(p) {
-            Some(cell) => {
+        match (self.cell_of(p), self.mesh.tablet_side) {
+            (Some(cell), TabletSide::Normals) => {
                 self.winding[cell] + self.crossings(self.cell_centre(cell), p, self.cell_list(cell))
             }
-            None => 0,
+            (Some(cell), TabletSide::ReachableFrom(_)) => -i32::from(self.reached(p, cell)),
+            (None, _) => 0,
         }
     }
 
@@ -432,6 +632,9 @@ struct MeshWallRecord {
     vertices: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     reach_m: f64,
+    /// A soup's point inside (absent: a closed mesh).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    inside_m: Option<DVec3>,
 }
 
 impl Serialize for SharedMeshWall {
@@ -440,6 +643,10 @@ impl Serialize for SharedMeshWall {
             vertices: self.0.mesh.vertices.clone(),
             triangles: self.0.mesh.triangles.clone(),
             reach_m: self.0.reach_m,
+            inside_m: match self.0.mesh.tablet_side {
+                TabletSide::Normals => None,
+                TabletSide::ReachableFrom(p) => Some(p),
+            },
         }
         .serialize(serializer)
     }
@@ -453,14 +660,16 @@ impl<'de> Deserialize<'de> for SharedMeshWall {
             vertices: record.vertices,
             triangles: record.triangles,
             parts: std::iter::once(0..count).collect(),
+            tablet_side: record
+                .inside_m
+                .map_or(TabletSide::Normals, TabletSide::ReachableFrom),
         };
         if let Err(e) = mesh.check("the checkpoint's pan mesh") {
             return Err(serde::de::Error::custom(e));
         }
-        Ok(SharedMeshWall(Arc::new(MeshWall::new(
-            mesh,
-            record.reach_m / REACH_PER_RADIUS,
-        ))))
+        MeshWall::new(mesh, record.reach_m / REACH_PER_RADIUS)
+            .map(|wall| SharedMeshWall(Arc::new(wall)))
+            .map_err(serde::de::Error::custom)
     }
 }
 

@@ -56,7 +56,7 @@ impl Pan {
             pan.mesh = Some(SharedMeshWall(std::sync::Arc::new(MeshWall::new(
                 mesh,
                 max_radius_m,
-            ))));
+            )?)));
         }
         Ok(pan)
     }
@@ -241,6 +241,7 @@ pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanM
                 centre_m: config.mesh_centre.map(|c| DVec3::from_array(c) * unit),
             },
             flip_normals: config.mesh_flip_normals,
+            inside_m: config.mesh_inside.map(|p| DVec3::from_array(p) * unit),
         };
         return pancoat_geometry::io::import_pan_mesh(path, options)
             .map(Some)

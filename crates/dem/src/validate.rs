@@ -227,7 +227,15 @@ fn check_count(setup: &SetupParts<'_>, mesh: Option<&PanMesh>) -> Result<(), Dem
         .sum();
     let mean_volume = volume / setup.tablet_shapes.len().max(1) as f64;
     let pan_volume_m3 = match mesh {
-        Some(mesh) => mesh.tablet_space_volume_m3(),
+        Some(mesh) => match mesh.tablet_space_volume_m3() {
+            Some(volume_m3) => volume_m3,
+            // A soup's space is found on the wall's grid.
+            None => crate::mesh_wall::MeshWall::new(
+                mesh.clone(),
+                crate::state::max_sphere_radius_m(setup.shapes),
+            )?
+            .tablet_space_volume_m3(),
+        },
         None => setup.pan.volume_m3(),
     };
     let max = capacity(pan_volume_m3, mean_volume);

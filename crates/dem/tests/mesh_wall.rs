@@ -50,7 +50,7 @@ fn random_point_near_the_wall(rng: &mut ChaCha8Rng) -> DVec3 {
 #[test]
 fn the_grid_lists_every_triangle_a_sphere_touches() {
     let mesh = baffled_mesh();
-    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M);
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M).expect("a closed pan makes a wall");
     let triangles = wall.triangles().to_vec();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let mut touching = 0;
@@ -68,7 +68,7 @@ fn the_grid_lists_every_triangle_a_sphere_touches() {
 #[test]
 fn cells_and_points_know_the_tablets_space() {
     let mesh = baffled_mesh();
-    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M);
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M).expect("a closed pan makes a wall");
     assert!(wall.has_room());
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut inside, mut outside) = (0, 0);
@@ -112,7 +112,7 @@ fn a_sphere_in_the_corner_of_a_baffle_and_the_wall_feels_both() {
         }),
         ..study_pan()
     };
-    let wall = MeshWall::new(shape.mesh(128).expect("meshes"), SPHERE_RADIUS_M);
+    let wall = MeshWall::new(shape.mesh(128).expect("meshes"), SPHERE_RADIUS_M).expect("wall");
     // The baffle at polar angle 0 fills |y| < 1 mm from x = 27.8 mm out to
     // the wall; a sphere pressed into the corner on its +y side, 5 um into
     // the baffle's face and into the wall.

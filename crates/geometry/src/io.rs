@@ -87,15 +87,24 @@ pub struct PanImport {
     /// Reverse every triangle (for files whose normals face away from the
     /// tablets).
     pub flip_normals: bool,
+    /// A point in the tablets' space, metres in the file's frame, for a
+    /// mesh that is not one closed surface (see
+    /// [`crate::pan::TabletSide::ReachableFrom`]); `None`: the pan's centre.
+    pub inside_m: Option<DVec3>,
 }
 
 /// Reads a pan from an `.stl` (ASCII or binary) or `.obj` file, welds
 /// coincident vertices, places it in pancoat's frame (axis +z, centre at the
-/// origin) and checks it (see [`crate::pan::PanMesh::check`]).
+/// origin) and checks it (see [`crate::pan::PanMesh::check`]). A mesh that
+/// is one closed, consistently wound surface keeps its normals' side; any
+/// other (open parts, mixed winding, edges shared three ways) is read as a
+/// two-sided soup whose tablets' space is reached from `options.inside_m`
+/// (duplicate and zero-area triangles dropped).
 pub fn import_pan_mesh(
     path: &Path,
     options: PanImport,
 ) -> Result<crate::pan::PanMesh, GeometryError> {
+    use crate::pan::TabletSide;
     let name = path.display().to_string();
     let (vertices, mut triangles) = read_welded(
         path,
@@ -107,15 +116,53 @@ pub fn import_pan_mesh(
             t.swap(1, 2);
         }
     }
+    let tablet_side = if crate::mesh::check_edges(&triangles, &name).is_ok() {
+        TabletSide::Normals
+    } else {
+        triangles = without_repeats_and_slivers(&vertices, &triangles);
+        let centre = || {
+            let (low, high) = crate::mesh::vertex_bounds(&vertices);
+            0.5 * (low + high)
+        };
+        TabletSide::ReachableFrom(
+            options
+                .inside_m
+                .or(options.placement.centre_m)
+                .unwrap_or_else(centre),
+        )
+    };
     let count = triangles.len();
     let mesh = crate::pan::PanMesh {
         vertices,
         triangles,
         parts: std::iter::once(0..count).collect(),
+        tablet_side,
     }
     .placed(options.placement)?;
     mesh.check(&name)?;
     Ok(mesh)
+}
+
+/// `triangles` less those with the same three vertices as one before them
+/// and those of no area (all three corners on a line), which a soup may
+/// hold and which have no side to touch.
+fn without_repeats_and_slivers(vertices: &[DVec3], triangles: &[[u32; 3]]) -> Vec<[u32; 3]> {
+    let mut seen = std::collections::HashSet::with_capacity(triangles.len());
+    triangles
+        .iter()
+        .copied()
+        .filter(|tri| {
+            let [a, b, c] = tri.map(|i| vertices[i as usize]);
+            let longest_squared = (b - a)
+                .length_squared()
+                .max((c - b).length_squared())
+                .max((a - c).length_squared());
+            let twice_area = (b - a).cross(c - a).length();
+            let mut key = *tri;
+            key.sort_unstable();
+            twice_area > 1e-9 * longest_squared && seen.insert(key)
+        })
+        .collect()
 }
 
 /// The vertices (scaled to metres) and triangles of an `.stl` or `.obj`

@@ -61,15 +61,33 @@ pub struct PanShape {
     pub baffles: Option<Baffles>,
 }
 
+/// Which side of a pan's walls holds the tablets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TabletSide {
+    /// A closed surface, every edge shared by two triangles wound against
+    /// each other (a built pan, a solid from CAD): the side the normals
+    /// face, found from the winding number.
+    Normals,
+    /// A triangle soup, as many pan files come (open baffle shells, ends
+    /// wound alike, separate parts): its walls are two-sided, as LIGGGHTS
+    /// and EDEM take them, and the tablets' space is what can be reached
+    /// from this point (pan frame, m) without crossing a triangle.
+    ReachableFrom(DVec3),
+}
+
 /// A meshed pan: the triangles of the drum, then those of each baffle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PanMesh {
     /// Vertices, m.
     pub vertices: Vec<DVec3>,
-    /// Triangles (vertex indices), normals towards the tablets.
+    /// Triangles (vertex indices); with [`TabletSide::Normals`], normals
+    /// towards the tablets.
     pub triangles: Vec<[u32; 3]>,
-    /// The triangles of each part: the drum first, then one per baffle.
+    /// The triangles of each part: the drum first, then one per baffle (a
+    /// pan read from a file is one part).
     pub parts: Vec<Range<usize>>,
+    /// Which side of the walls holds the tablets.
+    pub tablet_side: TabletSide,
 }
 
 impl PanMesh {
@@ -180,6 +198,7 @@ impl PanShape {
             vertices: Vec::new(),
             triangles: Vec::new(),
             parts: Vec::new(),
+            tablet_side: TabletSide::Normals,
         };
         self.add_drum(&mut mesh, segments);
         if let Some(baffles) = self.baffles {
@@ -361,17 +380,26 @@ impl PanMesh {
         self.triangles[t].map(|i| self.vertices[i as usize])
     }
 
-    /// The volume the tablets can fill: the space the normals face into,
-    /// m^3 (minus the sum of the signed volumes of all parts; positive for
-    /// a pan whose normals point towards the tablets).
-    pub fn tablet_space_volume_m3(&self) -> f64 {
+    /// The volume the tablets can fill of a closed pan: the space the
+    /// normals face into, m^3 (minus the sum of the signed volumes of all
+    /// parts; positive for a pan whose normals point towards the tablets).
+    /// `None` for a soup, whose space only the wall's grid finds
+    /// (`pancoat_dem::mesh_wall::MeshWall::tablet_space_volume_m3`).
+    pub fn tablet_space_volume_m3(&self) -> Option<f64> {
+        match self.tablet_side {
+            TabletSide::Normals => Some(self.signed_space_volume_m3()),
+            TabletSide::ReachableFrom(_) => None,
+        }
+    }
+
+    fn signed_space_volume_m3(&self) -> f64 {
         -(0..self.triangles.len())
             .map(|t| self.triangle_signed_volume(t))
             .sum::<f64>()
     }
 
-    /// The generalised winding number of the surface about `p` with the
-    /// normals taken as outward (the solid angle of every triangle seen
+    /// The generalised winding number of a closed surface about `p` with
+    /// the normals taken as outward (the solid angle of every triangle seen
     /// from `p`, Van Oosterom and Strackee's formula, over 4 pi): -1 in the
     /// tablets' space (normals face into it), 0 outside the pan and inside
     /// a baffle.
@@ -387,8 +415,9 @@ impl PanMesh {
         solid_angle / (2.0 * TAU)
     }
 
-    /// Whether `p` is in the space the tablets can fill (see
-    /// [`PanMesh::winding_number`]).
+    /// Whether `p` is in the space the tablets can fill of a closed pan
+    /// (see [`PanMesh::winding_number`]; a soup's side is found by the
+    /// wall's grid).
     pub fn in_tablet_space(&self, p: DVec3) -> bool {
         self.winding_number(p) < -0.5
     }
@@ -442,15 +471,19 @@ impl PanMesh {
         for v in &mut self.vertices {
             *v = turn * (*v - centre);
         }
+        if let TabletSide::ReachableFrom(p) = &mut self.tablet_side {
+            *p = turn * (*p - centre);
+        }
         Ok(self)
     }
 
     /// Checks that the pan can hold tablets: every coordinate finite, every
-    /// triangle's vertices there, every edge shared by exactly two
-    /// triangles that run along it in opposite directions (closed, manifold
-    /// and consistently wound), and the normals facing into a space of
-    /// positive volume. `source` names the mesh in errors, which say what
-    /// to fix.
+    /// triangle's vertices there and, for [`TabletSide::Normals`], every
+    /// edge shared by exactly two triangles that run along it in opposite
+    /// directions (closed, manifold and consistently wound) and the normals
+    /// facing into a space of positive volume (a soup's space is checked by
+    /// the wall's grid, which finds it). `source` names the mesh in errors,
+    /// which say what to fix.
     pub fn check(&self, source: &str) -> Result<(), GeometryError> {
         let invalid = |reason: String| GeometryError::InvalidMesh {
             source_name: source.to_string(),
@@ -469,8 +502,16 @@ impl PanMesh {
         {
             return Err(invalid(format!("triangle {t} refers to a missing vertex")));
         }
+        if let TabletSide::ReachableFrom(p) = self.tablet_side {
+            if !p.is_finite() {
+                return Err(invalid(
+                    "the point inside the pan (`pan.mesh_inside`) is not finite".into(),
+                ));
+            }
+            return Ok(());
+        }
         crate::mesh::check_edges(&self.triangles, source)?;
-        let volume_m3 = self.tablet_space_volume_m3();
+        let volume_m3 = self.signed_space_volume_m3();
         if volume_m3.is_nan() || volume_m3 <= 0.0 {
             return Err(GeometryError::PanInsideOut {
                 source_name: source.to_string(),

@@ -183,7 +183,7 @@ fn built_pans_pass_the_check_and_broken_ones_are_named() {
     good.check("good").expect("a built pan is sound");
     // The tablets' space: the drum less the baffles' parts inside it.
     let drum = -good.signed_volume(0);
-    assert!(good.tablet_space_volume_m3() < drum);
+    assert!(good.tablet_space_volume_m3().expect("closed") < drum);
     // A hole: one triangle gone.
     let mut open = good.clone();
     open.triangles.remove(10);
@@ -244,6 +244,7 @@ fn a_pan_read_from_a_file_lands_on_pancoats_axis() {
             centre_m: None,
         },
         flip_normals: false,
+        inside_m: None,
     };
     let read = import_pan_mesh(&path, options).expect("reads");
     assert_eq!(read.triangles.len(), mesh.triangles.len());
@@ -253,7 +254,8 @@ fn a_pan_read_from_a_file_lands_on_pancoats_axis() {
     // on the axis across it, but along it.
     assert!((high - low - (high0 - low0)).abs() < 1e-6, "{low} {high}");
     assert!((low + high).abs() < 1e-6);
-    assert!((read.tablet_space_volume_m3() / mesh.tablet_space_volume_m3() - 1.0).abs() < 1e-5);
+    let volume = |m: &PanMesh| m.tablet_space_volume_m3().expect("closed");
+    assert!((volume(&read) / volume(&mesh) - 1.0).abs() < 1e-5);
     assert!(rho > 0.9 * rho0);
     // Flipped on reading, the same file is refused as inside out.
     let flipped = PanImport {
@@ -291,4 +293,67 @@ fn the_section_of_a_baffled_pan_outlines_the_drum_and_each_baffle() {
     assert!(segments
         .iter()
         .all(|[p, q]| (p.z - 0.01).abs() < 1e-12 && (q.z - 0.01).abs() < 1e-12));
+}
+
+/// A file that is not one closed surface (here: a hole, a repeated and a
+/// zero-area triangle) is read as a two-sided soup: the repeats and slivers
+/// dropped, the point inside placed with the mesh.
+#[test]
+fn a_pan_file_that_is_not_closed_is_read_as_a_soup() {
+    use pancoat_geometry::io::{import_pan_mesh, write_pan_stl, PanImport};
+    use pancoat_geometry::pan::{PanPlacement, TabletSide};
+    let mut mesh = baffled();
+    mesh.triangles.remove(10);
+    let open_count = mesh.triangles.len();
+    mesh.triangles.push(mesh.triangles[0]);
+    let [a, b, _] = mesh.triangles[1];
+    let middle = 0.5 * (mesh.vertices[a as usize] + mesh.vertices[b as usize]);
+    mesh.vertices.push(middle);
+    mesh.triangles
+        .push([a, b, (mesh.vertices.len() - 1) as u32]);
+    let dir = std::env::temp_dir().join(format!("pancoat-pan-soup-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // In mm, the axis along x, the centre at (10, 0, 0) mm.
+    let mut cad = mesh.clone();
+    for v in &mut cad.vertices {
+        *v = glam::DVec3::new(v.z + 0.010, v.x, v.y);
+    }
+    let path = dir.join("soup.stl");
+    write_pan_stl(&cad, &path, 1e3).expect("writes");
+    let options = PanImport {
+        metres_per_unit: 1e-3,
+        placement: PanPlacement {
+            axis: glam::DVec3::X,
+            centre_m: Some(glam::DVec3::new(0.010, 0.0, 0.0)),
+        },
+        flip_normals: false,
+        // 20 mm along the axis from the centre, 5 mm off it (file frame).
+        inside_m: Some(glam::DVec3::new(0.030, 0.005, 0.0)),
+    };
+    let read = import_pan_mesh(&path, options).expect("a soup is read");
+    assert_eq!(read.triangles.len(), open_count);
+    let TabletSide::ReachableFrom(inside) = read.tablet_side else {
+        panic!("read as {:?}", read.tablet_side);
+    };
+    // File x is the pan's axis (+z); the point 5 mm off it stays so.
+    assert!((inside.z - 0.020).abs() < 1e-9, "{inside}");
+    assert!(
+        (inside.truncate().length() - 0.005).abs() < 1e-9,
+        "{inside}"
+    );
+    assert!(read.tablet_space_volume_m3().is_none());
+    // Without a point inside: the pan's centre.
+    let centred = import_pan_mesh(
+        &path,
+        PanImport {
+            inside_m: None,
+            ..options
+        },
+    )
+    .expect("reads");
+    assert_eq!(
+        centred.tablet_side,
+        TabletSide::ReachableFrom(glam::DVec3::ZERO)
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
