@@ -253,8 +253,7 @@ impl MeshWall {
     }
 
     fn cell_centre(&self, cell: usize) -> DVec3 {
-        let [nx, ny, _] = self.dims;
-        let (i, j, k) = (cell % nx, (cell / nx) % ny, cell / (nx * ny));
+        let [i, j, k] = self.cell_coordinates(cell);
         self.origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * self.cell_m
     }
 
@@ -283,21 +282,11 @@ impl MeshWall {
     fn classify_cells(&mut self) {
         let count = self.cell_count();
         let mut winding = vec![i32::MIN; count];
-        let [nx, ny, nz] = self.dims;
         // Cell 0 lies outside the mesh's grown bounding box.
         winding[0] = 0;
         let mut queue = VecDeque::from([0usize]);
         while let Some(cell) = queue.pop_front() {
-            let (i, j, k) = (cell % nx, (cell / nx) % ny, cell / (nx * ny));
-            let neighbours = [
-                (i > 0).then(|| cell - 1),
-                (i + 1 < nx).then(|| cell + 1),
-                (j > 0).then(|| cell - nx),
-                (j + 1 < ny).then(|| cell + nx),
-                (k > 0).then(|| cell - nx * ny),
-                (k + 1 < nz).then(|| cell + nx * ny),
-            ];
-            for next in neighbours.into_iter().flatten() {
+            for next in self.face_neighbours(cell) {
                 if winding[next] != i32::MIN {
                     continue;
                 }
@@ -309,7 +298,13 @@ impl MeshWall {
                 queue.push_back(next);
             }
         }
-        self.class = (0..count)
+        self.set_classes(winding);
+    }
+
+    /// Each cell's class from its centre's winding number (see
+    /// [`CellClass`]), and the winding numbers kept.
+    fn set_classes(&mut self, winding: Vec<i32>) {
+        self.class = (0..self.cell_count())
             .map(|cell| {
                 if self.cell_start[cell] != self.cell_start[cell + 1] {
                     CellClass::Surface
@@ -361,18 +356,7 @@ impl MeshWall {
                 queue.push_back(next);
             }
         }
-        self.class = (0..count)
-            .map(|cell| {
-                if self.cell_start[cell] != self.cell_start[cell + 1] {
-                    CellClass::Surface
-                } else if winding[cell] == -1 {
-                    CellClass::Inside
-                } else {
-                    CellClass::Outside
-                }
-            })
-            .collect();
-        self.winding = winding;
+        self.set_classes(winding);
         Ok(())
     }
 

@@ -9,25 +9,11 @@ use pancoat_dem::{
     DemConfig, DemError, MaterialsConfig, PairCoefficients, PanConfig, Preset, ShapeTemplate,
     Simulation, SimulationSetup,
 };
-use pancoat_geometry::{builtin_tablet, ClumpOptions};
-
-/// The flat tablet as a 7-sphere clump: the engine's tests keep the bed
-/// their tolerances were made on, whatever the product's default clump
-/// (docs/reproduction.md, "Convergence in the sphere count").
-fn flat_tablet() -> ShapeTemplate {
-    let tablet = builtin_tablet("flat")
-        .expect("flat")
-        .build_with(ClumpOptions {
-            sphere_count: 7,
-            ..ClumpOptions::default()
-        })
-        .expect("builds");
-    ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template")
-}
+use pancoat_geometry::builtin_tablet;
 
 fn quick_setup(count: usize, dem: DemConfig) -> SimulationSetup {
     SimulationSetup::single_shape(
-        flat_tablet(),
+        common::seven_sphere_flat_tablet(),
         count,
         PanConfig::default(),
         MaterialsConfig::default(),

@@ -5,14 +5,13 @@
 //! the same contacts and its bed the same motion; a soup with a hole is
 //! refused with where the hole is.
 
+mod common;
+
 use glam::DVec3;
 use pancoat_dem::mesh_wall::{MeshWall, SharedMeshWall};
 use pancoat_dem::{
-    DemConfig, DemError, MaterialsConfig, MeshUnits, PanConfig, ShapeTemplate, Simulation,
-    SimulationSetup,
+    DemConfig, DemError, MaterialsConfig, MeshUnits, PanConfig, Simulation, SimulationSetup,
 };
-use pancoat_geometry::builtin_tablet;
-use pancoat_geometry::clump::ClumpOptions;
 use pancoat_geometry::io::write_pan_stl;
 use pancoat_geometry::pan::{study_pan, Baffles, PanEnd, PanMesh, PanShape, TabletSide};
 use rand::{Rng, SeedableRng};
@@ -222,23 +221,11 @@ fn a_soup_survives_a_checkpoint() {
     assert!(back.0.contains(p, 0.0, 0.0) && wall.0.contains(p, 0.0, 0.0));
 }
 
-/// The flat tablet as a 7-sphere clump (a small bed, quickly).
-fn flat_tablet() -> ShapeTemplate {
-    let tablet = builtin_tablet("flat")
-        .expect("flat")
-        .build_with(ClumpOptions {
-            sphere_count: 7,
-            ..ClumpOptions::default()
-        })
-        .expect("builds");
-    ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template")
-}
-
 fn bed(pan: PanConfig, count: usize, rotate_steps: u64) -> Simulation {
     let mut dem = DemConfig::default();
     dem.settle.max_time_s = 0.3;
     let setup = SimulationSetup::single_shape(
-        flat_tablet(),
+        common::seven_sphere_flat_tablet(),
         count,
         pan,
         MaterialsConfig::default(),

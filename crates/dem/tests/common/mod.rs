@@ -186,3 +186,17 @@ impl WallImpact {
         (sim.tablets.velocity[0], sim.tablets.angular_velocity[0])
     }
 }
+
+/// The flat tablet as a 7-sphere clump: the engine's tests keep the bed
+/// their tolerances were made on, whatever the product's default clump
+/// (docs/reproduction.md, "Convergence in the sphere count").
+pub fn seven_sphere_flat_tablet() -> ShapeTemplate {
+    let tablet = pancoat_geometry::builtin_tablet("flat")
+        .expect("flat")
+        .build_with(pancoat_geometry::ClumpOptions {
+            sphere_count: 7,
+            ..pancoat_geometry::ClumpOptions::default()
+        })
+        .expect("builds");
+    ShapeTemplate::from_tablet(&tablet, None, 1300.0).expect("template")
+}
