@@ -186,6 +186,27 @@ impl PanShape {
     /// The mesh with `segments` facets around the circumference (at least
     /// 8); facets along the length about as long as wide.
     pub fn mesh(&self, segments: usize) -> Result<PanMesh, GeometryError> {
+        self.mesh_with(segments, 1.0, false)
+    }
+
+    /// The same surface in fewer triangles, for engines whose mesh walls
+    /// cost per triangle (LIGGGHTS' `fix mesh/surface`): facets along the
+    /// length `along_aspect` times as long as wide, and flat ends as one
+    /// fan from the rim to the pole.
+    pub fn coarse_mesh(
+        &self,
+        segments: usize,
+        along_aspect: f64,
+    ) -> Result<PanMesh, GeometryError> {
+        self.mesh_with(segments, along_aspect, true)
+    }
+
+    fn mesh_with(
+        &self,
+        segments: usize,
+        along_aspect: f64,
+        flat_end_fans: bool,
+    ) -> Result<PanMesh, GeometryError> {
         self.validate()?;
         if segments < 8 {
             return Err(GeometryError::InvalidParameter {
@@ -200,7 +221,7 @@ impl PanShape {
             parts: Vec::new(),
             tablet_side: TabletSide::Normals,
         };
-        self.add_drum(&mut mesh, segments);
+        self.add_drum(&mut mesh, segments, along_aspect.max(1.0), flat_end_fans);
         if let Some(baffles) = self.baffles {
             for k in 0..baffles.count {
                 let first = mesh.triangles.len();
@@ -213,9 +234,15 @@ impl PanShape {
     }
 
     /// The cylinder and its ends, normals inwards.
-    fn add_drum(&self, mesh: &mut PanMesh, segments: usize) {
+    fn add_drum(
+        &self,
+        mesh: &mut PanMesh,
+        segments: usize,
+        along_aspect: f64,
+        flat_end_fans: bool,
+    ) {
         let (r, half) = (self.radius_m, 0.5 * self.length_m);
-        let facet = TAU * r / segments as f64;
+        let facet = along_aspect * TAU * r / segments as f64;
         let rings = ((self.length_m / facet).ceil() as usize).max(1);
         let ring = |mesh: &mut PanMesh, radius: f64, z: f64| -> u32 {
             let first = mesh.vertices.len() as u32;
@@ -238,7 +265,11 @@ impl PanShape {
         }
         // Each end: rings from the rim towards the axis, then the pole.
         for (rim, sign) in [(wall[rings], 1.0), (wall[0], -1.0)] {
-            let profile = self.end_profile(segments);
+            let profile = if flat_end_fans && self.end == PanEnd::Flat {
+                Vec::new()
+            } else {
+                self.end_profile(segments)
+            };
             let mut previous = rim;
             for &(radius, depth) in &profile {
                 let next = ring(mesh, radius, sign * (half + depth));

@@ -76,6 +76,36 @@ fn drums_are_closed_inward_and_hold_their_volume() {
     }
 }
 
+/// The coarse mesh of the engines' decks is the same closed surface in
+/// fewer triangles: the flat drum holds the polygon prism's volume exactly
+/// (its ends are fans of the same polygon), and a dished end is coarsened
+/// along the length only.
+#[test]
+fn coarse_drums_hold_the_same_volume_in_fewer_triangles() {
+    let segments = 128;
+    let polygon = segments as f64 / (2.0 * PI) * (2.0 * PI / segments as f64).sin();
+    for end in [PanEnd::Flat, PanEnd::Dished { depth_m: 0.015 }] {
+        let pan = PanShape { end, ..study_pan() };
+        let fine = pan.mesh(segments).expect("meshes");
+        let coarse = pan.coarse_mesh(segments, 6.0).expect("meshes");
+        assert_closed(&coarse, 0);
+        let fewer = if end == PanEnd::Flat { 3 } else { 1 };
+        assert!(
+            coarse.triangles.len() * fewer < fine.triangles.len(),
+            "{end:?}"
+        );
+        let (v_fine, v_coarse) = (-fine.signed_volume(0), -coarse.signed_volume(0));
+        assert!(
+            (v_coarse / v_fine - 1.0).abs() < 1e-12,
+            "{end:?}: {v_coarse} vs {v_fine}"
+        );
+        if end == PanEnd::Flat {
+            let prism = PI * pan.radius_m.powi(2) * pan.length_m * polygon;
+            assert!((v_coarse / prism - 1.0).abs() < 1e-12);
+        }
+    }
+}
+
 #[test]
 fn baffles_are_boxes_of_their_size_around_the_wall() {
     let baffles = Baffles {

@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 
 pub mod config;
+pub mod decks;
 pub mod progress;
 pub use pancoat_coating as coating;
 pub use pancoat_dem as dem;

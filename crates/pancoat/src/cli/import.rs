@@ -12,8 +12,9 @@ use pancoat_geometry::{
     ClumpOptions, ImportOptions as MeshImportOptions, ShapeName, Tablet, STUDY_DENSITY_KG_M3,
 };
 use pancoat_trajectory::{
-    parse_axis, parse_numbers, parse_point, ImportOptions, InputFormat, PanRecord, ShapeChoice,
-    SourceFrame,
+    is_dump, load_trajectory_with_report, parse_axis, parse_numbers, parse_point, save_trajectory,
+    stream_dump_to_pctraj, ImportOptions, ImportReport, InputFormat, OutputFormat, PanRecord,
+    ShapeChoice, SourceFrame,
 };
 use serde::Deserialize;
 
@@ -199,4 +200,58 @@ pub fn mesh_file_tablet(
         STUDY_DENSITY_KG_M3,
         clump,
     )?)
+}
+
+/// Converts `input` (any format `import` reads) to `output` (`.pctraj` or
+/// `.csv`, by its extension), streaming a dump into a `.pctraj` one
+/// snapshot at a time; prints the import's report and returns the header.
+pub fn convert_trajectory(
+    input: &Path,
+    output: &Path,
+    import: &ImportArgs,
+) -> anyhow::Result<pancoat_trajectory::TrajectoryHeader> {
+    let options = import.options()?;
+    let to_native = OutputFormat::from_path(output)? == OutputFormat::Native;
+    let (header, frames, report) = if to_native && is_dump(input, &options)? {
+        // A dump of a production pan may not fit in memory: one snapshot
+        // at a time.
+        stream_dump_to_pctraj(input, &options, output)?
+    } else {
+        let (header, frames, report) = load_trajectory_with_report(input, &options)?;
+        save_trajectory(output, &header, &frames)?;
+        (header, frames.len(), report)
+    };
+    print_report(&report);
+    eprintln!(
+        "wrote {} ({frames} frames, {} tablets)",
+        output.display(),
+        header.tablet_count()
+    );
+    Ok(header)
+}
+
+/// Prints what an import found: the rigid fit's residuals, the shape, a
+/// cut-off file.
+pub fn print_report(report: &ImportReport) {
+    if let Some(fit) = &report.fit {
+        eprintln!(
+            "rigid fit of the template: RMS residual max {:.3e} m (frame {}, tablet {}), mean {:.3e} m",
+            fit.max_rms_residual_m, fit.worst.0, fit.worst.1, fit.mean_rms_residual_m
+        );
+        if fit.reordered_bodies > 0 {
+            eprintln!(
+                "note: {} bodies had sphere ids out of template order and were matched by position",
+                fit.reordered_bodies
+            );
+        }
+    }
+    if report.format != InputFormat::Native {
+        eprintln!("shape: {}", report.shape_note);
+    }
+    if let Some(t) = &report.truncation {
+        eprintln!(
+            "note: the file is cut off after {} whole frames (a killed run?); using those",
+            t.whole_frames
+        );
+    }
 }

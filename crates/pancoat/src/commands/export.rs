@@ -1,6 +1,8 @@
 //! `pancoat export vtk TRAJECTORY --out DIR`: one VTU per frame (tablets as
 //! triangle meshes, cell data tablet id and cap/band), a `.pvd` collection
 //! with the times, and the pan as a surface when the trajectory records it.
+//! `pancoat export lammps|liggghts [CONFIG] --out DIR`: the study of a
+//! config as a runnable deck for an MPI engine (see [`pancoat::decks`]).
 
 use std::path::PathBuf;
 
@@ -10,6 +12,11 @@ use pancoat_trajectory::vtk::{VtkSeriesWriter, VtuEncoding};
 use pancoat_trajectory::{load_trajectory_with_report, InputFormat, TrajectoryReader};
 
 use crate::cli::import::ImportArgs;
+use crate::cli::preset_parser;
+use pancoat::config::StudyOverrides;
+use pancoat::decks::{write_deck, Engine, DUMP_FILE, IMPORT_FILE};
+use pancoat::study::Study;
+use pancoat_dem::Preset;
 
 /// Arguments of `pancoat export`.
 #[derive(Debug, Args)]
@@ -22,6 +29,69 @@ pub struct ExportArgs {
 enum ExportFormat {
     /// ParaView: VTU files per frame and a PVD collection.
     Vtk(VtkArgs),
+    /// A LAMMPS deck of the study (`fix rigid/small`, `pair granular`, the
+    /// exact drum as a rotating region): `DIR/run.sh [RANKS]`.
+    Lammps(DeckArgs),
+    /// A LIGGGHTS 3.8 deck of the study (`fix multisphere`, the pan as a
+    /// rotating mesh): `DIR/run.sh [RANKS]`.
+    Liggghts(DeckArgs),
+}
+
+/// Arguments of `pancoat export lammps|liggghts`.
+#[derive(Debug, Args)]
+pub struct DeckArgs {
+    /// Study config (TOML); default: the study's set-up.
+    pub config: Option<PathBuf>,
+    /// The deck's folder (created).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// `quick` or `paper` (overrides `dem.preset`).
+    #[arg(long, value_parser = preset_parser())]
+    pub preset: Option<Preset>,
+    /// Number of tablets (overrides `tablets.count`).
+    #[arg(long)]
+    pub tablets: Option<usize>,
+    /// Rotating time, s (overrides `dem.duration_s`).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+    /// Seed of the filling (overrides `seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
+    #[arg(long, value_name = "N")]
+    pub spheres: Option<usize>,
+}
+
+impl DeckArgs {
+    /// The command line's overrides of the config.
+    pub fn overrides(&self) -> StudyOverrides {
+        StudyOverrides {
+            preset: self.preset,
+            tablet_count: self.tablets,
+            duration_s: self.duration,
+            seed: self.seed,
+            spheres: self.spheres,
+            ..StudyOverrides::default()
+        }
+    }
+}
+
+/// Writes the deck of `args` for `engine` and says how to run it.
+pub fn export_deck(args: &DeckArgs, engine: Engine) -> anyhow::Result<()> {
+    let study = Study::load(args.config.as_deref(), &args.overrides())?;
+    let case = write_deck(&study, engine, &args.out)?;
+    eprintln!(
+        "wrote a {} deck of {} {} tablets to {}: run `{}/run.sh [RANKS]`, then `pancoat run {}/pancoat.toml --trajectory {}/{DUMP_FILE} --import-config {}/{IMPORT_FILE} --out RESULTS`",
+        engine.name(),
+        case.tablet_count,
+        case.shape.name,
+        args.out.display(),
+        args.out.display(),
+        args.out.display(),
+        args.out.display(),
+        args.out.display(),
+    );
+    Ok(())
 }
 
 #[derive(Debug, Args)]
@@ -47,7 +117,11 @@ struct VtkArgs {
 
 /// Runs `pancoat export`.
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
-    let ExportFormat::Vtk(args) = args.format;
+    let args = match args.format {
+        ExportFormat::Vtk(args) => args,
+        ExportFormat::Lammps(args) => return export_deck(&args, Engine::Lammps),
+        ExportFormat::Liggghts(args) => return export_deck(&args, Engine::Liggghts),
+    };
     if args.every == 0 {
         bail!("--every 0: give 1 or more");
     }

@@ -70,6 +70,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     }
     let options = RunOptions {
         reuse_trajectory: reuse,
+        dem_engine: None,
         dem: DemOptions {
             checkpoint_every_s: Some(DEFAULT_CHECKPOINT_EVERY_S),
             ..DemOptions::default()

@@ -4,12 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
-use pancoat_trajectory::{
-    is_dump, load_trajectory_with_report, save_trajectory, stream_dump_to_pctraj, ImportReport,
-    InputFormat, OutputFormat, TrajectoryReader,
-};
+use pancoat_trajectory::{load_trajectory_with_report, TrajectoryReader};
 
-use crate::cli::import::ImportArgs;
+use crate::cli::import::{print_report, ImportArgs};
 
 /// Arguments of `pancoat trajectory`.
 #[derive(Debug, Args)]
@@ -47,50 +44,7 @@ pub fn run(args: TrajectoryArgs) -> anyhow::Result<()> {
             input,
             output,
             import,
-        } => {
-            let options = import.options()?;
-            let to_native = OutputFormat::from_path(&output)? == OutputFormat::Native;
-            let (header, frames, report) = if to_native && is_dump(&input, &options)? {
-                // A dump of a production pan may not fit in memory: one
-                // snapshot at a time.
-                stream_dump_to_pctraj(&input, &options, &output)?
-            } else {
-                let (header, frames, report) = load_trajectory_with_report(&input, &options)?;
-                save_trajectory(&output, &header, &frames)?;
-                (header, frames.len(), report)
-            };
-            print_report(&report);
-            eprintln!(
-                "wrote {} ({frames} frames, {} tablets)",
-                output.display(),
-                header.tablet_count()
-            );
-            Ok(())
-        }
-    }
-}
-
-fn print_report(report: &ImportReport) {
-    if let Some(fit) = &report.fit {
-        eprintln!(
-            "rigid fit of the template: RMS residual max {:.3e} m (frame {}, tablet {}), mean {:.3e} m",
-            fit.max_rms_residual_m, fit.worst.0, fit.worst.1, fit.mean_rms_residual_m
-        );
-        if fit.reordered_bodies > 0 {
-            eprintln!(
-                "note: {} bodies had sphere ids out of template order and were matched by position",
-                fit.reordered_bodies
-            );
-        }
-    }
-    if report.format != InputFormat::Native {
-        eprintln!("shape: {}", report.shape_note);
-    }
-    if let Some(t) = &report.truncation {
-        eprintln!(
-            "note: the file is cut off after {} whole frames (a killed run?); using those",
-            t.whole_frames
-        );
+        } => crate::cli::import::convert_trajectory(&input, &output, &import).map(|_| ()),
     }
 }
 

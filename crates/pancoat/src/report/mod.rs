@@ -32,6 +32,9 @@ pub struct Provenance {
     pub preset: String,
     /// Which stiffness and time step the DEM used, in words.
     pub dem_note: String,
+    /// Which DEM made the trajectory: `builtin`, or the engine and version
+    /// of a deck's run (`lammps ...`, `liggghts ...`), or the imported file.
+    pub dem_engine: String,
     /// Simulated rotating time, s.
     pub rotating_time_s: f64,
     /// Wall-clock seconds per stage (not part of any physics output).

@@ -145,7 +145,7 @@ pub(super) fn provenance_table(input: &ReportInput<'_>) -> String {
     let mut out = format!(
         "<table><tr><th>pancoat</th><td>{}</td></tr><tr><th>seed</th><td>{}</td></tr>\
          <tr><th>config hash</th><td><code>{}</code></td></tr><tr><th>preset</th><td>{}</td></tr>\
-         <tr><th>DEM</th><td>{}</td></tr><tr><th>rotating time</th><td>{:.2} s</td></tr>\
+         <tr><th>DEM</th><td>{}</td></tr><tr><th>DEM engine</th><td>{}</td></tr><tr><th>rotating time</th><td>{:.2} s</td></tr>\
          <tr><th>pan</th><td>radius {:.1} mm, length {:.1} mm, {:.1} rpm</td></tr>\
          <tr><th>tablets</th><td>{} x {} ({})</td></tr>",
         escape(&p.pancoat_version),
@@ -153,6 +153,7 @@ pub(super) fn provenance_table(input: &ReportInput<'_>) -> String {
         escape(&p.config_hash),
         escape(&p.preset),
         escape(&p.dem_note),
+        escape(&p.dem_engine),
         p.rotating_time_s,
         input.results.pan.radius_m * 1e3,
         input.results.pan.length_m * 1e3,

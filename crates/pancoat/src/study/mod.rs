@@ -274,6 +274,7 @@ pub fn resume(
         (Job::Replicas { .. }, _) => {
             let options = RunOptions {
                 reuse_trajectory: false,
+                dem_engine: None,
                 dem: DemOptions {
                     checkpoint_every_s,
                     ..DemOptions::default()

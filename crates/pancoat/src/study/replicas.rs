@@ -177,6 +177,7 @@ fn take_together(
         provenance: provenance(
             study,
             first.provenance.dem_note.clone(),
+            first.provenance.dem_engine.clone(),
             &coating,
             stage_wall_s,
         ),

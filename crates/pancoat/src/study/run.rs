@@ -22,6 +22,9 @@ use crate::report::{
     write_report, BedSnapshot, PanSection, Provenance, RayCountPoint, ReportInput, ShapeRow,
 };
 
+/// `provenance.dem_engine` of a run whose DEM was pancoat's own.
+pub const BUILTIN_ENGINE: &str = "builtin";
+
 /// Rays per frame of the Fig. A1 study (on cheap extra set-ups).
 const RAY_STUDY_COUNTS: [u32; 5] = [6, 20, 60, 200, 600];
 
@@ -36,6 +39,9 @@ const COV_FIT_FROM_S: f64 = 1.0;
 pub struct RunOptions {
     /// Coat `out/trajectory.pctraj` when it exists instead of simulating.
     pub reuse_trajectory: bool,
+    /// The engine that made a reused trajectory, in words (`results.json`
+    /// `provenance.dem_engine`; `None`: "reused").
+    pub dem_engine: Option<String>,
     /// The DEM's bed files and checkpoints.
     pub dem: DemOptions,
 }
@@ -97,7 +103,7 @@ pub(crate) fn run_one(
     let existing = out.join("trajectory.pctraj");
     let start = if options.reuse_trajectory && existing.exists() {
         progress.warn(&format!("reusing {}", existing.display()));
-        RunStart::Reuse
+        RunStart::Reuse(options.dem_engine.clone())
     } else {
         checkpoints.save(Stage::Dem, None)?;
         RunStart::Dem(None)
@@ -112,8 +118,9 @@ pub(crate) enum RunStart {
     Dem(Option<Box<DemState>>),
     /// The coating of the trajectory a finished DEM wrote.
     Coating,
-    /// The coating of a trajectory the user asked to reuse.
-    Reuse,
+    /// The coating of a trajectory the user asked to reuse (made by the
+    /// engine named, when known).
+    Reuse(Option<String>),
 }
 
 /// A finished run: its numbers, and the bed pictures its report drew.
@@ -133,6 +140,10 @@ pub(crate) fn continue_run(
     checkpoints: &mut Checkpointer,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<RunOutcome> {
+    let dem_engine = match &start {
+        RunStart::Dem(_) | RunStart::Coating => BUILTIN_ENGINE.to_string(),
+        RunStart::Reuse(engine) => engine.clone().unwrap_or_else(|| "reused trajectory".into()),
+    };
     let dem_note = match start {
         RunStart::Dem(state) => {
             let t = Instant::now();
@@ -142,7 +153,7 @@ pub(crate) fn continue_run(
             outcome.stiffness_note
         }
         RunStart::Coating => dem_note(study)?,
-        RunStart::Reuse => "trajectory reused".into(),
+        RunStart::Reuse(_) => format!("trajectory reused ({dem_engine})"),
     };
     checkpoints.save(Stage::Coating, None)?;
     let trajectory = out.join("trajectory.pctraj");
@@ -165,6 +176,7 @@ pub(crate) fn continue_run(
         provenance: provenance(
             study,
             dem_note,
+            dem_engine,
             &coated.main,
             checkpoints.stage_wall_s.clone(),
         ),
@@ -356,6 +368,7 @@ fn coat(
 pub(crate) fn provenance(
     study: &Study,
     dem_note: String,
+    dem_engine: String,
     coating: &CoatingResults,
     stage_wall_s: Vec<(String, f64)>,
 ) -> Provenance {
@@ -366,6 +379,7 @@ pub(crate) fn provenance(
         config_hash: config.hash(),
         preset: config.dem.preset.name().to_string(),
         dem_note,
+        dem_engine,
         rotating_time_s: coating.frames as f64 * coating.frame_interval_s,
         stage_wall_s,
     }

@@ -1,0 +1,292 @@
+//! The decks of `pancoat export lammps|liggghts`, checked against closed
+//! forms and against pancoat's own dump import (no engine needed; the
+//! engines themselves run in `validation/engines/smoke.sh`, called by CI).
+//!
+//! The flat tablet is a cylinder of 8.03 x 3.04 mm (docs/tablets.md): its
+//! mass and inertia in the decks must be the cylinder's, m = rho pi r^2 h,
+//! I_axis = m r^2 / 2, I_across = m (3 r^2 + h^2) / 12 (to the polygon of
+//! its mesh's rim, a few parts in a thousand).
+
+use std::path::Path;
+
+use glam::{DMat3, DVec3};
+use pancoat::config::StudyConfig;
+use pancoat::decks::{write_deck, Engine, DUMP_FILE, IMPORT_FILE, TEMPLATE_FILE};
+use pancoat::study::Study;
+use pancoat_geometry::ShapeName;
+use pancoat_trajectory::{load_trajectory_with_report, ImportOptions};
+
+const RADIUS_M: f64 = 4.015e-3;
+const THICKNESS_M: f64 = 3.04e-3;
+const DENSITY: f64 = 1300.0;
+
+fn flat_study(count: usize) -> Study {
+    let mut config = StudyConfig::default();
+    config.tablets.shape = ShapeName::Flat;
+    config.tablets.count = count;
+    config.dem.duration_s = Some(0.5);
+    Study::try_from(config).expect("the flat study is valid")
+}
+
+fn numbers(line: &str) -> Vec<f64> {
+    line.split_whitespace()
+        .map(|w| w.parse().expect("a number"))
+        .collect()
+}
+
+/// The eigenvalues of a symmetric 3x3 matrix, ascending (the closed form
+/// of Smith 1961, independent of the code under test).
+fn symmetric_eigenvalues(a: DMat3) -> [f64; 3] {
+    let (a11, a22, a33) = (a.x_axis.x, a.y_axis.y, a.z_axis.z);
+    let (a12, a13, a23) = (a.y_axis.x, a.z_axis.x, a.z_axis.y);
+    let p1 = a12 * a12 + a13 * a13 + a23 * a23;
+    let q = (a11 + a22 + a33) / 3.0;
+    let p2 = (a11 - q).powi(2) + (a22 - q).powi(2) + (a33 - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    let b = (a - DMat3::from_diagonal(DVec3::splat(q))) * (1.0 / p);
+    let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let largest = q + 2.0 * p * phi.cos();
+    let smallest = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+    [smallest, 3.0 * q - largest - smallest, largest]
+}
+
+struct Body {
+    mass: f64,
+    centre: DVec3,
+    inertia: DMat3,
+}
+
+fn read_rigid(deck: &Path) -> Vec<Body> {
+    let text = std::fs::read_to_string(deck.join("tablets.rigid")).expect("deck test");
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let count: usize = lines
+        .next()
+        .expect("deck test")
+        .trim()
+        .parse()
+        .expect("deck test");
+    let bodies: Vec<Body> = lines
+        .map(|line| {
+            let v = numbers(line);
+            assert_eq!(v.len(), 20, "20 columns of fix rigid/small's infile");
+            Body {
+                mass: v[1],
+                centre: DVec3::new(v[2], v[3], v[4]),
+                inertia: DMat3::from_cols(
+                    DVec3::new(v[5], v[8], v[9]),
+                    DVec3::new(v[8], v[6], v[10]),
+                    DVec3::new(v[9], v[10], v[7]),
+                ),
+            }
+        })
+        .collect();
+    assert_eq!(bodies.len(), count);
+    bodies
+}
+
+/// (molecule, centre, radius) of every sphere of `tablets.data`.
+fn read_atoms(deck: &Path) -> Vec<(usize, DVec3, f64)> {
+    let text = std::fs::read_to_string(deck.join("tablets.data")).expect("deck test");
+    let atoms_at = text.find("Atoms # sphere").expect("deck test");
+    let molecules_at = text.find("\nMolecules\n").expect("deck test");
+    let atoms: Vec<Vec<f64>> = text[atoms_at..molecules_at]
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(numbers)
+        .collect();
+    let molecules: Vec<usize> = text[molecules_at..]
+        .lines()
+        .skip(2)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| numbers(l)[1] as usize)
+        .collect();
+    assert_eq!(atoms.len(), molecules.len());
+    atoms
+        .iter()
+        .zip(molecules)
+        .map(|(a, mol)| (mol, DVec3::new(a[4], a[5], a[6]), 0.5 * a[2]))
+        .collect()
+}
+
+#[test]
+fn lammps_deck_carries_the_cylinders_mass_and_inertia() {
+    let dir = tempdir("lammps-mass");
+    write_deck(&flat_study(40), Engine::Lammps, &dir).expect("deck test");
+    let bodies = read_rigid(&dir);
+    assert_eq!(bodies.len(), 40);
+    let mass = DENSITY * std::f64::consts::PI * RADIUS_M * RADIUS_M * THICKNESS_M;
+    let axial = 0.5 * mass * RADIUS_M * RADIUS_M;
+    let across = mass * (3.0 * RADIUS_M * RADIUS_M + THICKNESS_M * THICKNESS_M) / 12.0;
+    // ascending: across, across, axial (the disc's axis has the largest moment)
+    let expected = [across, across, axial];
+    for body in &bodies {
+        // The mesh's rim is a polygon (0.26 % less area than its circle).
+        assert!(
+            (body.mass / mass - 1.0).abs() < 5e-3,
+            "mass {} against {mass}",
+            body.mass
+        );
+        let eigen = symmetric_eigenvalues(body.inertia);
+        for (got, want) in eigen.iter().zip(expected) {
+            assert!(
+                (got / want - 1.0).abs() < 8e-3,
+                "moments {eigen:?} against {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn lammps_lattice_start_is_inside_the_drum_without_overlaps() {
+    let dir = tempdir("lammps-lattice");
+    let study = flat_study(300);
+    write_deck(&study, Engine::Lammps, &dir).expect("deck test");
+    let atoms = read_atoms(&dir);
+    let bodies = read_rigid(&dir);
+    let spheres_per_tablet = atoms.len() / bodies.len();
+    assert_eq!(atoms.len(), bodies.len() * spheres_per_tablet);
+    let (radius, half) = (0.0358, 0.1);
+    for (_, c, r) in &atoms {
+        assert!(
+            c.x.hypot(c.y) + r < radius,
+            "sphere at {c} outside the drum"
+        );
+        assert!(c.z.abs() + r < half, "sphere at {c} beyond an end");
+    }
+    for (i, (mol_a, a, ra)) in atoms.iter().enumerate() {
+        for (mol_b, b, rb) in &atoms[i + 1..] {
+            if mol_a != mol_b {
+                assert!(
+                    a.distance(*b) > ra + rb,
+                    "tablets {mol_a} and {mol_b} overlap"
+                );
+            }
+        }
+    }
+    // Each body's spheres sit about its centre of mass as the clump's do in
+    // the mesh frame (whose origin is the flat tablet's centre of mass):
+    // the same distances from the centre, sphere by sphere.
+    let template: Vec<DVec3> = std::fs::read_to_string(dir.join(TEMPLATE_FILE))
+        .expect("deck test")
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| {
+            let v = numbers(l);
+            DVec3::new(v[0], v[1], v[2])
+        })
+        .collect();
+    assert_eq!(template.len(), spheres_per_tablet);
+    for (index, body) in bodies.iter().enumerate() {
+        let own = (atoms.iter()).filter(|(mol, _, _)| *mol == index + 1);
+        for ((_, c, _), t) in own.zip(&template) {
+            assert!(
+                (c.distance(body.centre) - t.length()).abs() < 1e-9,
+                "body {index}"
+            );
+        }
+    }
+    // The inertia turns with the spheres: each disc lies flat (its spheres
+    // spread least in y), so its largest moment, about the disc's axis, is
+    // I_yy, and the tensor is diagonal.
+    for (index, body) in bodies.iter().enumerate() {
+        let own: Vec<DVec3> = (atoms.iter())
+            .filter(|(mol, _, _)| *mol == index + 1)
+            .map(|(_, c, _)| *c - body.centre)
+            .collect();
+        let spread = |f: fn(&DVec3) -> f64| own.iter().map(|c| f(c).abs()).fold(0.0, f64::max);
+        assert!(
+            spread(|c| c.y) < 0.5 * spread(|c| c.x).max(spread(|c| c.z)),
+            "body {index} not flat"
+        );
+        let i = body.inertia;
+        let largest = i.x_axis.x.max(i.z_axis.z);
+        assert!(i.y_axis.y > 1.5 * largest, "body {index}: {i}");
+        assert!(i.y_axis.x.abs() + i.z_axis.x.abs() + i.z_axis.y.abs() < 1e-6 * i.y_axis.y);
+    }
+}
+
+/// A dump of the lattice start written as LAMMPS writes one (`id type mol
+/// x y z radius`) comes back through the deck's `import.toml` settings as
+/// tablets at the bodies' centres: the template, frame and order agree.
+#[test]
+fn a_dump_of_the_deck_imports_at_the_bodies_centres() {
+    let dir = tempdir("lammps-import");
+    write_deck(&flat_study(25), Engine::Lammps, &dir).expect("deck test");
+    let atoms = read_atoms(&dir);
+    let bodies = read_rigid(&dir);
+    let mut dump = format!(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-0.05 0.05\n-0.05 0.05\n-0.12 0.12\nITEM: ATOMS id type mol x y z radius\n",
+        atoms.len()
+    );
+    for (id, (mol, c, r)) in atoms.iter().enumerate() {
+        dump.push_str(&format!(
+            "{} 1 {mol} {:.12e} {:.12e} {:.12e} {r:e}\n",
+            id + 1,
+            c.x,
+            c.y,
+            c.z
+        ));
+    }
+    let dump_path = dir.join(DUMP_FILE.trim_end_matches(".gz"));
+    std::fs::write(&dump_path, dump).expect("deck test");
+    let import = std::fs::read_to_string(dir.join(IMPORT_FILE)).expect("deck test");
+    assert!(import.contains(&format!("template = \"{TEMPLATE_FILE}\"")));
+    assert!(import.contains("shape = \"flat\"") && import.contains("gravity = \"-y\""));
+    let options = ImportOptions {
+        template_path: Some(dir.join(TEMPLATE_FILE)),
+        timestep_s: Some(2.5e-5),
+        ..ImportOptions::default()
+    };
+    let (header, frames, report) =
+        load_trajectory_with_report(&dump_path, &options).expect("deck test");
+    assert_eq!(header.tablet_count(), 25);
+    let fit = report.fit.expect("a per-sphere dump is fitted");
+    assert!(fit.max_rms_residual_m < 1e-9, "{}", fit.max_rms_residual_m);
+    for (pose, body) in frames[0].poses.iter().zip(&bodies) {
+        assert!(pose.position.distance(body.centre) < 1e-9);
+    }
+}
+
+#[test]
+fn liggghts_deck_of_a_baffled_pan_and_lammps_refusal() {
+    let mut config = StudyConfig::default();
+    config.tablets.shape = ShapeName::Flat;
+    config.tablets.count = 50;
+    config.pan.baffles = 4;
+    let study = Study::try_from(config).expect("deck test");
+    let dir = tempdir("liggghts-baffled");
+    let case = write_deck(&study, Engine::Liggghts, &dir).expect("deck test");
+    // The free cylinder stops at the baffles' tips (8 mm from the wall).
+    let tip = 0.0358 - 8e-3;
+    assert!(
+        (case.free_radius_m - tip).abs() < 2e-4,
+        "{}",
+        case.free_radius_m
+    );
+    let script = std::fs::read_to_string(dir.join("in.pancoat")).expect("deck test");
+    let fill = script
+        .lines()
+        .find(|l| l.starts_with("region fill cylinder z"))
+        .expect("deck test");
+    let fill_radius = numbers(&fill["region fill cylinder z".len()..].replace("units box", ""))[2];
+    assert!(fill_radius + case.shape.bounding_radius_m <= tip, "{fill}");
+    assert!(script.contains("nparticles 50"));
+    let stl = std::fs::read(dir.join("pan.stl")).expect("deck test");
+    let triangles = u32::from_le_bytes(stl[80..84].try_into().expect("deck test")) as usize;
+    assert_eq!(stl.len(), 84 + 50 * triangles);
+    let refused = write_deck(&study, Engine::Lammps, &tempdir("lammps-baffled"))
+        .expect_err("LAMMPS refuses a baffled pan");
+    assert!(
+        format!("{refused:#}").contains("pan.baffles"),
+        "{refused:#}"
+    );
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("pancoat-decks-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("deck test");
+    dir
+}
