@@ -93,8 +93,7 @@ fn main() {
             .map(|_| {
                 let start = Instant::now();
                 render_frame(&mut buffer, &grid, &view, &scene, &poses);
-                let counts =
-                    count_zone_pixels(&buffer, &grid, &mut scratch, scene.total_triangles(), None);
+                let counts = count_zone_pixels(&buffer, &grid, &mut scratch, None);
                 std::hint::black_box(counts);
                 start.elapsed().as_secs_f64()
             })
@@ -133,6 +132,7 @@ fn main() {
         let options = CoatingOptions {
             frame_interval_s: 0.05,
             pan: Some(PAN),
+            tablet_maps: Default::default(),
         };
         let mut coater = Coater::new(scene.clone(), setups, options).expect("coater");
         let start = Instant::now();

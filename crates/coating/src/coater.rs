@@ -22,6 +22,7 @@ use crate::results::{
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
 use crate::setup::{SprayGeometry, SpraySetup};
+use crate::tablet_maps::{TabletMaps, TabletThickness};
 use crate::view::View;
 use crate::zone::ZoneGrid;
 use crate::CoatingError;
@@ -35,6 +36,9 @@ pub struct CoatingOptions {
     /// The pan, when known (set-ups are checked against it; the cone's bed
     /// distance falls back to its wall).
     pub pan: Option<PanRecord>,
+    /// How each tablet's per-triangle thickness is kept (see
+    /// [`crate::tablet_maps`]).
+    pub tablet_maps: TabletMaps,
 }
 
 /// What every set-up needs to spray one frame.
@@ -134,13 +138,19 @@ struct SetupState {
     /// The spray pattern's weight per pixel (`None`: uniform).
     pattern: Option<Vec<f64>>,
     buffer: IdBuffer,
-    scratch: Vec<u32>,
-    weight_scratch: Vec<f64>,
-    /// h_ij per global triangle ID, m.
-    thickness_m: Vec<f64>,
+    /// The zone's (triangle ID, pixel) pairs of a frame (reused).
+    scratch: Vec<(u32, u32)>,
+    /// h_ij per global triangle ID, m (when kept).
+    thickness_m: TabletThickness,
     /// Per shape, sum over its tablets of h_ij (N times Eq. 19's h_j).
     shape_sums_m: Vec<Vec<f64>>,
+    /// Without the per-tablet map: per shape, the sums of h_ij over each
+    /// quarter (`k mod 4`, k the tablet's place within its shape) of its
+    /// tablets, for the split of the average tablet's Eq. 9.
+    quarter_sums_m: Option<Vec<[Vec<f64>; 4]>>,
     tablet_volume_m3: Vec<f64>,
+    /// The part of each tablet's coating volume on its cap, m^3.
+    tablet_cap_volume_m3: Vec<f64>,
     visits: analysis::VisitTally,
     hits: RayHits,
     deposited_m3: f64,
@@ -231,7 +241,7 @@ impl Coater {
             .unwrap_or(0);
         let states = setups
             .into_iter()
-            .map(|setup| SetupState::new(setup, &scene))
+            .map(|setup| SetupState::new(setup, &scene, options.tablet_maps))
             .collect::<Result<_, _>>()?;
         Ok(Coater {
             scene,
@@ -253,9 +263,17 @@ impl Coater {
         self.frames
     }
 
-    /// h_ij of set-up `setup` per global triangle ID (Eq. 13), m.
-    pub fn thickness(&self, setup: usize) -> &[f64] {
-        &self.states[setup].thickness_m
+    /// h_ij of set-up `setup` per global triangle ID (Eq. 13), m; `None`
+    /// when the per-tablet maps are not kept (`CoatingOptions::tablet_maps`).
+    pub fn thickness(&self, setup: usize) -> Option<Vec<f64>> {
+        self.states[setup].thickness_m.all()
+    }
+
+    /// Whether each tablet's per-triangle thickness is kept.
+    pub fn keeps_tablet_maps(&self) -> bool {
+        self.states
+            .first()
+            .is_none_or(|state| state.thickness_m.is_kept())
     }
 
     /// The spray set-ups, in the order given.
@@ -355,7 +373,7 @@ impl Coater {
 }
 
 impl SetupState {
-    fn new(setup: SpraySetup, scene: &Scene) -> Result<Self, CoatingError> {
+    fn new(setup: SpraySetup, scene: &Scene, maps: TabletMaps) -> Result<Self, CoatingError> {
         let geometry = setup.geometry();
         let grid = ZoneGrid::new(
             geometry.semi_major_m,
@@ -380,14 +398,21 @@ impl SetupState {
             guns,
             setup,
             scratch: Vec::new(),
-            weight_scratch: Vec::new(),
-            thickness_m: vec![0.0; scene.total_triangles()],
+            thickness_m: TabletThickness::new(maps, scene.total_triangles()),
             shape_sums_m: scene
                 .shapes
                 .iter()
                 .map(|s| vec![0.0; s.triangle_count()])
                 .collect(),
+            quarter_sums_m: (maps.resolved(scene.total_triangles()) == TabletMaps::Off).then(
+                || {
+                    (scene.shapes.iter())
+                        .map(|s| std::array::from_fn(|_| vec![0.0; s.triangle_count()]))
+                        .collect()
+                },
+            ),
             tablet_volume_m3: vec![0.0; tablets],
+            tablet_cap_volume_m3: vec![0.0; tablets],
             visits: analysis::VisitTally::new(tablets),
             hits: RayHits::new(scene.shapes.len()),
             deposited_m3: 0.0,
@@ -523,16 +548,11 @@ impl SetupState {
         match self.image_view(geometry, bed) {
             Some(view) => {
                 render_frame_timed(&mut self.buffer, &self.grid, &view, scene, poses, render);
-                let weights = self
-                    .pattern
-                    .as_deref()
-                    .map(|pattern| (pattern, &mut self.weight_scratch));
                 count_zone_pixels(
                     &self.buffer,
                     &self.grid,
                     &mut self.scratch,
-                    scene.total_triangles(),
-                    weights,
+                    self.pattern.as_deref(),
                 )
             }
             None => PixelCounts {
@@ -570,10 +590,16 @@ impl SetupState {
                 dt_s,
                 shape.triangle_areas_m2[triangle],
             );
-            self.thickness_m[id as usize] += increment;
+            self.thickness_m.add(id as usize, increment);
             self.shape_sums_m[shape_index][triangle] += increment;
+            if let Some(quarters) = &mut self.quarter_sums_m {
+                quarters[shape_index][scene.quarter_of(tablet)][triangle] += increment;
+            }
             let volume = weight * pixel_volume_m3;
             self.tablet_volume_m3[tablet] += volume;
+            if shape.is_cap[triangle] {
+                self.tablet_cap_volume_m3[tablet] += volume;
+            }
             self.deposited_m3 += volume;
             if shape_index == main {
                 if shape.is_cap[triangle] {
@@ -722,11 +748,16 @@ impl SetupState {
         }
     }
 
+    /// Eq. 9 over one tablet's triangles (`NaN` without the per-tablet map).
     fn tablet_rsd(&self, scene: &Scene, tablet: usize) -> f64 {
         let model = scene.shape_of(tablet);
         let first = scene.global_id(tablet, 0) as usize;
-        let thickness = &self.thickness_m[first..first + model.triangle_count()];
-        analysis::relative_standard_deviation(thickness, &model.triangle_areas_m2)
+        match self.thickness_m.range(first, model.triangle_count()) {
+            Some(thickness) => {
+                analysis::relative_standard_deviation(&thickness, &model.triangle_areas_m2)
+            }
+            None => f64::NAN,
+        }
     }
 
     fn nozzle_clearance(&self) -> NozzleClearance {
@@ -786,11 +817,15 @@ impl SetupState {
         let mut counts = [0usize; 4];
         for (k, tablet) in Self::tablets_of(scene, shape).enumerate() {
             let first = scene.global_id(tablet, 0) as usize;
-            let thickness = &self.thickness_m[first..first + triangles];
-            for (sum, h) in quarters[k % 4].iter_mut().zip(thickness) {
-                *sum += h;
+            if let Some(thickness) = self.thickness_m.range(first, triangles) {
+                for (sum, h) in quarters[k % 4].iter_mut().zip(&thickness) {
+                    *sum += h;
+                }
             }
             counts[k % 4] += 1;
+        }
+        if let Some(sums) = &self.quarter_sums_m {
+            quarters = sums[shape].to_vec();
         }
         let half = |a: usize, b: usize| -> Vec<f64> {
             let sums: Vec<f64> = (0..triangles)
@@ -869,6 +904,7 @@ impl SetupState {
                 .map(|t| TabletCoating {
                     shape: scene.tablet_shapes[t],
                     volume_m3: self.tablet_volume_m3[t],
+                    cap_volume_m3: self.tablet_cap_volume_m3[t],
                     intra_rsd: self.tablet_rsd(scene, t),
                     visits: self.visits.visits(t),
                     time_in_zone_s: self.visits.frames_in_zone(t) as f64 * dt,

@@ -224,30 +224,22 @@ fn sphere_bounds(
     Some((rect, nearest))
 }
 
-/// Counts the zone's pixels per triangle ID, reusing `scratch` (one counter
-/// per global ID, left all zero on return), and with `weights` (one per
-/// pixel, row by row: a spray pattern, see
-/// [`ZoneGrid::gaussian_weights`]) sums their weights too, in
-/// `weight_scratch` (left all zero likewise).
+/// Counts the zone's pixels per triangle ID and, with `weights` (one per
+/// pixel, row by row: a spray pattern, see [`ZoneGrid::gaussian_weights`]),
+/// sums their weights too. `scratch` is reused for the (ID, pixel) pairs of
+/// the zone's covered pixels, sorted by ID with a stable sort, so that each
+/// ID's weights are summed in raster order; the memory is the zone's, not
+/// one counter per triangle of the scene (2e9 at a production pan's 1e6
+/// tablets).
 pub fn count_zone_pixels(
     buffer: &IdBuffer,
     grid: &ZoneGrid,
-    scratch: &mut Vec<u32>,
-    total_ids: usize,
-    weights: Option<(&[f64], &mut Vec<f64>)>,
+    scratch: &mut Vec<(u32, u32)>,
+    weights: Option<&[f64]>,
 ) -> PixelCounts {
-    scratch.resize(total_ids, 0);
-    let mut touched = Vec::new();
+    scratch.clear();
     let (mut missed, mut behind_nozzle_plane) = (0u64, 0u64);
     let mut missed_weight = 0.0;
-    let (pattern, weight_sums) = match weights {
-        Some((pattern, sums)) => {
-            sums.resize(total_ids, 0.0);
-            (Some(pattern), Some(sums))
-        }
-        None => (None, None),
-    };
-    let mut weight_sums = weight_sums;
     for row in 0..grid.height {
         let (first, end) = grid.row_span(row);
         let row_start = row as usize * buffer.width as usize;
@@ -255,30 +247,24 @@ pub fn count_zone_pixels(
             let pixel = row_start + column as usize;
             behind_nozzle_plane += buffer.clipped[pixel] as u64;
             let id = buffer.id_at(column, row);
-            let weight = pattern.map(|p| p[pixel]);
             if id == NO_ID {
                 missed += 1;
-                missed_weight += weight.unwrap_or(0.0);
+                missed_weight += weights.map_or(0.0, |p| p[pixel]);
                 continue;
             }
-            let counter = &mut scratch[id as usize];
-            if *counter == 0 {
-                touched.push(id);
-            }
-            *counter += 1;
-            if let (Some(w), Some(sums)) = (weight, weight_sums.as_deref_mut()) {
-                sums[id as usize] += w;
-            }
+            scratch.push((id, pixel as u32));
         }
     }
-    touched.sort_unstable();
-    let mut per_triangle = Vec::with_capacity(touched.len());
-    let mut per_triangle_weight = Vec::with_capacity(touched.len());
-    for id in touched {
-        let count = std::mem::take(&mut scratch[id as usize]);
-        per_triangle.push((id, count));
-        per_triangle_weight.push(match weight_sums.as_deref_mut() {
-            Some(sums) => std::mem::take(&mut sums[id as usize]),
+    scratch.sort_by_key(|&(id, _)| id);
+    let mut per_triangle = Vec::new();
+    let mut per_triangle_weight = Vec::new();
+    for run in scratch.chunk_by(|a, b| a.0 == b.0) {
+        let count = run.len() as u32;
+        per_triangle.push((run[0].0, count));
+        per_triangle_weight.push(match weights {
+            Some(pattern) => run
+                .iter()
+                .fold(0.0, |sum, &(_, pixel)| sum + pattern[pixel as usize]),
             None => count as f64,
         });
     }
@@ -286,7 +272,7 @@ pub fn count_zone_pixels(
         per_triangle,
         per_triangle_weight,
         missed,
-        missed_weight: if pattern.is_some() {
+        missed_weight: if weights.is_some() {
             missed_weight
         } else {
             missed as f64

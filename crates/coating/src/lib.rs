@@ -17,7 +17,7 @@
 //! let shape = ShapeModel::new("flat", tablet.mesh).unwrap();
 //! let scene = Scene::new(vec![shape], vec![0]).unwrap();
 //! let setup = SpraySetup { pixels_across: 200, ..SpraySetup::at_angle(90.0) };
-//! let options = CoatingOptions { frame_interval_s: 0.05, pan: None };
+//! let options = CoatingOptions { frame_interval_s: 0.05, pan: None, tablet_maps: Default::default() };
 //! let mut coater = Coater::new(scene, vec![setup], options).unwrap();
 //! // The tablet lies flat 20 mm below the nozzle; the spray points straight down.
 //! coater.add_frame(0.0, &[Pose::at(DVec3::new(0.0, -0.02, 0.0))]).unwrap();
@@ -46,6 +46,7 @@ pub mod results;
 pub mod rng;
 pub mod scene;
 pub mod setup;
+pub mod tablet_maps;
 pub mod view;
 pub mod zone;
 
@@ -59,5 +60,6 @@ pub use results::{
 };
 pub use scene::Scene;
 pub use setup::{RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, ZoneAxis};
+pub use tablet_maps::TabletMaps;
 pub use view::View;
 pub use zone::ZoneGrid;

@@ -145,7 +145,11 @@ pub struct TabletCoating {
     pub shape: u32,
     /// Coating volume, m^3.
     pub volume_m3: f64,
-    /// Intra-tablet RSD over its triangles (Eq. 9); `NaN` if uncoated.
+    /// The part of it on the cap, m^3 (the band's is the rest).
+    #[serde(default)]
+    pub cap_volume_m3: f64,
+    /// Intra-tablet RSD over its triangles (Eq. 9); `NaN` if uncoated or
+    /// when the per-tablet maps are not kept.
     pub intra_rsd: f64,
     /// Visits to the zone (runs of consecutive frames with pixels).
     pub visits: u32,

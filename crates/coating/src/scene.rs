@@ -15,6 +15,8 @@ pub struct Scene {
     pub tablet_shapes: Vec<u32>,
     /// ID of the first triangle of each tablet, and the total at the end.
     id_offsets: Vec<u32>,
+    /// Each tablet's place among its shape's tablets, mod 4.
+    quarters: Vec<u8>,
 }
 
 impl Scene {
@@ -44,11 +46,26 @@ impl Scene {
             }
         }
         id_offsets.push(total as u32);
+        let mut seen = vec![0usize; shapes.len()];
+        let quarters = (tablet_shapes.iter())
+            .map(|&shape| {
+                let place = seen[shape as usize];
+                seen[shape as usize] += 1;
+                (place % 4) as u8
+            })
+            .collect();
         Ok(Scene {
             shapes,
             tablet_shapes,
             id_offsets,
+            quarters,
         })
+    }
+
+    /// The quarter (0 to 3) a tablet falls in: its place among the tablets
+    /// of its shape, mod 4 (the halves of the average tablet's Eq. 9 split).
+    pub fn quarter_of(&self, tablet: usize) -> usize {
+        usize::from(self.quarters[tablet])
     }
 
     /// Number of tablets.

@@ -111,7 +111,7 @@ fn sphere_after_one_trial() {
         .expect("frame");
     let unit = setup.volume_rate_per_pixel_m3_s * DT / coater.grid(0).pixel_area_m2();
     let shape = coater.scene().shape_of(0);
-    let thickness = coater.thickness(0);
+    let thickness = coater.thickness(0).expect("maps kept");
     let spray = setup.geometry().direction;
     let mut worst = 0.0f64;
     for (j, &h) in thickness.iter().enumerate() {
@@ -123,7 +123,7 @@ fn sphere_after_one_trial() {
         }
     }
     assert!(worst < 0.03, "thickness off cos by {worst}");
-    let rsd = relative_standard_deviation(thickness, &shape.triangle_areas_m2);
+    let rsd = relative_standard_deviation(&thickness, &shape.triangle_areas_m2);
     let expected = (5.0f64 / 3.0).sqrt();
     assert!(
         (rsd / expected - 1.0).abs() < 0.01,

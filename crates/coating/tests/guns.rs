@@ -50,7 +50,11 @@ fn two_guns_whose_zones_do_not_overlap_give_the_sum_of_each_alone() {
     };
     let pair = sprayed(vec![two], &beds);
     let alone = sprayed(vec![downwards(-30.0), downwards(30.0)], &beds);
-    let (both, low, high) = (pair.thickness(0), alone.thickness(0), alone.thickness(1));
+    let (both, low, high) = (
+        pair.thickness(0).expect("maps kept"),
+        alone.thickness(0).expect("maps kept"),
+        alone.thickness(1).expect("maps kept"),
+    );
     let largest = both.iter().copied().fold(0.0, f64::max);
     assert!(largest > 0.0);
     let mut coated_by_each = [0, 0];
@@ -100,7 +104,11 @@ fn overlapping_guns_add_up_where_their_zones_meet() {
         ..downwards(0.0)
     };
     let pair = sprayed(vec![two, downwards(-10.0), downwards(10.0)], &beds);
-    let (both, low, high) = (pair.thickness(0), pair.thickness(1), pair.thickness(2));
+    let (both, low, high) = (
+        pair.thickness(0).expect("maps kept"),
+        pair.thickness(1).expect("maps kept"),
+        pair.thickness(2).expect("maps kept"),
+    );
     let overlap = (0..both.len())
         .filter(|&id| low[id] > 0.0 && high[id] > 0.0)
         .count();
@@ -284,7 +292,10 @@ fn a_measured_pattern_weights_the_zone_as_its_grid_says() {
         &beds,
     );
     // An even grid is the uniform gun, to the last bit.
-    assert_eq!(coater.thickness(0), coater.thickness(2));
+    assert_eq!(
+        coater.thickness(0).expect("maps kept"),
+        coater.thickness(2).expect("maps kept")
+    );
     let results = coater.results();
     let s = &results.setups[1];
     assert!(

@@ -102,6 +102,7 @@ fn coat(positions: &[DVec3], tilt_rad: f64) -> CoatingResults {
     let options = CoatingOptions {
         frame_interval_s: 0.05,
         pan: None,
+        tablet_maps: Default::default(),
     };
     let mut coater = Coater::new(scene, vec![setup], options).expect("coater");
     for frame in 0..6 {

@@ -58,7 +58,7 @@ fn a_half_hidden_tablet_gets_only_its_uncovered_part() {
     );
     let scene = coater.scene();
     let shape = scene.shape_of(1);
-    let thickness = coater.thickness(0);
+    let thickness = coater.thickness(0).expect("maps kept");
     let first = scene.global_id(1, 0) as usize;
     let margin = 0.1e-3;
     let mut hidden = 0;

@@ -156,6 +156,7 @@ fn a_coater_needs_setups_and_a_frame_interval() {
     let options = CoatingOptions {
         frame_interval_s: 0.05,
         pan: Some(PAN),
+        tablet_maps: Default::default(),
     };
     assert!(matches!(
         Coater::new(scene(), vec![], options),

@@ -42,6 +42,23 @@ impl Default for TabletsConfig {
     }
 }
 
+/// The coating stage's settings (`[coating]`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CoatingConfig {
+    /// Each tablet's per-triangle thickness: `auto` (f64 while it takes at
+    /// most 1 GiB, else none), `f64`, `f32` or `off` (the per-tablet RSDs
+    /// are then not computed and the bed pictures not drawn;
+    /// `pancoat_coating::tablet_maps`).
+    pub tablet_maps: pancoat_coating::TabletMaps,
+}
+
+impl CoatingConfig {
+    fn is_default(&self) -> bool {
+        *self == CoatingConfig::default()
+    }
+}
+
 /// The grid of a design study (`[design]` in a config; every key has a
 /// default, the default grid).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -104,6 +121,11 @@ pub struct StudyConfig {
     /// Spray set-ups (`[[spray]]`, keys as `pancoat_coating::SpraySetup`);
     /// none given means the study's two: 30 and 60 degrees.
     pub spray: Vec<SpraySetup>,
+    /// How the coating keeps each tablet's per-triangle thickness (left
+    /// out of a written config at its default, so the hash of a config
+    /// without it is what it was).
+    #[serde(skip_serializing_if = "CoatingConfig::is_default")]
+    pub coating: CoatingConfig,
     /// The grid of `pancoat design` (left out of a written config when
     /// not given, so the hash of a config without it is what it was).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -127,6 +149,7 @@ impl Default for StudyConfig {
             materials: MaterialsConfig::default(),
             dem: DemConfig::default(),
             spray: Vec::new(),
+            coating: CoatingConfig::default(),
             design: None,
         }
     }

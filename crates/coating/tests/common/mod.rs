@@ -3,7 +3,7 @@
 
 use glam::{DQuat, DVec3};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup};
+use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup, TabletMaps};
 use pancoat_geometry::{builtin_tablet, Pose, TabletShape};
 
 /// Frame interval used throughout, s.
@@ -31,6 +31,17 @@ pub fn flat_dimensions() -> (f64, f64) {
 
 /// A coater for `tablets` tablets of one shape.
 pub fn coater(shape: ShapeModel, tablets: usize, setups: Vec<SpraySetup>) -> Coater {
+    coater_keeping(shape, tablets, setups, TabletMaps::Auto)
+}
+
+/// A coater for `tablets` tablets of one shape, keeping the per-tablet
+/// maps as `tablet_maps` says.
+pub fn coater_keeping(
+    shape: ShapeModel,
+    tablets: usize,
+    setups: Vec<SpraySetup>,
+    tablet_maps: TabletMaps,
+) -> Coater {
     let scene = Scene::new(vec![shape], vec![0; tablets]).expect("scene");
     Coater::new(
         scene,
@@ -38,6 +49,7 @@ pub fn coater(shape: ShapeModel, tablets: usize, setups: Vec<SpraySetup>) -> Coa
         CoatingOptions {
             frame_interval_s: DT,
             pan: None,
+            tablet_maps,
         },
     )
     .expect("coater")
@@ -96,7 +108,10 @@ pub fn cap_band_volumes(coater: &Coater, setup: usize, tablet: usize) -> (f64, f
     let scene = coater.scene();
     let shape = scene.shape_of(tablet);
     let first = scene.global_id(tablet, 0) as usize;
-    let thickness = &coater.thickness(setup)[first..first + shape.triangle_count()];
+    let map = coater
+        .thickness(setup)
+        .expect("the tests keep the per-tablet maps");
+    let thickness = &map[first..first + shape.triangle_count()];
     let mut volumes = (0.0, 0.0);
     for (j, h) in thickness.iter().enumerate() {
         let volume = h * shape.triangle_areas_m2[j];

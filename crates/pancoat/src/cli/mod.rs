@@ -15,6 +15,13 @@ pub fn preset_parser() -> impl TypedValueParser<Value = Preset> {
         .try_map(|name| Preset::from_name(&name).ok_or("not a preset"))
 }
 
+/// `--tablet-maps auto|f64|f32|off`, typed.
+pub fn tablet_maps_parser() -> impl TypedValueParser<Value = pancoat_coating::TabletMaps> {
+    use pancoat_coating::TabletMaps;
+    PossibleValuesParser::new(["auto", "f64", "f32", "off"])
+        .try_map(|name| TabletMaps::from_name(&name).ok_or("not a tablet map choice"))
+}
+
 /// `--side rising|falling`, typed.
 pub fn side_parser() -> impl TypedValueParser<Value = SpraySide> {
     PossibleValuesParser::new(SpraySide::ALL.map(SpraySide::name))

@@ -18,7 +18,9 @@ use pancoat_trajectory::parse_numbers;
 
 use crate::cli::import::ImportArgs;
 use crate::cli::side_parser;
+use crate::cli::tablet_maps_parser;
 use crate::cli::terminal::Terminal;
+use pancoat_coating::TabletMaps;
 
 /// Arguments of `pancoat coat`.
 #[derive(Debug, Args)]
@@ -65,6 +67,11 @@ pub struct CoatArgs {
     /// Override the trajectory's frame interval (the Delta t of Eq. 18), s.
     #[arg(long, value_name = "SECONDS")]
     frame_interval: Option<f64>,
+    /// How each tablet's per-triangle thickness is kept: `auto` (f64 up to
+    /// 1 GiB, else none), `f64`, `f32`, `off` (per-tablet RSDs not computed;
+    /// for 1e5-1e6 tablets).
+    #[arg(long, default_value = "auto", value_parser = tablet_maps_parser())]
+    tablet_maps: TabletMaps,
     /// Write the ID image of this frame (0-based) for every set-up as PNG,
     /// in the study's colour code (Fig. 3).
     #[arg(long, value_name = "FRAME")]
@@ -96,6 +103,7 @@ pub fn run(args: CoatArgs) -> anyhow::Result<()> {
         &args.trajectory,
         setups,
         args.frame_interval,
+        args.tablet_maps,
         &mut progress,
         |index, frame, coater| {
             if args.png_frame == Some(index) {

@@ -11,6 +11,7 @@ use anyhow::{bail, Context};
 use pancoat_coating::id_png::write_id_png;
 use pancoat_coating::replicas::ReplicaStats;
 use pancoat_coating::results::{AverageTabletSpread, ShapeSummary, Uncertainty};
+use pancoat_coating::TabletMaps;
 use pancoat_coating::{
     Coater, CoatingOptions, CoatingResults, NozzleClearance, Scene, SetupResult, ShapeModel,
     SpraySetup,
@@ -119,7 +120,8 @@ pub fn scene_of(header: &TrajectoryHeader) -> anyhow::Result<Scene> {
 
 /// Sprays every frame of `source` (named `trajectory` in errors) with
 /// `setups`, one pass for all of them; `frame_interval_s` overrides the
-/// trajectory's Delta t of Eq. 18. Reports a `coating` stage to `progress`;
+/// trajectory's Delta t of Eq. 18; `tablet_maps` says how each tablet's
+/// per-triangle thickness is kept. Reports a `coating` stage to `progress`;
 /// `after_frame(index, frame, coater)` runs after each frame is sprayed
 /// (snapshots, pictures).
 pub fn coat_frames(
@@ -127,6 +129,7 @@ pub fn coat_frames(
     trajectory: &Path,
     setups: Vec<SpraySetup>,
     frame_interval_s: Option<f64>,
+    tablet_maps: TabletMaps,
     progress: &mut dyn Progress,
     mut after_frame: impl FnMut(usize, &Frame, &Coater) -> anyhow::Result<()>,
 ) -> anyhow::Result<Coater> {
@@ -134,6 +137,7 @@ pub fn coat_frames(
     let options = CoatingOptions {
         frame_interval_s: frame_interval_s.unwrap_or(header.frame_interval_s),
         pan: header.pan,
+        tablet_maps,
     };
     let mut coater = Coater::new(scene_of(&header)?, setups, options)?;
     let count = source.frame_count();
@@ -434,13 +438,20 @@ fn average_tablet_csv(result: &SetupResult) -> String {
 }
 
 fn tablets_csv(result: &SetupResult) -> String {
-    let mut text =
-        String::from("tablet,shape,volume_m3,intra_rsd,visits,time_in_zone_s,time_per_visit_s\n");
+    let mut text = String::from(
+        "tablet,shape,volume_m3,intra_rsd,visits,time_in_zone_s,time_per_visit_s,cap_volume_m3\n",
+    );
     for (i, t) in result.tablets.iter().enumerate() {
         let _ = writeln!(
             text,
-            "{i},{},{:e},{},{},{},{}",
-            t.shape, t.volume_m3, t.intra_rsd, t.visits, t.time_in_zone_s, t.time_per_visit_s
+            "{i},{},{:e},{},{},{},{},{:e}",
+            t.shape,
+            t.volume_m3,
+            t.intra_rsd,
+            t.visits,
+            t.time_in_zone_s,
+            t.time_per_visit_s,
+            t.cap_volume_m3
         );
     }
     text

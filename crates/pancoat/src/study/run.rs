@@ -158,7 +158,8 @@ pub(crate) fn continue_run(
     checkpoints.save(Stage::Coating, None)?;
     let trajectory = out.join("trajectory.pctraj");
     let t = Instant::now();
-    let coated = coat(&trajectory, study.spray_setups(), progress)?;
+    let tablet_maps = study.config().coating.tablet_maps;
+    let coated = coat(&trajectory, study.spray_setups(), tablet_maps, progress)?;
     let wall_s = t.elapsed().as_secs_f64();
     checkpoints
         .stage_wall_s
@@ -318,6 +319,7 @@ fn snapshot_frames(count: usize) -> Vec<usize> {
 fn coat(
     trajectory: &Path,
     setups: &[SpraySetup],
+    tablet_maps: pancoat_coating::TabletMaps,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<Coated> {
     let mut source = FrameSource::native(trajectory)?;
@@ -332,11 +334,14 @@ fn coat(
         trajectory,
         all,
         None,
+        tablet_maps,
         progress,
         |index, frame, coater| {
-            if pictured.contains(&index) {
+            // The bed pictures colour each tablet's triangles: without the
+            // per-tablet maps there is nothing to draw.
+            if pictured.contains(&index) && coater.keeps_tablet_maps() {
                 let thickness_m = (0..main_count)
-                    .map(|k| coater.thickness(k).to_vec())
+                    .filter_map(|k| coater.thickness(k))
                     .collect();
                 snapshots.push(BedSnapshot {
                     time_s: frame.time_s,

@@ -201,7 +201,15 @@ pub fn sweep(
             ..options.template.clone()
         })
         .collect();
-    let coater = coat_frames(source, trajectory, setups, None, progress, |_, _, _| Ok(()))?;
+    let coater = coat_frames(
+        source,
+        trajectory,
+        setups,
+        None,
+        pancoat_coating::TabletMaps::Auto,
+        progress,
+        |_, _, _| Ok(()),
+    )?;
     let count = coater.frames();
     let results = coater.results();
     let points: Vec<SweepPoint> = results
