@@ -187,24 +187,46 @@ fn lammps_lattice_start_is_inside_the_drum_without_overlaps() {
             );
         }
     }
-    // The inertia turns with the spheres: each disc lies flat (its spheres
-    // spread least in y), so its largest moment, about the disc's axis, is
-    // I_yy, and the tensor is diagonal.
+    // The inertia turns with the spheres: the disc's axis, the direction
+    // in which its spheres spread least, is the tensor's axis of largest
+    // moment. And the axes point every way, as in a poured bed: the mean
+    // |cos| of their angle to the vertical is 1/2 for uniform directions
+    // (1 for tablets stacked flat).
+    let axial = 0.5 * DENSITY * std::f64::consts::PI * RADIUS_M.powi(4) * THICKNESS_M;
+    let mut mean_cos = 0.0;
     for (index, body) in bodies.iter().enumerate() {
         let own: Vec<DVec3> = (atoms.iter())
             .filter(|(mol, _, _)| *mol == index + 1)
             .map(|(_, c, _)| *c - body.centre)
             .collect();
-        let spread = |f: fn(&DVec3) -> f64| own.iter().map(|c| f(c).abs()).fold(0.0, f64::max);
+        let axis = least_spread_direction(&own);
+        let turned = body.inertia * axis;
         assert!(
-            spread(|c| c.y) < 0.5 * spread(|c| c.x).max(spread(|c| c.z)),
-            "body {index} not flat"
+            (turned - axis * axial).length() < 0.02 * axial,
+            "body {index}: I a = {turned} for the disc axis {axis}"
         );
-        let i = body.inertia;
-        let largest = i.x_axis.x.max(i.z_axis.z);
-        assert!(i.y_axis.y > 1.5 * largest, "body {index}: {i}");
-        assert!(i.y_axis.x.abs() + i.z_axis.x.abs() + i.z_axis.y.abs() < 1e-6 * i.y_axis.y);
+        mean_cos += axis.y.abs() / bodies.len() as f64;
     }
+    assert!(
+        (mean_cos - 0.5).abs() < 0.08,
+        "mean |cos| {mean_cos}: not turned at random"
+    );
+    let script = std::fs::read_to_string(dir.join("in.pancoat")).expect("deck test");
+    assert!(script.contains("tablets turned at random"));
+}
+
+/// The unit eigenvector of the smallest eigenvalue of the points' second
+/// moment (power iteration on trace - C).
+fn least_spread_direction(points: &[DVec3]) -> DVec3 {
+    let c = points.iter().fold(DMat3::ZERO, |m, p| {
+        m + DMat3::from_cols(*p * p.x, *p * p.y, *p * p.z)
+    });
+    let shifted = DMat3::from_diagonal(DVec3::splat(c.x_axis.x + c.y_axis.y + c.z_axis.z)) - c;
+    let mut v = DVec3::new(0.3, 0.5, 0.7).normalize();
+    for _ in 0..500 {
+        v = (shifted * v).normalize();
+    }
+    v
 }
 
 /// A dump of the lattice start written as LAMMPS writes one (`id type mol
@@ -257,7 +279,9 @@ fn liggghts_deck_of_a_baffled_pan_and_lammps_refusal() {
     config.pan.baffles = 4;
     let study = Study::try_from(config).expect("deck test");
     let dir = tempdir("liggghts-baffled");
-    let case = write_deck(&study, Engine::Liggghts, &dir).expect("deck test");
+    let case = write_deck(&study, Engine::Liggghts, &dir)
+        .expect("deck test")
+        .case;
     // The free cylinder stops at the baffles' tips (8 mm from the wall).
     let tip = 0.0358 - 8e-3;
     assert!(

@@ -79,7 +79,11 @@ impl DeckArgs {
 /// Writes the deck of `args` for `engine` and says how to run it.
 pub fn export_deck(args: &DeckArgs, engine: Engine) -> anyhow::Result<()> {
     let study = Study::load(args.config.as_deref(), &args.overrides())?;
-    let case = write_deck(&study, engine, &args.out)?;
+    let deck = write_deck(&study, engine, &args.out)?;
+    for warning in &deck.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let case = &deck.case;
     eprintln!(
         "wrote a {} deck of {} {} tablets to {}: run `{}/run.sh [RANKS]`, then `pancoat run {}/pancoat.toml --trajectory {}/{DUMP_FILE} --import-config {}/{IMPORT_FILE} --out RESULTS`",
         engine.name(),

@@ -166,7 +166,9 @@ fn run_elsewhere(
         (None, None) => bail!("give --trajectory FILE or --engine lammps|liggghts"),
         (None, Some(engine)) => {
             let deck = args.out.join("deck");
-            write_deck(study, engine, &deck)?;
+            for warning in write_deck(study, engine, &deck)?.warnings {
+                eprintln!("warning: {warning}");
+            }
             eprintln!(
                 "running the {} deck in {} on {} rank(s)",
                 engine.name(),

@@ -3,8 +3,8 @@
 //! `atom_style sphere` with molecule ids (`fix property/atom mol`), `pair
 //! granular hertz/material` with `tangential mindlin` and `damping tsuji`,
 //! and the exact drum as a rotating `region cylinder` under `fix
-//! wall/gran/region`. Tablets start on a lattice (see
-//! [`super::lattice_start`]) and fall.
+//! wall/gran/region`. Tablets start on a lattice, turned at random (see
+//! [`super::lattice_start`]), and fall.
 //!
 //! LIGGGHTS' law in LAMMPS terms (docs/dem.md): LIGGGHTS damps the normal
 //! contact with `2 sqrt(5/6) |beta| sqrt(S_n m*)`, `S_n = 2 E* a`;
@@ -24,7 +24,7 @@ use std::path::Path;
 use anyhow::bail;
 use pancoat_dem::Material;
 
-use super::{lattice_start, world_inertia, write_text, DeckCase, INPUT_FILE};
+use super::{lattice_start, world_inertia, write_text, DeckCase, StartOrder, INPUT_FILE};
 
 /// The atoms and molecules of the lattice start.
 pub const DATA_FILE: &str = "tablets.data";
@@ -88,8 +88,8 @@ pub fn wall_modulus(tablet: &Material, pan: &Material) -> f64 {
 }
 
 /// Writes the LAMMPS files of `case` into `out`; refuses pans LAMMPS'
-/// region walls cannot express.
-pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<()> {
+/// region walls cannot express. Returns what the user should know.
+pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<Vec<String>> {
     if !case.exact_walls {
         let key = if case.pan_from_file {
             "pan.mesh_file"
@@ -104,10 +104,17 @@ pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<()> {
             "`{key}`: LAMMPS' deck takes the exact drum only (a rotating `region cylinder`); LAMMPS 29 Sep 2021 has no mesh walls. Use `pancoat export liggghts` (mesh walls), or the exact drum (`pan.walls = \"exact\"`, no baffles, flat ends)"
         );
     }
-    let poses = lattice_start(case)?;
+    let (poses, order) = lattice_start(case)?;
     write_text(out, DATA_FILE, &data_file(case, &poses))?;
     write_text(out, RIGID_FILE, &rigid_file(case, &poses))?;
-    write_text(out, INPUT_FILE, &input_script(case))
+    write_text(out, INPUT_FILE, &input_script(case, order))?;
+    Ok(match order {
+        StartOrder::Random => Vec::new(),
+        StartOrder::Stacked => vec![format!(
+            "the pan holds {} tablets turned at random only as a loose lattice of bounding spheres, which does not fit: they start stacked (thinnest axis vertical) and the bed is ordered, caps up, until the pan has mixed it; coat from a later time, or export a longer pan",
+            case.tablet_count
+        )],
+    })
 }
 
 fn data_file(case: &DeckCase, poses: &[super::StartPose]) -> String {
@@ -184,8 +191,8 @@ fn rigid_file(case: &DeckCase, poses: &[super::StartPose]) -> String {
     s
 }
 
-/// The input script.
-pub fn input_script(case: &DeckCase) -> String {
+/// The input script (`order`: how the lattice start's tablets are turned).
+pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
     let tablet = &case.tablet_material;
     let pan = &case.pan_material;
     let (tt, tp) = (&case.tablet_tablet, &case.tablet_pan);
@@ -227,7 +234,7 @@ pub fn input_script(case: &DeckCase) -> String {
          group no_atoms empty\n\
          fix gravity no_atoms gravity 9.81 vector 0 -1 0\n\
          fix bodies all rigid/small molecule infile {RIGID_FILE} gravity gravity\n\
-         # the exact drum, at rest while the lattice falls and settles\n\
+         # the exact drum, at rest while the lattice start ({start}) falls and settles\n\
          region drum cylinder z 0.0 0.0 {radius:.9e} {lo:.9e} {hi:.9e} side in units box\n\
          fix walls all wall/gran/region {wall} region drum\n\
          compute nc all contact/atom\n\
@@ -270,6 +277,10 @@ pub fn input_script(case: &DeckCase) -> String {
         sign = if case.speed_rpm < 0.0 { "-" } else { "" },
         period = case.period_s().abs(),
         rotation = case.rotation_steps,
+        start = match order {
+            StartOrder::Random => "tablets turned at random",
+            StartOrder::Stacked => "tablets stacked, thinnest axis vertical",
+        },
     );
     s
 }

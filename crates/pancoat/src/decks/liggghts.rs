@@ -24,8 +24,9 @@ pub const PAN_FILE: &str = "pan.stl";
 /// The README's lines on the engine's own files.
 pub const FILES_NOTE: &str = "- `tablet.multisphere`: the clump in its principal frame (centre of mass at the origin), metres.\n- `pan.stl`: the pan's walls (metres), turned by `fix move/mesh`.\n";
 
-/// Writes the LIGGGHTS files of `case` into `out`.
-pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<()> {
+/// Writes the LIGGGHTS files of `case` into `out`; returns what the user
+/// should know (nothing yet).
+pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<Vec<String>> {
     if case.tangential_cap != TangentialCap::Spring {
         bail!(
             "`dem.tangential_cap` = \"total\": LIGGGHTS 3.8's `tangential history` caps the spring alone; export with `tangential_cap = \"spring\"` (the default) or use `pancoat export lammps`"
@@ -42,7 +43,8 @@ pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<()> {
     let pan_path = out.join(PAN_FILE);
     write_pan_stl(&case.pan_mesh, &pan_path, 1.0)
         .with_context(|| format!("cannot write {}", pan_path.display()))?;
-    write_text(out, INPUT_FILE, &input_script(case))
+    write_text(out, INPUT_FILE, &input_script(case))?;
+    Ok(Vec::new())
 }
 
 /// The input script.

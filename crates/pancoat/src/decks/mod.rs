@@ -361,15 +361,101 @@ pub struct StartPose {
     pub orientation: DQuat,
 }
 
-/// `count` tablets on a lattice of their boxes inside the free cylinder
-/// of the pan, the lowest sites first: every tablet's principal axes along
-/// the world's, its thinnest one vertical (as coins are stacked), each
-/// turned by a seeded random half-turn about one of its axes (which keeps
-/// its box). The start of a deck whose engine cannot pour clumps (LAMMPS);
-/// the bed mixes as it falls, settles and turns.
-pub fn lattice_start(case: &DeckCase) -> anyhow::Result<Vec<StartPose>> {
+/// How the tablets of a lattice start are turned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StartOrder {
+    /// Uniformly random orientations, on a face-centred cubic lattice of
+    /// bounding spheres (what a poured bed has; the default when it fits).
+    Random,
+    /// Principal axes along the world's, thinnest one vertical, on a lattice
+    /// of the tablets' boxes (twice as many fit): the bed starts ordered
+    /// and its caps face up until the pan has mixed it.
+    Stacked,
+}
+
+/// `count` tablets inside the free cylinder of the pan, the lowest sites
+/// first: turned uniformly at random (seeded) on a face-centred cubic
+/// lattice of bounding spheres when that holds them, else stacked
+/// ([`StartOrder::Stacked`]). The start of a deck whose engine cannot pour
+/// clumps (LAMMPS); the bed falls and settles from there.
+pub fn lattice_start(case: &DeckCase) -> anyhow::Result<(Vec<StartPose>, StartOrder)> {
+    let mut rng = SplitMix64::for_stream(case.seed, 0x6465_636b);
+    let sites = random_sites(case);
+    if sites.len() >= case.tablet_count {
+        let poses = (sites.into_iter().take(case.tablet_count))
+            .map(|centre| {
+                let (u1, u2, u3) = (rng.next_f64(), rng.next_f64(), rng.next_f64());
+                StartPose {
+                    centre,
+                    orientation: pancoat_geometry::uniform_rotation(u1, u2, u3),
+                }
+            })
+            .collect();
+        return Ok((poses, StartOrder::Random));
+    }
     let upright = thin_axis_vertical(&case.principal_spheres());
     let half = box_half_extents(&case.principal_spheres(), upright);
+    let sites = stacked_sites(case, half);
+    if sites.len() < case.tablet_count {
+        bail!(
+            "`tablets.count` = {}: the lattice start holds at most {} tablets in this pan (free radius {:.1} mm, length {:.1} mm); give fewer tablets or a larger pan",
+            case.tablet_count,
+            sites.len(),
+            case.free_radius_m * 1e3,
+            case.pan_length_m * 1e3
+        );
+    }
+    let half_turns = [
+        DQuat::IDENTITY,
+        DQuat::from_rotation_x(PI),
+        DQuat::from_rotation_y(PI),
+        DQuat::from_rotation_z(PI),
+    ];
+    let poses = (sites.into_iter().take(case.tablet_count))
+        .map(|centre| StartPose {
+            centre,
+            orientation: upright * half_turns[(rng.next_u64() % 4) as usize],
+        })
+        .collect();
+    Ok((poses, StartOrder::Stacked))
+}
+
+/// The sites of a face-centred cubic lattice of bounding spheres (4 %
+/// apart) whose spheres lie in the free cylinder, lowest first.
+fn random_sites(case: &DeckCase) -> Vec<DVec3> {
+    let bound = 1.02 * case.shape.bounding_radius_m;
+    let cell = 2.0 * bound * std::f64::consts::SQRT_2;
+    let rho_max = case.free_radius_m - bound;
+    let z_max = 0.5 * case.pan_length_m - bound;
+    let basis = [
+        DVec3::ZERO,
+        DVec3::new(0.5, 0.5, 0.0),
+        DVec3::new(0.5, 0.0, 0.5),
+        DVec3::new(0.0, 0.5, 0.5),
+    ];
+    let (n, m) = (
+        (rho_max / cell).ceil() as i64 + 1,
+        (z_max / cell).ceil() as i64 + 1,
+    );
+    let mut sites = Vec::new();
+    for i in -n..=n {
+        for j in -n..=n {
+            for k in -m..=m {
+                for b in basis {
+                    let p = (DVec3::new(i as f64, j as f64, k as f64) + b) * cell;
+                    if p.x.hypot(p.y) <= rho_max && p.z.abs() <= z_max {
+                        sites.push(p);
+                    }
+                }
+            }
+        }
+    }
+    lowest_first(sites)
+}
+
+/// The sites of a lattice of boxes of half extents `half` in the free
+/// cylinder, lowest first.
+fn stacked_sites(case: &DeckCase, half: DVec3) -> Vec<DVec3> {
     let gap = 0.04 * half.max_element() + 1e-4;
     let spacing = 2.0 * half + DVec3::splat(gap);
     let rho_max = case.free_radius_m - gap;
@@ -391,38 +477,16 @@ pub fn lattice_start(case: &DeckCase) -> anyhow::Result<Vec<StartPose>> {
             }
         }
     }
-    if sites.len() < case.tablet_count {
-        bail!(
-            "`tablets.count` = {}: the lattice start holds at most {} tablets in this pan (free radius {:.1} mm, length {:.1} mm); give fewer tablets or a larger pan",
-            case.tablet_count,
-            sites.len(),
-            case.free_radius_m * 1e3,
-            case.pan_length_m * 1e3
-        );
-    }
+    lowest_first(sites)
+}
+
+fn lowest_first(mut sites: Vec<DVec3>) -> Vec<DVec3> {
     sites.sort_by(|a, b| {
         (a.y, a.x.abs(), a.x, a.z)
             .partial_cmp(&(b.y, b.x.abs(), b.x, b.z))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    let half_turns = [
-        DQuat::IDENTITY,
-        DQuat::from_rotation_x(PI),
-        DQuat::from_rotation_y(PI),
-        DQuat::from_rotation_z(PI),
-    ];
-    let mut rng = SplitMix64::for_stream(case.seed, 0x6465_636b);
-    Ok(sites
-        .into_iter()
-        .take(case.tablet_count)
-        .map(|centre| {
-            let turn = half_turns[(rng.next_u64() % 4) as usize];
-            StartPose {
-                centre,
-                orientation: upright * turn,
-            }
-        })
-        .collect())
+    sites
 }
 
 /// The rotation (principal frame to world) that puts the clump's thinnest
@@ -466,14 +530,14 @@ pub fn prime_at_least(n: u64) -> u64 {
 /// Writes a deck of `study` for `engine` into `out` (created): the engine's
 /// files, `import.toml`, the clump template in the mesh frame, `run.sh` and
 /// `README.md`. Errors name the key an engine cannot express.
-pub fn write_deck(study: &Study, engine: Engine, out: &Path) -> anyhow::Result<DeckCase> {
+pub fn write_deck(study: &Study, engine: Engine, out: &Path) -> anyhow::Result<Deck> {
     let case = DeckCase::from_study(study)?;
     std::fs::create_dir_all(out.join("out"))
         .with_context(|| format!("cannot create the deck folder {}", out.display()))?;
-    match engine {
+    let warnings = match engine {
         Engine::Lammps => lammps::write(&case, out)?,
         Engine::Liggghts => liggghts::write(&case, out)?,
-    }
+    };
     let template = write_template(
         &case.mesh_frame_spheres(),
         &format!(
@@ -488,8 +552,17 @@ pub fn write_deck(study: &Study, engine: Engine, out: &Path) -> anyhow::Result<D
     write_text(out, "pancoat.toml", &config_text)?;
     write_text(out, "run.sh", &run_script(engine))?;
     set_executable(&out.join("run.sh"))?;
-    write_text(out, "README.md", &readme(&case, engine))?;
-    Ok(case)
+    write_text(out, "README.md", &readme(&case, engine, &warnings))?;
+    Ok(Deck { case, warnings })
+}
+
+/// A deck written by [`write_deck`].
+#[derive(Debug, Clone)]
+pub struct Deck {
+    /// What it holds.
+    pub case: DeckCase,
+    /// What the user should know before running it (also in its README).
+    pub warnings: Vec<String>,
 }
 
 /// Writes `text` to `folder/name` atomically.
@@ -539,8 +612,12 @@ fi
     )
 }
 
-fn readme(case: &DeckCase, engine: Engine) -> String {
+fn readme(case: &DeckCase, engine: Engine, warnings: &[String]) -> String {
     let name = engine.name();
+    let notes: String = warnings
+        .iter()
+        .map(|w| format!("\n**Note:** {w}.\n"))
+        .collect();
     let frames = case.rotation_steps / case.output_every_steps + 1;
     format!(
         r#"# A {name} deck of a pancoat study
@@ -550,7 +627,7 @@ Written by `pancoat export {name}` from `pancoat.toml` (config hash {hash}).
 shape's inertia), a pan of radius {radius:.1} mm and length {length:.1} mm at {rpm} rpm,
 time step {dt:e} s; fill, settle, then {duration} s of rotation with a dump every
 {every} steps ({frames} frames).
-
+{notes}
 ## Run it
 
 ```
