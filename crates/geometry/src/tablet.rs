@@ -221,12 +221,13 @@ const SPHERES_BICONVEX: usize = 19;
 const SPHERES_FLAT: usize = 13;
 /// Spheres of the elliptical tablet's default clump.
 const SPHERES_ELLIPSE: usize = 13;
-/// Spheres of the star tablet's default clump.
-const SPHERES_STAR: usize = 13;
+/// Spheres of the star tablet's default clump (13 fail against 30 on the
+/// ratio at 60 degrees with three seeds; docs/reproduction.md).
+const SPHERES_STAR: usize = 19;
 
 /// Spheres of a clump fitted to an imported tablet mesh when no count is
 /// given: the count at which the flat-faced and elliptical tablets converged
-/// (the biconvex needed 19, the star 13 as well; check another shape with
+/// (the biconvex and star tablets needed 19; check another shape with
 /// `validation/clump_convergence.sh`).
 pub const CONVERGED_CLUMP_SPHERES: usize = 13;
 
