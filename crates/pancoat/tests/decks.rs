@@ -229,30 +229,40 @@ fn least_spread_direction(points: &[DVec3]) -> DVec3 {
     v
 }
 
-/// A dump of the lattice start written as LAMMPS writes one (`id type mol
-/// x y z radius`) comes back through the deck's `import.toml` settings as
-/// tablets at the bodies' centres: the template, frame and order agree.
+/// The lattice start as a LAMMPS dump (`id type mol x y z radius`), the
+/// same snapshot at each of `steps`.
+fn dump_of_the_start(deck: &Path, steps: &[u64]) -> std::path::PathBuf {
+    let atoms = read_atoms(deck);
+    let mut dump = String::new();
+    for step in steps {
+        dump.push_str(&format!(
+            "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-0.05 0.05\n-0.05 0.05\n-0.12 0.12\nITEM: ATOMS id type mol x y z radius\n",
+            atoms.len()
+        ));
+        for (id, (mol, c, r)) in atoms.iter().enumerate() {
+            dump.push_str(&format!(
+                "{} 1 {mol} {:.12e} {:.12e} {:.12e} {r:e}\n",
+                id + 1,
+                c.x,
+                c.y,
+                c.z
+            ));
+        }
+    }
+    let path = deck.join(DUMP_FILE.trim_end_matches(".gz"));
+    std::fs::write(&path, dump).expect("deck test");
+    path
+}
+
+/// A dump of the lattice start written as LAMMPS writes one comes back
+/// through the deck's `import.toml` settings as tablets at the bodies'
+/// centres: the template, frame and order agree.
 #[test]
 fn a_dump_of_the_deck_imports_at_the_bodies_centres() {
     let dir = tempdir("lammps-import");
     write_deck(&flat_study(25), Engine::Lammps, &dir).expect("deck test");
-    let atoms = read_atoms(&dir);
     let bodies = read_rigid(&dir);
-    let mut dump = format!(
-        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS ff ff ff\n-0.05 0.05\n-0.05 0.05\n-0.12 0.12\nITEM: ATOMS id type mol x y z radius\n",
-        atoms.len()
-    );
-    for (id, (mol, c, r)) in atoms.iter().enumerate() {
-        dump.push_str(&format!(
-            "{} 1 {mol} {:.12e} {:.12e} {:.12e} {r:e}\n",
-            id + 1,
-            c.x,
-            c.y,
-            c.z
-        ));
-    }
-    let dump_path = dir.join(DUMP_FILE.trim_end_matches(".gz"));
-    std::fs::write(&dump_path, dump).expect("deck test");
+    let dump_path = dump_of_the_start(&dir, &[0]);
     let import = std::fs::read_to_string(dir.join(IMPORT_FILE)).expect("deck test");
     assert!(import.contains(&format!("template = \"{TEMPLATE_FILE}\"")));
     assert!(import.contains("shape = \"flat\"") && import.contains("gravity = \"-y\""));
@@ -269,6 +279,46 @@ fn a_dump_of_the_deck_imports_at_the_bodies_centres() {
     for (pose, body) in frames[0].poses.iter().zip(&bodies) {
         assert!(pose.position.distance(body.centre) < 1e-9);
     }
+}
+
+/// `pancoat run CONFIG --trajectory DUMP --import-config DECK/import.toml`
+/// coats and reports a dump made elsewhere and names where it came from.
+#[test]
+fn run_with_a_trajectory_coats_and_reports_a_dump() {
+    let dir = tempdir("run-trajectory");
+    let deck = dir.join("deck");
+    write_deck(&flat_study(400), Engine::Lammps, &deck).expect("deck test");
+    let dump = dump_of_the_start(&deck, &[0, 2000, 4000, 6000]);
+    let out = dir.join("results");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_pancoat"))
+        .arg("run")
+        .arg(deck.join("pancoat.toml"))
+        .arg("--trajectory")
+        .arg(&dump)
+        .arg("--import-config")
+        .arg(deck.join(IMPORT_FILE))
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .status()
+        .expect("pancoat runs");
+    assert!(status.success());
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("results.json")).expect("results.json"),
+    )
+    .expect("results.json parses");
+    let engine = results["provenance"]["dem_engine"]
+        .as_str()
+        .expect("dem_engine");
+    assert!(
+        engine.starts_with("imported from") && engine.ends_with("tablets.dump"),
+        "{engine}"
+    );
+    assert_eq!(results["coating"]["tablets"].as_u64(), Some(400));
+    assert_eq!(results["coating"]["frames"].as_u64(), Some(4));
+    let ratio = results["coating"]["setups"][0]["thickness_ratio"].as_f64();
+    assert!(ratio.is_some_and(f64::is_finite), "{ratio:?}");
+    assert!(out.join("report.html").exists() && out.join("coating.json").exists());
 }
 
 #[test]
