@@ -350,10 +350,49 @@ fn liggghts_deck_of_a_baffled_pan_and_lammps_refusal() {
     let stl = std::fs::read(dir.join("pan.stl")).expect("deck test");
     let triangles = u32::from_le_bytes(stl[80..84].try_into().expect("deck test")) as usize;
     assert_eq!(stl.len(), 84 + 50 * triangles);
-    let refused = write_deck(&study, Engine::Lammps, &tempdir("lammps-baffled"))
-        .expect_err("LAMMPS refuses a baffled pan");
+    // LAMMPS takes straight baffles as rotating blocks (each a wall of its
+    // own, side out), at their places round the axis, and refuses leaning
+    // ones by key.
+    let lammps = tempdir("lammps-baffled");
+    write_deck(&study, Engine::Lammps, &lammps).expect("straight baffles are blocks");
+    let script = std::fs::read_to_string(lammps.join("in.pancoat")).expect("deck test");
+    let blocks: Vec<&str> = script
+        .lines()
+        .filter(|l| l.starts_with("region baffle_turning_"))
+        .collect();
+    assert_eq!(blocks.len(), 4);
+    for (k, block) in blocks.iter().enumerate() {
+        let v = numbers(
+            &block[block.find("block").expect("a block") + 5..block.find("side").expect("side")],
+        );
+        assert!(
+            (v[0] - tip).abs() < 1e-9 && (v[3] - v[2] - 2e-3).abs() < 1e-9,
+            "{block}"
+        );
+        assert!(block.contains(&format!("rotate v_baffle_turning_{k} 0 0 0 0 0 1")));
+        let place = script
+            .lines()
+            .find(|l| l.starts_with(&format!("variable baffle_turning_{k} equal")))
+            .expect("the baffle's turn");
+        let value = place.split_whitespace().nth(3).expect("a value");
+        let offset: f64 = (value.split("2.0*PI").next().expect("its place"))
+            .trim_end_matches(['+', '-'])
+            .parse()
+            .expect("its place");
+        assert!(
+            (offset - std::f64::consts::FRAC_PI_2 * k as f64).abs() < 1e-9,
+            "{place}"
+        );
+    }
+    let mut leaning = StudyConfig::default();
+    leaning.tablets.count = 50;
+    leaning.pan.baffles = 4;
+    leaning.pan.baffle_angle_deg = 20.0;
+    let leaning = Study::try_from(leaning).expect("a leaning baffle is a valid pan");
+    let refused = write_deck(&leaning, Engine::Lammps, &tempdir("lammps-leaning"))
+        .expect_err("LAMMPS refuses leaning baffles");
     assert!(
-        format!("{refused:#}").contains("pan.baffles"),
+        format!("{refused:#}").contains("pan.baffle_angle_deg"),
         "{refused:#}"
     );
 }

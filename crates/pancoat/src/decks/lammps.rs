@@ -2,8 +2,8 @@
 //! the bodies' true mass, centre and inertia from an infile, spheres of
 //! `atom_style sphere` with molecule ids (`fix property/atom mol`), `pair
 //! granular hertz/material` with `tangential mindlin` and `damping tsuji`,
-//! and the exact drum as a rotating `region cylinder` under `fix
-//! wall/gran/region`. Tablets start on a lattice, turned at random (see
+//! and the exact drum as a rotating `region cylinder` (straight baffles as
+//! rotating `region block`s) under `fix wall/gran/region`. Tablets start on a lattice, turned at random (see
 //! [`super::lattice_start`]), and fall.
 //!
 //! LIGGGHTS' law in LAMMPS terms (docs/dem.md): LIGGGHTS damps the normal
@@ -90,20 +90,7 @@ pub fn wall_modulus(tablet: &Material, pan: &Material) -> f64 {
 /// Writes the LAMMPS files of `case` into `out`; refuses pans LAMMPS'
 /// region walls cannot express. Returns what the user should know.
 pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<Vec<String>> {
-    if !case.exact_walls {
-        let key = if case.pan_from_file {
-            "pan.mesh_file"
-        } else if case.baffles.is_some() {
-            "pan.baffles"
-        } else if case.shaped_ends {
-            "pan.end"
-        } else {
-            "pan.walls"
-        };
-        bail!(
-            "`{key}`: LAMMPS' deck takes the exact drum only (a rotating `region cylinder`); LAMMPS 29 Sep 2021 has no mesh walls. Use `pancoat export liggghts` (mesh walls), or the exact drum (`pan.walls = \"exact\"`, no baffles, flat ends)"
-        );
-    }
+    check_expressible(case)?;
     let (poses, order) = lattice_start(case)?;
     write_text(out, DATA_FILE, &data_file(case, &poses))?;
     write_text(out, RIGID_FILE, &rigid_file(case, &poses))?;
@@ -115,6 +102,64 @@ pub fn write(case: &DeckCase, out: &Path) -> anyhow::Result<Vec<String>> {
             case.tablet_count
         )],
     })
+}
+
+/// Refuses, by key, the pans LAMMPS' region walls cannot express: it takes
+/// the exact drum and straight baffles (rotating `region block`s), not mesh
+/// files, shaped ends or leaning baffles (LAMMPS 29 Sep 2021 has no mesh
+/// walls).
+fn check_expressible(case: &DeckCase) -> anyhow::Result<()> {
+    let key = if case.pan_from_file {
+        Some("pan.mesh_file")
+    } else if case.shaped_ends {
+        Some("pan.end")
+    } else if case.baffles.is_some_and(|b| b.angle_deg != 0.0) {
+        Some("pan.baffle_angle_deg")
+    } else {
+        None
+    };
+    match key {
+        Some(key) => bail!(
+            "`{key}`: LAMMPS' deck takes the exact drum with straight baffles only (a rotating `region cylinder` and `region block`s); LAMMPS 29 Sep 2021 has no mesh walls. Use `pancoat export liggghts` (mesh walls), or flat ends and baffles parallel to the axis"
+        ),
+        None => Ok(()),
+    }
+}
+
+/// The baffles as `region block`s, one per baffle: the box of pancoat's
+/// built pan (from the wall `height` towards the axis, `thickness` wide,
+/// the length less the end gaps), defined at angle 0 and turned about the
+/// axis by `v_NAME_k` (its place plus the pan's turn), `side out`, each
+/// with its own `fix wall/gran/region`.
+fn baffle_walls(case: &DeckCase, wall: &str, name: &str, turn: &str) -> String {
+    let Some(baffles) = case.baffles else {
+        return String::new();
+    };
+    let r = case.pan_radius_m;
+    let half_t = 0.5 * baffles.thickness_m;
+    let half_l = 0.5 * case.pan_length_m - baffles.end_gap_m;
+    let mut s = String::new();
+    for k in 0..baffles.count {
+        let place = std::f64::consts::TAU * k as f64 / baffles.count as f64;
+        let _ = write!(
+            s,
+            "variable {name}_{k} equal {place:.12e}{turn}\n\
+             region {name}_{k} block {x0:.9e} {x1:.9e} {y0:.9e} {y1:.9e} {z0:.9e} {z1:.9e} side out units box rotate v_{name}_{k} 0 0 0 0 0 1\n\
+             fix {name}_{k} all wall/gran/region {wall} region {name}_{k}\n",
+            x0 = r - baffles.height_m,
+            x1 = r + half_t,
+            y0 = -half_t,
+            y1 = half_t,
+            z0 = -half_l,
+            z1 = half_l,
+        );
+    }
+    s
+}
+
+fn unfix_baffles(case: &DeckCase, name: &str) -> String {
+    let count = case.baffles.map_or(0, |b| b.count);
+    (0..count).map(|k| format!("unfix {name}_{k}\n")).collect()
 }
 
 fn data_file(case: &DeckCase, poses: &[super::StartPose]) -> String {
@@ -237,6 +282,7 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
          # the exact drum, at rest while the lattice start ({start}) falls and settles\n\
          region drum cylinder z 0.0 0.0 {radius:.9e} {lo:.9e} {hi:.9e} side in units box\n\
          fix walls all wall/gran/region {wall} region drum\n\
+         {baffles_at_rest}\
          compute nc all contact/atom\n\
          compute ncs all reduce sum c_nc\n\
          variable contacts equal c_ncs/2\n\
@@ -249,10 +295,12 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
          {settle}\
          # rotate: t = 0 at the start of rotation, a dump every {every} steps\n\
          unfix walls\n\
+         {unfix_baffles}\
          reset_timestep 0\n\
          variable turn equal {sign}2.0*PI*step*dt/{period:.9e}\n\
          region drum_turning cylinder z 0.0 0.0 {radius:.9e} {lo:.9e} {hi:.9e} side in units box rotate v_turn 0 0 0 0 0 1\n\
          fix walls all wall/gran/region {wall} region drum_turning\n\
+         {baffles_turning}\
          dump frames all custom/gz {every} out/tablets.dump.gz id type mol x y z radius\n\
          dump_modify frames sort id format float %.10g\n\
          run {rotation}\n\
@@ -277,6 +325,18 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
         sign = if case.speed_rpm < 0.0 { "-" } else { "" },
         period = case.period_s().abs(),
         rotation = case.rotation_steps,
+        baffles_at_rest = baffle_walls(case, &wall, "baffle", ""),
+        unfix_baffles = unfix_baffles(case, "baffle"),
+        baffles_turning = baffle_walls(
+            case,
+            &wall,
+            "baffle_turning",
+            &format!(
+                "{}2.0*PI*step*dt/{:.9e}",
+                if case.speed_rpm < 0.0 { "-" } else { "+" },
+                case.period_s().abs()
+            ),
+        ),
         start = match order {
             StartOrder::Random => "tablets turned at random",
             StartOrder::Stacked => "tablets stacked, thinnest axis vertical",
