@@ -818,7 +818,7 @@ impl SetupState {
         for (k, tablet) in Self::tablets_of(scene, shape).enumerate() {
             let first = scene.global_id(tablet, 0) as usize;
             if let Some(thickness) = self.thickness_m.range(first, triangles) {
-                for (sum, h) in quarters[k % 4].iter_mut().zip(&thickness) {
+                for (sum, h) in quarters[k % 4].iter_mut().zip(thickness.iter()) {
                     *sum += h;
                 }
             }

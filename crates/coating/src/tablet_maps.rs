@@ -10,6 +10,8 @@
 //! average tablet's Eq. 9 (summed per quarter of each shape's tablets), the
 //! visits. So a run without maps gives every number but the per-tablet RSDs.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 
 /// How the coater keeps each tablet's per-triangle thickness.
@@ -97,16 +99,17 @@ impl TabletThickness {
         !matches!(self, TabletThickness::Off)
     }
 
-    /// Entries `first..first + count` in f64 (`None` without a map).
-    pub(crate) fn range(&self, first: usize, count: usize) -> Option<Vec<f64>> {
+    /// Entries `first..first + count` in f64, borrowed from an f64 map
+    /// (`None` without a map).
+    pub(crate) fn range(&self, first: usize, count: usize) -> Option<Cow<'_, [f64]>> {
         match self {
-            TabletThickness::Double(h) => Some(h[first..first + count].to_vec()),
-            TabletThickness::Single(h) => Some(
+            TabletThickness::Double(h) => Some(Cow::Borrowed(&h[first..first + count])),
+            TabletThickness::Single(h) => Some(Cow::Owned(
                 h[first..first + count]
                     .iter()
                     .map(|&v| f64::from(v))
                     .collect(),
-            ),
+            )),
             TabletThickness::Off => None,
         }
     }
@@ -145,9 +148,9 @@ mod tests {
         let mut map = TabletThickness::new(TabletMaps::F32, 3);
         map.add(1, 0.25);
         map.add(1, 0.5);
-        assert_eq!(map.range(0, 3), Some(vec![0.0, 0.75, 0.0]));
+        assert_eq!(map.range(0, 3).as_deref(), Some(&[0.0, 0.75, 0.0][..]));
         let mut off = TabletThickness::new(TabletMaps::Off, 3);
         off.add(1, 1.0);
-        assert_eq!(off.range(0, 3), None);
+        assert!(off.range(0, 3).is_none());
     }
 }

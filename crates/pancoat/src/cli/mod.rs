@@ -15,6 +15,42 @@ pub fn preset_parser() -> impl TypedValueParser<Value = Preset> {
         .try_map(|name| Preset::from_name(&name).ok_or("not a preset"))
 }
 
+/// The flags that replace a study config's values, shared by `pancoat run`
+/// and `pancoat export lammps|liggghts`.
+#[derive(Debug, clap::Args)]
+pub struct StudyFlags {
+    /// `quick` (reduced stiffness; the default) or `paper` (E 5 GPa, dt
+    /// 1e-6 s, 60 s, as the study; hours).
+    #[arg(long, value_parser = preset_parser())]
+    pub preset: Option<Preset>,
+    /// Number of tablets (overrides `tablets.count`).
+    #[arg(long)]
+    pub tablets: Option<usize>,
+    /// Rotating time, s (overrides `dem.duration_s`).
+    #[arg(long, value_name = "SECONDS")]
+    pub duration: Option<f64>,
+    /// Seed of the random filling (overrides `seed`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
+    #[arg(long, value_name = "N")]
+    pub spheres: Option<usize>,
+}
+
+impl StudyFlags {
+    /// The config's values these flags replace (the others kept).
+    pub fn overrides(&self) -> pancoat::config::StudyOverrides {
+        pancoat::config::StudyOverrides {
+            preset: self.preset,
+            tablet_count: self.tablets,
+            duration_s: self.duration,
+            seed: self.seed,
+            spheres: self.spheres,
+            ..Default::default()
+        }
+    }
+}
+
 /// `--tablet-maps auto|f64|f32|off`, typed.
 pub fn tablet_maps_parser() -> impl TypedValueParser<Value = pancoat_coating::TabletMaps> {
     use pancoat_coating::TabletMaps;

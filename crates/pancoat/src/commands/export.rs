@@ -12,11 +12,9 @@ use pancoat_trajectory::vtk::{VtkSeriesWriter, VtuEncoding};
 use pancoat_trajectory::{load_trajectory_with_report, InputFormat, TrajectoryReader};
 
 use crate::cli::import::ImportArgs;
-use crate::cli::preset_parser;
-use pancoat::config::StudyOverrides;
+use crate::cli::StudyFlags;
 use pancoat::decks::{write_deck, Engine, DUMP_FILE, IMPORT_FILE};
 use pancoat::study::Study;
-use pancoat_dem::Preset;
 
 /// Arguments of `pancoat export`.
 #[derive(Debug, Args)]
@@ -45,40 +43,13 @@ pub struct DeckArgs {
     /// The deck's folder (created).
     #[arg(long)]
     pub out: PathBuf,
-    /// `quick` or `paper` (overrides `dem.preset`).
-    #[arg(long, value_parser = preset_parser())]
-    pub preset: Option<Preset>,
-    /// Number of tablets (overrides `tablets.count`).
-    #[arg(long)]
-    pub tablets: Option<usize>,
-    /// Rotating time, s (overrides `dem.duration_s`).
-    #[arg(long, value_name = "SECONDS")]
-    pub duration: Option<f64>,
-    /// Seed of the filling (overrides `seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
-    #[arg(long, value_name = "N")]
-    pub spheres: Option<usize>,
-}
-
-impl DeckArgs {
-    /// The command line's overrides of the config.
-    pub fn overrides(&self) -> StudyOverrides {
-        StudyOverrides {
-            preset: self.preset,
-            tablet_count: self.tablets,
-            duration_s: self.duration,
-            seed: self.seed,
-            spheres: self.spheres,
-            ..StudyOverrides::default()
-        }
-    }
+    #[command(flatten)]
+    pub study: StudyFlags,
 }
 
 /// Writes the deck of `args` for `engine` and says how to run it.
 pub fn export_deck(args: &DeckArgs, engine: Engine) -> anyhow::Result<()> {
-    let study = Study::load(args.config.as_deref(), &args.overrides())?;
+    let study = Study::load(args.config.as_deref(), &args.study.overrides())?;
     let deck = write_deck(&study, engine, &args.out)?;
     for warning in &deck.warnings {
         eprintln!("warning: {warning}");

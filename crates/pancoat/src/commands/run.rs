@@ -15,14 +15,13 @@ use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
 use pancoat::study::outputs::{claim_output_folder, RUN_OUTPUTS};
 use pancoat::study::run::summary;
 use pancoat::study::{DemOptions, RunOptions, Study};
-use pancoat_dem::Preset;
 
 use anyhow::bail;
 use pancoat::decks::{run_deck, write_deck, Engine, IMPORT_FILE};
 
 use crate::cli::import::ImportArgs;
 use crate::cli::terminal::Terminal;
-use crate::cli::{checkpoint_interval, preset_parser};
+use crate::cli::{checkpoint_interval, StudyFlags};
 
 /// Arguments of `pancoat run`.
 #[derive(Debug, Args)]
@@ -33,27 +32,13 @@ pub struct RunArgs {
     /// Output folder.
     #[arg(long)]
     pub out: PathBuf,
-    /// `quick` (reduced stiffness; the default) or `paper` (E 5 GPa, dt
-    /// 1e-6 s, 60 s, as the study; hours).
-    #[arg(long, value_parser = preset_parser())]
-    pub preset: Option<Preset>,
-    /// Number of tablets (overrides `tablets.count`).
-    #[arg(long)]
-    pub tablets: Option<usize>,
-    /// Rotating time, s (overrides `dem.duration_s`).
-    #[arg(long, value_name = "SECONDS")]
-    pub duration: Option<f64>,
-    /// Seed of the random filling (overrides `seed`).
-    #[arg(long)]
-    pub seed: Option<u64>,
+    #[command(flatten)]
+    pub study: StudyFlags,
     /// Independent beds (seeds `seed`, `seed + 1`, ...), each run in
     /// `DIR/replica-K`; the numbers are their mean with a standard error
     /// that holds for a rerun (overrides `replicas`).
     #[arg(long, value_name = "N")]
     pub replicas: Option<usize>,
-    /// Spheres in the tablet's clump (overrides `tablets.spheres`).
-    #[arg(long, value_name = "N")]
-    pub spheres: Option<usize>,
     /// Reuse `DIR/trajectory.pctraj` when it exists instead of simulating.
     #[arg(long)]
     pub reuse_trajectory: bool,
@@ -99,13 +84,8 @@ fn engine_of(name: &str) -> Option<Engine> {
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let overrides = StudyOverrides {
-        preset: args.preset,
-        tablet_count: args.tablets,
-        duration_s: args.duration,
-        shape: None,
-        seed: args.seed,
         replicas: args.replicas,
-        spheres: args.spheres,
+        ..args.study.overrides()
     };
     let study = Study::load(args.config.as_deref(), &overrides)?;
     let engine = engine_of(&args.engine);

@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 use glam::{DMat3, DQuat, DVec3};
 use pancoat_coating::rng::SplitMix64;
 use pancoat_dem::pan::{pan_mesh, pan_shape, Pan};
-use pancoat_dem::{Material, PairCoefficients, SettleConfig, ShapeTemplate, WallModel};
+use pancoat_dem::{Material, PairCoefficients, SettleConfig, ShapeTemplate};
 use pancoat_geometry::clump::{write_template, ClumpSphere};
 use pancoat_geometry::io::write_atomically;
 use pancoat_geometry::pan::PanMesh;
@@ -122,8 +122,6 @@ pub struct DeckCase {
     /// The pan as a mesh (the exact drum as a built mesh of
     /// `pan.mesh_segments` facets round).
     pub pan_mesh: PanMesh,
-    /// Whether the config's walls are the exact cylinder.
-    pub exact_walls: bool,
     /// Mixing baffles of a built mesh: count, height m, thickness m, angle
     /// degrees, end gap m.
     pub baffles: Option<pancoat_geometry::pan::Baffles>,
@@ -160,7 +158,6 @@ impl DeckCase {
         let rotation_steps = (dem.duration() / time_step_s).round() as u64;
         let (tablet_material, pan_material) = setup.scaled_materials();
         let largest_sphere = shape.sphere_radii.iter().copied().fold(0.0, f64::max);
-        let exact_walls = config.pan.wall_model() == WallModel::Exact;
         // A built pan as LIGGGHTS wants it: the same surface in fewer
         // triangles (its mesh walls cost per triangle); a file as given.
         let pan_mesh = match &config.pan.mesh_file {
@@ -197,7 +194,6 @@ impl DeckCase {
             pan_length_m: pan.length_m,
             free_radius_m,
             pan_mesh,
-            exact_walls,
             baffles: pan_shape(&config.pan).baffles,
             pan_from_file: config.pan.mesh_file.is_some(),
             shaped_ends: config.pan.end != pancoat_dem::EndShape::Flat,
@@ -586,8 +582,8 @@ fn run_script(engine: Engine) -> String {
     let exe = engine.executable();
     format!(
         r#"#!/bin/sh
-# Runs this deck with {name} on RANKS MPI ranks (default 1) and compresses nothing
-# further: the dump is written as {DUMP_FILE}.
+# Runs this deck with {name} on RANKS MPI ranks (default 1); the dump ends up as
+# {DUMP_FILE}.
 # usage: ./run.sh [RANKS]      (MPIRUN=... to use another launcher, e.g. srun)
 set -e
 cd "$(dirname "$0")"
