@@ -615,17 +615,16 @@ impl PairChunk<'_> {
             on_heap.resize(self.pairs.len(), 0);
             &mut on_heap[..]
         };
-        let mut count = 0;
-        let position = &bodies.spheres.position;
-        for (k, (&pair, &reach_sq)) in self.pairs.iter().zip(self.reach_sq).enumerate() {
-            let touches = pair_touches(pair, reach_sq, position);
-            hits[count] = k as u32;
-            count += usize::from(touches);
-            if self.touching[k] && !touches {
-                self.history[k] = ContactHistory::default();
-            }
-            self.touching[k] = touches;
-        }
+        let count = mark_touching(
+            OverlapTest {
+                pairs: self.pairs,
+                reach_sq: self.reach_sq,
+                touching: self.touching,
+                history: self.history,
+            },
+            &bodies.spheres.position,
+            hits,
+        );
         self.records.fill(PairOutput::default());
         let (pairs, history) = (self.pairs, &mut *self.history);
         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
@@ -659,6 +658,44 @@ impl PairChunk<'_> {
             add_to_record(self.records, self.tablet_pair_of[k], self.first_group, &out);
         }
     }
+}
+
+/// A run of sphere pairs as the overlap test reads and writes them.
+struct OverlapTest<'a> {
+    pairs: &'a [[u32; 2]],
+    reach_sq: &'a [f64],
+    touching: &'a mut [bool],
+    history: &'a mut [ContactHistory],
+}
+
+/// The overlap test of every pair of `run`: marks each pair touching or
+/// not, empties the history of a pair that stopped touching, and writes the
+/// indices of the touching pairs to the front of `hits` (at least as long
+/// as the run); returns how many touch. Out of line, so that a profile
+/// tells its cost from the contacts' (bench/roofline).
+#[inline(never)]
+fn mark_touching(run: OverlapTest, position: &[DVec3], hits: &mut [u32]) -> usize {
+    let n = run.pairs.len();
+    let (reach_sq, touching, history) = (
+        &run.reach_sq[..n],
+        &mut run.touching[..n],
+        &mut run.history[..n],
+    );
+    let mut count = 0;
+    for k in 0..n {
+        let touches = pair_touches(run.pairs[k], reach_sq[k], position);
+        hits[count] = k as u32;
+        count += usize::from(touches);
+        // One branch, taken only by a pair that stopped touching at this
+        // step (rare, so predicted); a branch on `touches` itself would go
+        // either way from pair to pair.
+        let stopped = u8::from(touching[k]) > u8::from(touches);
+        if stopped {
+            history[k] = ContactHistory::default();
+        }
+        touching[k] = touches;
+    }
+    count
 }
 
 /// Adds a contact to the record of its tablet pair `tablet_pair`, in a run
