@@ -156,13 +156,12 @@ impl CellList {
     }
 
     /// Appends the pairs `[i, j]` with the neighbours `j > i` of sphere `i`
-    /// within `r_i + r_j + skin`, sorted by `j`. The three cells of a row
+    /// within `r_i + r_j + skin`, in cell order. The three cells of a row
     /// along x are consecutive in the list, so each of the nine rows around
     /// the sphere's cell is one run of entries.
     fn push_partners(&self, i: usize, spheres: &Spheres, skin_m: f64, pairs: &mut Vec<[u32; 2]>) {
         let (p, r, owner) = (spheres.position[i], spheres.radius[i], spheres.owner[i]);
         let c = self.grid.coords(p);
-        let first = pairs.len();
         let (x_low, x_high) = (
             c[0].saturating_sub(1),
             (c[0] + 1).min(self.grid.dims[0] - 1),
@@ -182,7 +181,6 @@ impl CellList {
                 }
             }
         }
-        pairs[first..].sort_unstable();
     }
 }
 
@@ -231,18 +229,29 @@ impl NeighbourList {
         let (low, high) = bounding_box(&spheres.position);
         let grid = Grid::new(low, high, 2.0 * max_radius + self.skin_m);
         let cells = CellList::build(grid, spheres);
-        // Runs of whole tablets, each searched into one vector and sorted by
-        // key (runs in tablet order, so the concatenation is sorted).
+        // Runs of whole tablets, each searched into one vector; each
+        // tablet's pairs (those of its spheres `i`) sorted by key, so the
+        // run is sorted (its tablets in order), and so is the
+        // concatenation of the runs. The key is a total order on pairs, so
+        // the list does not depend on the order in which the search met
+        // them.
         let runs: Vec<Vec<[u32; 2]>> = (0..tablet_count.div_ceil(TABLETS_PER_SEARCH))
             .into_par_iter()
             .map(|run| {
-                let first = first_sphere[run * TABLETS_PER_SEARCH] as usize;
+                let first_tablet = run * TABLETS_PER_SEARCH;
                 let last_tablet = ((run + 1) * TABLETS_PER_SEARCH).min(tablet_count);
                 let mut pairs = Vec::new();
-                for i in first..first_sphere[last_tablet] as usize {
-                    cells.push_partners(i, spheres, self.skin_m, &mut pairs);
+                for tablet in first_tablet..last_tablet {
+                    let start = pairs.len();
+                    let spheres_of =
+                        first_sphere[tablet] as usize..first_sphere[tablet + 1] as usize;
+                    for i in spheres_of {
+                        cells.push_partners(i, spheres, self.skin_m, &mut pairs);
+                    }
+                    // Within one tablet the key's first part is that tablet.
+                    pairs[start..]
+                        .sort_unstable_by_key(|&[i, j]| (spheres.owner[j as usize], i, j));
                 }
-                pairs.sort_unstable_by_key(|&p| pair_key(p, &spheres.owner));
                 pairs
             })
             .collect();
