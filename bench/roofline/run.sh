@@ -32,14 +32,16 @@ python3 "$here/passes.py" "$work/perf.data" "$bench"
 RAYON_NUM_THREADS=1 valgrind -q --tool=callgrind --cache-sim=yes --branch-sim=yes \
   --callgrind-out-file="$work/callgrind.out" \
   --toggle-collect='pancoat_dem::step::<impl pancoat_dem::simulation::Simulation>::run_steps' \
-  "$bench" "${case_flags[@]}" --steps "$steps" > "$work/counted.txt"
-callgrind_annotate "$work/callgrind.out" 2>/dev/null | awk -v steps="$((2 * steps))" '
+  "$bench" "${case_flags[@]}" --steps "$steps" > "$work/counted.txt" 2> "$work/counted.log"
+# bench_pan names the bed's sphere count on its standard error ("..., 7000 spheres, ...").
+spheres="$(grep -o '[0-9]* spheres' "$work/counted.log" | head -1 | cut -d' ' -f1)"
+callgrind_annotate "$work/callgrind.out" 2>/dev/null | awk -v steps="$((2 * steps))" -v spheres="$spheres" '
   /^Events shown:/ { for (k = 3; k <= NF; k++) name[k - 2] = $k }
   /PROGRAM TOTALS/ && !done {
     n = 0; for (k = 1; k <= NF; k++) if ($k ~ /^[0-9,]+$/) { gsub(",", "", $k); value[++n] = $k }
     for (k = 1; k <= n; k++) total[name[k]] = value[k]; done = 1 }
   END {
-    spheres = 7000 * steps
+    spheres = spheres * steps
     printf "instructions_per_sphere_step=%.0f\n", total["Ir"] / spheres
     printf "l1_read_misses_per_sphere_step=%.2f l1_write_misses_per_sphere_step=%.2f\n", total["D1mr"] / spheres, total["D1mw"] / spheres
     printf "mispredicted_branches_per_sphere_step=%.3f (conditional %.3f, indirect %.3f)\n", (total["Bcm"] + total["Bim"]) / spheres, total["Bcm"] / spheres, total["Bim"] / spheres

@@ -248,9 +248,7 @@ impl NeighbourList {
                     for i in spheres_of {
                         cells.push_partners(i, spheres, self.skin_m, &mut pairs);
                     }
-                    // Within one tablet the key's first part is that tablet.
-                    pairs[start..]
-                        .sort_unstable_by_key(|&[i, j]| (spheres.owner[j as usize], i, j));
+                    pairs[start..].sort_unstable_by_key(|&p| pair_key(p, &spheres.owner));
                 }
                 pairs
             })

@@ -244,6 +244,10 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
     let largest = case.shape.sphere_radii.iter().copied().fold(0.0, f64::max);
     let ghost_cutoff = 2.0 * case.shape.bounding_radius_m + 2.0 * largest + case.skin_m;
     let (radius, half) = (case.pan_radius_m, 0.5 * case.pan_length_m);
+    // The pan's turn since the start of rotation, rad, without its sign;
+    // the drum and every baffle turn by it.
+    let turn = format!("2.0*PI*step*dt/{:.9e}", case.period_s().abs());
+    let backwards = case.speed_rpm < 0.0;
     let wall_law = |e_wall: f64| {
         format!(
             "granular hertz/material {e_wall:.6e} {e:.9} {nu} tangential mindlin NULL {xt:.9} {mu} damping tsuji",
@@ -297,7 +301,7 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
          unfix walls\n\
          {unfix_baffles}\
          reset_timestep 0\n\
-         variable turn equal {sign}2.0*PI*step*dt/{period:.9e}\n\
+         variable turn equal {sign}{turn}\n\
          region drum_turning cylinder z 0.0 0.0 {radius:.9e} {lo:.9e} {hi:.9e} side in units box rotate v_turn 0 0 0 0 0 1\n\
          fix walls all wall/gran/region {wall} region drum_turning\n\
          {baffles_turning}\
@@ -322,8 +326,7 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
         check = case.settle_check_steps(),
         settle = case.settle_loop("c_bed_kinetic"),
         every = case.output_every_steps,
-        sign = if case.speed_rpm < 0.0 { "-" } else { "" },
-        period = case.period_s().abs(),
+        sign = if backwards { "-" } else { "" },
         rotation = case.rotation_steps,
         baffles_at_rest = baffle_walls(case, &wall, "baffle", ""),
         unfix_baffles = unfix_baffles(case, "baffle"),
@@ -331,11 +334,7 @@ pub fn input_script(case: &DeckCase, order: StartOrder) -> String {
             case,
             &wall,
             "baffle_turning",
-            &format!(
-                "{}2.0*PI*step*dt/{:.9e}",
-                if case.speed_rpm < 0.0 { "-" } else { "+" },
-                case.period_s().abs()
-            ),
+            &format!("{}{turn}", if backwards { "-" } else { "+" }),
         ),
         start = match order {
             StartOrder::Random => "tablets turned at random",
