@@ -138,6 +138,12 @@ pub enum DemError {
         /// The config's pan length, mm.
         length_mm: f64,
     },
+    /// Filling or settling stopped by a [`crate::StopRequest`].
+    #[error("filling and settling stopped when asked, at t = {time_s} s")]
+    Stopped {
+        /// Simulated time at the stop, s.
+        time_s: f64,
+    },
 }
 
 /// What a guard found.

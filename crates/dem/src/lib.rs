@@ -40,6 +40,8 @@ pub use config::{
 pub use contact::TangentialCap;
 pub use error::DemError;
 pub use material::{Material, PairCoefficients};
-pub use simulation::{Diagnostics, Preparation, Simulation, SimulationSetup, Stage, GRAVITY_M_S2};
+pub use simulation::{
+    Diagnostics, Preparation, Simulation, SimulationSetup, Stage, StopRequest, GRAVITY_M_S2,
+};
 pub use state::ShapeTemplate;
 pub use timestep::TimeScales;

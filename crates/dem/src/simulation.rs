@@ -1,6 +1,9 @@
 //! The simulation: state, one time step, and the stages of a run (fill,
 //! settle, rotate).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
 use glam::{DQuat, DVec3};
 use pancoat_geometry::Pose;
 use rand::SeedableRng;
@@ -212,6 +215,36 @@ pub struct Simulation {
     /// Scratch buffers of the force pass (rebuilt on the next step).
     #[serde(skip)]
     pub(crate) scratch: StepScratch,
+    /// Set by an observer of filling or settling to stop them (see
+    /// [`Simulation::stop_request`]).
+    #[serde(skip)]
+    stop: StopRequest,
+}
+
+/// A request to stop filling or settling at the output interval where it
+/// is made: [`Simulation::fill`] and [`Simulation::settle`] then return
+/// [`DemError::Stopped`], leaving the state as their observer saw it (a
+/// state saved then continues the same filling or settling). A copy of a
+/// simulation has a request of its own.
+#[derive(Debug, Default)]
+pub struct StopRequest(Arc<AtomicBool>);
+
+impl Clone for StopRequest {
+    fn clone(&self) -> Self {
+        StopRequest::default()
+    }
+}
+
+impl StopRequest {
+    /// Asks for the stop.
+    pub fn request(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether a stop was asked for, clearing the request.
+    fn take(&self) -> bool {
+        self.0.swap(false, Ordering::Relaxed)
+    }
 }
 
 /// The contacts touching at one time and the deepest of them.
@@ -282,6 +315,7 @@ impl Simulation {
             time_scales,
             preparation: Preparation::default(),
             scratch: StepScratch::default(),
+            stop: StopRequest::default(),
         })
     }
 
@@ -472,6 +506,13 @@ impl Simulation {
 
 /// Filling and settling (see [`crate::fill`]).
 impl Simulation {
+    /// A handle on the request that stops [`Simulation::fill`] or
+    /// [`Simulation::settle`] at the next call of their observer (made by
+    /// the observer itself, or from another thread).
+    pub fn stop_request(&self) -> StopRequest {
+        StopRequest(Arc::clone(&self.stop.0))
+    }
+
     /// Inserts all pending tablets (see the module doc), calling
     /// `on_interval` every output interval of the deposition. A state saved
     /// at one of those calls continues the same filling when called again.
@@ -541,6 +582,11 @@ impl Simulation {
             if at_output {
                 self.check_guards(None).map_err(|v| self.blowup(v))?;
                 on_interval(self);
+                if self.stop.take() {
+                    return Err(DemError::Stopped {
+                        time_s: self.time_s,
+                    });
+                }
             }
         }
         Ok(())

@@ -214,10 +214,15 @@ fn serialised_state_resumes_bit_identically() {
 /// Fills and settles a bed; with `stop_at`, the state serialised at that
 /// call of the interval callback (counted over filling and settling) is read
 /// back and filled and settled again from there, as `pancoat resume` does.
-fn prepared_bed(stop_at: Option<usize>) -> Simulation {
+/// 120 tablets filled and settled for at most 0.3 s.
+fn preparation_setup() -> SimulationSetup {
     let mut setup = quick_setup(120, DemConfig::default());
     setup.dem.settle.max_time_s = 0.3;
-    let mut sim = Simulation::new(&setup).expect("valid");
+    setup
+}
+
+fn prepared_bed(stop_at: Option<usize>) -> Simulation {
+    let mut sim = Simulation::new(&preparation_setup()).expect("valid");
     let mut calls = 0;
     let mut saved = None;
     let mut observe = |s: &Simulation| {
@@ -244,9 +249,7 @@ fn filling_and_settling_continue_bit_identically_from_a_saved_state() {
     let whole = prepared_bed(None);
     let mut calls = 0;
     let mut stages = Vec::new();
-    let mut setup = quick_setup(120, DemConfig::default());
-    setup.dem.settle.max_time_s = 0.3;
-    let mut count = Simulation::new(&setup).expect("valid");
+    let mut count = Simulation::new(&preparation_setup()).expect("valid");
     let mut observe = |s: &Simulation| {
         calls += 1;
         stages.push(s.stage);
@@ -261,19 +264,59 @@ fn filling_and_settling_continue_bit_identically_from_a_saved_state() {
     // Mid-filling (a batch's fall cut), the last filling call, the first
     // and a later settling call.
     for stop in [2, first_settle - 1, first_settle, calls - 1] {
-        let resumed = prepared_bed(Some(stop));
+        assert_same_bed(&whole, &prepared_bed(Some(stop)), stop);
+    }
+}
+
+/// The tablets, contact histories and step count of `other` are those of
+/// `whole` (a bed stopped at observer call `stop` and gone on).
+fn assert_same_bed(whole: &Simulation, other: &Simulation, stop: usize) {
+    assert!(
+        whole.tablets == other.tablets,
+        "stopped at call {stop}: tablets differ"
+    );
+    assert!(
+        whole.neighbours == other.neighbours,
+        "stopped at call {stop}: contact histories differ"
+    );
+    assert_eq!(whole.step_count, other.step_count, "stopped at call {stop}");
+}
+
+/// A stop asked for by the observer (Ctrl-C in Python) ends filling or
+/// settling right after that call, and calling them again goes on to the
+/// bed of an uninterrupted run.
+#[test]
+fn a_stop_request_ends_filling_and_settling_where_they_can_go_on() {
+    let whole = prepared_bed(None);
+    let setup = preparation_setup();
+    let mut total_calls = 0;
+    let mut count = Simulation::new(&setup).expect("valid");
+    count.fill(&mut |_| total_calls += 1).expect("fills");
+    let fill_calls = total_calls;
+    count.settle(&mut |_| total_calls += 1).expect("settles");
+    for stop_at in [2, fill_calls + 2] {
+        let mut sim = Simulation::new(&setup).expect("valid");
+        let stop = sim.stop_request();
+        let mut calls = 0;
+        let mut observe = |_: &Simulation| {
+            calls += 1;
+            if calls == stop_at {
+                stop.request();
+            }
+        };
+        let outcome = sim
+            .fill(&mut observe)
+            .and_then(|()| sim.settle(&mut observe));
         assert!(
-            whole.tablets == resumed.tablets,
-            "stopped at call {stop}: tablets differ"
+            matches!(outcome, Err(DemError::Stopped { .. })),
+            "stop at call {stop_at} of {total_calls}: {outcome:?}"
         );
-        assert!(
-            whole.neighbours == resumed.neighbours,
-            "stopped at call {stop}: contact histories differ"
-        );
-        assert_eq!(
-            whole.step_count, resumed.step_count,
-            "stopped at call {stop}"
-        );
+        assert_eq!(calls, stop_at, "stopped right after the asking call");
+        if sim.stage == pancoat_dem::Stage::Fill {
+            sim.fill(&mut |_| {}).expect("fills");
+        }
+        sim.settle(&mut |_| {}).expect("settles");
+        assert_same_bed(&whole, &sim, stop_at);
     }
 }
 

@@ -162,9 +162,15 @@ impl StudyConfig {
     pub fn load(path: &Path) -> anyhow::Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read the config {}", path.display()))?;
-        let mut config: StudyConfig =
-            toml::from_str(&text).with_context(|| format!("invalid config {}", path.display()))?;
         let folder = path.parent().unwrap_or(Path::new(""));
+        Self::from_toml(&text, &path.display().to_string(), folder)
+    }
+
+    /// Reads a config from TOML `text`, named `origin` in errors (a file's
+    /// path); relative file paths in it are taken relative to `folder`.
+    pub fn from_toml(text: &str, origin: &str, folder: &Path) -> anyhow::Result<Self> {
+        let mut config: StudyConfig =
+            toml::from_str(text).with_context(|| format!("invalid config {origin}"))?;
         let patterns = config.spray.iter_mut().map(|s| &mut s.pattern_file);
         for file in [
             &mut config.tablets.mesh_file,

@@ -23,7 +23,27 @@ pub trait Progress {
     /// A line the user must see even when notes are silenced (a bed that did
     /// not settle, a nozzle inside the bed).
     fn warn(&mut self, _line: &str) {}
+
+    /// Whether the caller wants the work stopped (Ctrl-C in Python). The
+    /// rotation checks it after every frame, with a checkpoint written first
+    /// so that `pancoat resume` goes on from there, and the coating after
+    /// every frame; both then return [`Cancelled`].
+    fn cancelled(&mut self) -> bool {
+        false
+    }
 }
+
+/// The error of work stopped because [`Progress::cancelled`] said so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cancelled;
+
+impl std::fmt::Display for Cancelled {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("stopped by the user")
+    }
+}
+
+impl std::error::Error for Cancelled {}
 
 /// Shows nothing.
 #[derive(Debug, Clone, Copy, Default)]

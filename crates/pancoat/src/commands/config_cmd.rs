@@ -25,15 +25,7 @@ pub fn run(args: ConfigArgs) -> anyhow::Result<()> {
         anyhow::bail!("say --print-default or --check FILE");
     }
     let study = Study::load(args.check.as_deref(), &StudyOverrides::default())?;
-    let mut config = study.config().clone();
-    if config.spray.is_empty() {
-        config.spray = study.spray_setups().to_vec();
-    }
-    // The clump's sphere count in use, written out (the shape's default
-    // unless the config names one), unless a template file gives the clump.
-    if config.tablets.clump_file.is_none() {
-        config.tablets.spheres = Some(study.tablet().clump.spheres.len());
-    }
+    let config = study.resolved_config();
     let text = toml::to_string_pretty(&config).context("writing the config as TOML")?;
     println!("# pancoat study config (keys: docs/config.md)\n{text}");
     if let Some(path) = &args.check {

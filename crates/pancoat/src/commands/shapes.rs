@@ -9,8 +9,7 @@ use pancoat::report::ShapeRow;
 use pancoat::study::IMPORTED_TABLET_SPHERES;
 use pancoat_geometry::clump::{write_template, DEFAULT_MIN_RADIUS_FRACTION};
 use pancoat_geometry::{
-    builtin_tablet, builtin_tablets, export_mesh, ClumpOptions, MeshFormat, ShapeName, Tablet,
-    STUDY_DENSITY_KG_M3,
+    builtin_tablet, export_mesh, ClumpOptions, MeshFormat, ShapeName, Tablet, STUDY_DENSITY_KG_M3,
 };
 
 use crate::cli::import::mesh_file_tablet;
@@ -74,18 +73,7 @@ pub fn run(args: ShapesArgs) -> anyhow::Result<()> {
     if let Some(ShapesAction::Export(export)) = args.action {
         return run_export(export);
     }
-    let mut rows = Vec::new();
-    for builtin in builtin_tablets() {
-        let clump = ClumpOptions {
-            sphere_count: args.spheres.unwrap_or(builtin.spheres),
-            min_radius_fraction: args.min_radius_fraction,
-            ..ClumpOptions::default()
-        };
-        let tablet = builtin
-            .build_with(clump)
-            .with_context(|| format!("building the {} tablet", builtin.name))?;
-        rows.push(ShapeRow::of(&tablet).with_default_spheres(builtin.spheres));
-    }
+    let mut rows = ShapeRow::builtin(args.spheres, args.min_radius_fraction)?;
     for path in &args.tablets {
         let clump = ClumpOptions {
             sphere_count: args.spheres.unwrap_or(IMPORTED_TABLET_SPHERES),

@@ -138,6 +138,26 @@ impl ShapeRow {
         self.default_spheres = Some(spheres);
         self
     }
+
+    /// The rows of the four built-in tablets (`pancoat shapes`), each with
+    /// a clump of `sphere_count` spheres (`None`: the shape's default) whose
+    /// smallest sphere is `min_radius_fraction` of the inscribed sphere.
+    pub fn builtin(sphere_count: Option<usize>, min_radius_fraction: f64) -> Result<Vec<Self>> {
+        pancoat_geometry::builtin_tablets()
+            .iter()
+            .map(|builtin| {
+                let clump = pancoat_geometry::ClumpOptions {
+                    sphere_count: sphere_count.unwrap_or(builtin.spheres),
+                    min_radius_fraction,
+                    ..pancoat_geometry::ClumpOptions::default()
+                };
+                let tablet = builtin
+                    .build_with(clump)
+                    .with_context(|| format!("building the {} tablet", builtin.name))?;
+                Ok(ShapeRow::of(&tablet).with_default_spheres(builtin.spheres))
+            })
+            .collect()
+    }
 }
 
 fn radius_range_mm(spheres: &[pancoat_geometry::ClumpSphere]) -> [f64; 2] {

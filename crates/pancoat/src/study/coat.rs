@@ -23,7 +23,7 @@ use pancoat_trajectory::{
 };
 use serde::Serialize;
 
-use crate::progress::Progress;
+use crate::progress::{Cancelled, Progress};
 
 /// Frames from a native trajectory (read on demand) or an imported one.
 #[derive(Debug)]
@@ -91,6 +91,17 @@ impl FrameSource {
         }
     }
 
+    /// The time of frame `index`, s, without reading its poses.
+    pub fn frame_time(&mut self, index: usize) -> anyhow::Result<f64> {
+        match self {
+            FrameSource::Native(reader, _) => Ok(reader.frame_time(index)?),
+            FrameSource::Loaded(_, frames) => frames
+                .get(index)
+                .map(|f| f.time_s)
+                .with_context(|| format!("frame {index} of {}: out of range", frames.len())),
+        }
+    }
+
     /// Frame `index`.
     pub fn frame(&mut self, index: usize) -> anyhow::Result<Frame> {
         match self {
@@ -152,6 +163,10 @@ pub fn coat_frames(
             .with_context(|| format!("{}", trajectory.display()))?;
         after_frame(index, &frame, &coater)?;
         progress.advance(index as u64 + 1, "");
+        if progress.cancelled() {
+            return Err(anyhow::Error::new(Cancelled))
+                .with_context(|| format!("coating {}", trajectory.display()));
+        }
     }
     progress.finish();
     for warning in coater.nozzle_warnings() {
@@ -285,6 +300,25 @@ pub struct RatioOverReplicas<'a> {
     pub thickness_ratio_replicas: &'a [f64],
 }
 
+impl<'a> CoatingFile<'a> {
+    /// The document of `results`, coated from `trajectory` (as given).
+    pub fn of(trajectory: &'a str, results: &'a CoatingResults) -> anyhow::Result<Self> {
+        let setups = results
+            .setups
+            .iter()
+            .enumerate()
+            .map(|(index, result)| CoatingFileSetup::of(index, result))
+            .collect::<anyhow::Result<_>>()?;
+        Ok(CoatingFile {
+            trajectory,
+            frames: results.frames,
+            frame_interval_s: results.frame_interval_s,
+            tablets: results.tablets,
+            setups,
+        })
+    }
+}
+
 impl<'a> CoatingFileSetup<'a> {
     /// The entry of set-up number `index`, its CSV files named after it.
     pub fn of(index: usize, result: &'a SetupResult) -> anyhow::Result<Self> {
@@ -329,9 +363,8 @@ pub fn write_coating_files(
     results: &CoatingResults,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<()> {
-    let mut setups = Vec::new();
-    for (index, result) in results.setups.iter().enumerate() {
-        let entry = CoatingFileSetup::of(index, result)?;
+    let document = CoatingFile::of(trajectory, results)?;
+    for (entry, result) in document.setups.iter().zip(&results.setups) {
         let files = [
             (&entry.series_csv, series_csv(result)),
             (&entry.average_tablet_csv, average_tablet_csv(result)),
@@ -340,15 +373,7 @@ pub fn write_coating_files(
         for (name, text) in files {
             write_atomically(&out.join(name), text.as_bytes())?;
         }
-        setups.push(entry);
     }
-    let document = CoatingFile {
-        trajectory,
-        frames: results.frames,
-        frame_interval_s: results.frame_interval_s,
-        tablets: results.tablets,
-        setups,
-    };
     let path = out.join("coating.json");
     write_atomically(&path, sorted_json(&document)?.as_bytes())?;
     progress.note(&format!("wrote {}", path.display()));

@@ -27,6 +27,7 @@
 pub mod checkpoint;
 pub mod coat;
 pub mod design;
+pub mod import;
 pub mod outputs;
 pub mod replicas;
 pub mod reproduction;
@@ -162,6 +163,21 @@ impl Study {
     /// The config as given.
     pub fn config(&self) -> &StudyConfig {
         &self.config
+    }
+
+    /// The config with what the study chose written out: the spray set-ups
+    /// in force and the clump's sphere count (the shape's default unless
+    /// the config names one; left out when a template file gives the
+    /// clump). `pancoat config --print-default` prints it.
+    pub fn resolved_config(&self) -> StudyConfig {
+        let mut config = self.config.clone();
+        if config.spray.is_empty() {
+            config.spray = self.spray.clone();
+        }
+        if config.tablets.clump_file.is_none() {
+            config.tablets.spheres = Some(self.tablet.clump.spheres.len());
+        }
+        config
     }
 
     /// The tablet: mesh, mass properties and clump.

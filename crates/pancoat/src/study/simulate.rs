@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{Checkpointer, DemState, DemStateRef, Job, Stage};
 use super::Study;
-use crate::progress::Progress;
+use crate::progress::{Cancelled, Progress};
 
 /// Where a run takes its settled bed from and where it saves it.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -299,6 +299,7 @@ fn prepare_bed(
 ) -> anyhow::Result<()> {
     progress.stage("fill/settle", None);
     let mut failure = None;
+    let stop = sim.stop_request();
     let mut observe = |s: &Simulation| {
         log.record(s);
         let status = format!(
@@ -308,13 +309,17 @@ fn prepare_bed(
             log.steps_per_s
         );
         progress.advance(0, &status);
-        if failure.is_none() && checkpoints.due() {
+        let cancelled = progress.cancelled();
+        if failure.is_none() && (cancelled || checkpoints.due()) {
             let state = DemStateRef {
                 simulation: s,
                 trajectory_frames: 0,
                 diagnostics: &log.text,
             };
             failure = checkpoints.save(Stage::Dem, Some(state)).err();
+        }
+        if cancelled {
+            stop.request();
         }
     };
     let mut prepared = || -> Result<bool, pancoat_dem::DemError> {
@@ -415,7 +420,8 @@ impl Rotation<'_> {
                 log.steps_per_s
             );
             progress.advance(k, &status);
-            if checkpoints.due() {
+            let cancelled = progress.cancelled();
+            if cancelled || checkpoints.due() {
                 writer.sync()?;
                 let state = DemStateRef {
                     simulation: sim,
@@ -423,6 +429,10 @@ impl Rotation<'_> {
                     diagnostics: &log.text,
                 };
                 checkpoints.save(Stage::Dem, Some(state))?;
+            }
+            if cancelled {
+                writer.finish()?;
+                return Err(stopped(anyhow::Error::new(Cancelled), checkpoints));
             }
         }
         writer.finish()?;
@@ -433,10 +443,26 @@ impl Rotation<'_> {
     }
 }
 
-/// A run stopped by `error` (a guard): the message also names the last
-/// checkpoint to go back to.
+/// A run stopped by `error` (a guard, or the caller through
+/// [`Progress::cancelled`]): the message also names the last checkpoint to
+/// go back to (for a stop asked for, the one written at the stop).
 fn stopped(error: impl Into<anyhow::Error>, checkpoints: &Checkpointer) -> anyhow::Error {
     let error = error.into();
+    let asked = error.is::<Cancelled>()
+        || matches!(
+            error.downcast_ref::<pancoat_dem::DemError>(),
+            Some(pancoat_dem::DemError::Stopped { .. })
+        );
+    if asked {
+        let error = anyhow::Error::new(Cancelled);
+        return match checkpoints.last_saved() {
+            Some(path) => error.context(format!(
+                "{} holds the run so far (`pancoat resume` goes on from it)",
+                path.display()
+            )),
+            None => error,
+        };
+    }
     match checkpoints.last_saved() {
         Some(path) => anyhow::anyhow!(
             "{error:#}; the last good checkpoint is {} (a config change needs a new run: fix it and start again with --force)",
