@@ -479,8 +479,7 @@ struct PyCoating {
 impl PyCoating {
     /// coating.json's text (the same document `pancoat coat` writes).
     fn document_json(&self) -> PyResult<String> {
-        CoatingFile::of(&self.trajectory, &self.results)
-            .and_then(|document| sorted_json(&document))
+        sorted_json(&CoatingFile::of(&self.trajectory, &self.results))
             .map_err(|e| to_py(e, Kind::Coating))
     }
 

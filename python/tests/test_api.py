@@ -27,9 +27,18 @@ def cli_error(cli, *args) -> str:
     return message[:-1]
 
 
+def no_duplicate_keys(pairs):
+    keys = [key for key, _ in pairs]
+    assert len(keys) == len(set(keys)), f"a key twice in one object: {sorted(keys)}"
+    return dict(pairs)
+
+
 def test_run_results_equal_results_json(small_run):
     out, results, _ = small_run
-    on_disk = json.loads((out / "results.json").read_text())
+    on_disk = json.loads((out / "results.json").read_text(), object_pairs_hook=no_duplicate_keys)
+    json.loads((out / "coating.json").read_text(), object_pairs_hook=no_duplicate_keys)
+    assert on_disk["coating"]["setups"][0]["tablet_count"] == 60
+    assert len(on_disk["coating"]["setups"][0]["tablets"]) == 60
     assert results.to_dict() == on_disk
     assert results.provenance.seed == 3
     assert [s.spray_angle_deg for s in results.setups] == [30.0, 60.0]

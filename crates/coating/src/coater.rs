@@ -728,7 +728,7 @@ impl SetupState {
         let [cylinder, cone] = r.sample_ratios;
         ShapeSummary {
             shape: scene.shapes[shape].name.clone(),
-            tablets,
+            tablet_count: tablets,
             cap_band_area_ratio: r.beta,
             thickness_ratio: r.thickness_ratio,
             projected_area_ratio: r.projected_area_ratio,

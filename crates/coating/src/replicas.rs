@@ -247,7 +247,7 @@ fn mean_summary(set: &[&ShapeSummary]) -> ShapeSummary {
     };
     ShapeSummary {
         shape: set[0].shape.clone(),
-        tablets: set[0].tablets,
+        tablet_count: set[0].tablet_count,
         cap_band_area_ratio: set[0].cap_band_area_ratio,
         thickness_ratio: mean(|s| s.thickness_ratio),
         projected_area_ratio: mean(|s| s.projected_area_ratio),

@@ -10,8 +10,9 @@ use crate::setup::SpraySetup;
 pub struct ShapeSummary {
     /// The shape's name.
     pub shape: String,
-    /// Tablets of this shape.
-    pub tablets: usize,
+    /// Tablets of this shape (`tablet_count`: the set-up's `tablets` are
+    /// the per-tablet results beside this summary in `results.json`).
+    pub tablet_count: usize,
     /// beta = S_c / S_b of the mesh (Eq. 11).
     pub cap_band_area_ratio: f64,
     /// mu_c / mu_b of the average tablet (Eqs. 19-21), at the end.

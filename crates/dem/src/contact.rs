@@ -218,6 +218,14 @@ fn total_cap(shear: DVec3, damping_force: DVec3, law: TangentialLaw) -> (DVec3, 
     (capped, history)
 }
 
+/// The elastic energy of the Hertz spring of [`contact_force`] at overlap
+/// `delta`: `E = 8/15 E* sqrt(R*) delta^(5/2)`, J, whose derivative by the
+/// overlap is the elastic normal force `k_n delta = 4/3 E* sqrt(R* delta)
+/// delta` (dissipation and the tangential spring apart).
+pub fn hertz_elastic_energy(youngs_eff_pa: f64, radius_eff_m: f64, overlap_m: f64) -> f64 {
+    8.0 / 15.0 * youngs_eff_pa * radius_eff_m.sqrt() * overlap_m.powf(2.5)
+}
+
 /// Contact duration of an undamped Hertz impact at speed `v`:
 /// `t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5)`, s.
 pub fn hertz_contact_time(youngs_eff_pa: f64, radius_eff_m: f64, mass_eff_kg: f64, v: f64) -> f64 {

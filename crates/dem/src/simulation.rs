@@ -402,7 +402,7 @@ impl Simulation {
     pub fn elastic_energy(&self) -> f64 {
         let s = &self.spheres;
         let hertz = |law: &PairLaw, r_eff: f64, overlap: f64| {
-            8.0 / 15.0 * law.youngs_eff_pa * r_eff.sqrt() * overlap.powf(2.5)
+            crate::contact::hertz_elastic_energy(law.youngs_eff_pa, r_eff, overlap)
         };
         let mut energy = 0.0;
         for [i, j] in self.listed_pairs() {

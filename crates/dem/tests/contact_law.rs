@@ -9,8 +9,8 @@ use common::{
 };
 use glam::DVec3;
 use pancoat_dem::contact::{
-    contact_force, damping_beta, hertz_contact_time, hertz_max_overlap, ContactKinematics, PairLaw,
-    TangentialCap,
+    contact_force, damping_beta, hertz_contact_time, hertz_elastic_energy, hertz_max_overlap,
+    ContactKinematics, PairLaw, TangentialCap,
 };
 use pancoat_dem::material::mix;
 use pancoat_dem::{Material, PairCoefficients, ShapeTemplate, Simulation};
@@ -52,6 +52,33 @@ fn hertz_force_follows_the_closed_form() {
             "{overlap}: {force} vs {expected}"
         );
         assert!(force.x.abs() + force.z.abs() == 0.0);
+    }
+}
+
+/// The elastic energy is the potential of the elastic normal force: a
+/// central difference of `E(delta)` gives the force of [`contact_force`] at
+/// rest (no damping acts without a velocity), over four decades of overlap.
+#[test]
+fn hertz_energy_is_the_potential_of_the_normal_force() {
+    let law = mix(&glass(), &glass(), &frictionless(0.5));
+    let r_star = 0.002;
+    for overlap in [1e-7, 1e-6, 1e-5, 1e-4] {
+        let contact = ContactKinematics {
+            overlap_m: overlap,
+            normal: DVec3::Z,
+            relative_velocity: DVec3::ZERO,
+            radius_eff_m: r_star,
+            mass_eff_kg: 1e-3,
+        };
+        let mut shear = DVec3::ZERO;
+        let force = contact_force(&law, &contact, &mut shear, 1e-7).z;
+        let h = 1e-4 * overlap;
+        let energy = |delta| hertz_elastic_energy(law.youngs_eff_pa, r_star, delta);
+        let derivative = (energy(overlap + h) - energy(overlap - h)) / (2.0 * h);
+        assert!(
+            (derivative - force).abs() < 1e-7 * force,
+            "delta {overlap}: dE/d(delta) {derivative} vs F_n {force}"
+        );
     }
 }
 

@@ -245,11 +245,9 @@ pub struct CoatingFileSetup<'a> {
     pub setup: &'a SpraySetup,
     /// Its spray angle theta, degrees.
     pub spray_angle_deg: f64,
-    /// The main shape's summary, its keys beside these; without its
-    /// `tablets` count, a key the set-up's per-tablet results (`tablets_csv`)
-    /// also use in `results.json`.
+    /// The main shape's summary, its keys beside these.
     #[serde(flatten)]
-    pub main: serde_json::Map<String, serde_json::Value>,
+    pub main: &'a ShapeSummary,
     /// Every shape's summary.
     pub per_shape: &'a [ShapeSummary],
     /// Volume deposited on all tablets, m^3.
@@ -302,35 +300,31 @@ pub struct RatioOverReplicas<'a> {
 
 impl<'a> CoatingFile<'a> {
     /// The document of `results`, coated from `trajectory` (as given).
-    pub fn of(trajectory: &'a str, results: &'a CoatingResults) -> anyhow::Result<Self> {
+    pub fn of(trajectory: &'a str, results: &'a CoatingResults) -> Self {
         let setups = results
             .setups
             .iter()
             .enumerate()
             .map(|(index, result)| CoatingFileSetup::of(index, result))
-            .collect::<anyhow::Result<_>>()?;
-        Ok(CoatingFile {
+            .collect();
+        CoatingFile {
             trajectory,
             frames: results.frames,
             frame_interval_s: results.frame_interval_s,
             tablets: results.tablets,
             setups,
-        })
+        }
     }
 }
 
 impl<'a> CoatingFileSetup<'a> {
     /// The entry of set-up number `index`, its CSV files named after it.
-    pub fn of(index: usize, result: &'a SetupResult) -> anyhow::Result<Self> {
+    pub fn of(index: usize, result: &'a SetupResult) -> Self {
         let stem = setup_stem(index, result.spray_angle_deg);
-        let serde_json::Value::Object(mut main) = serde_json::to_value(&result.main)? else {
-            bail!("a shape summary serialises to a JSON object");
-        };
-        main.remove("tablets");
-        Ok(CoatingFileSetup {
+        CoatingFileSetup {
             setup: &result.setup,
             spray_angle_deg: result.spray_angle_deg,
-            main,
+            main: &result.main,
             per_shape: &result.per_shape,
             deposited_volume_m3: result.deposited_volume_m3,
             sprayed_volume_m3: result.sprayed_volume_m3,
@@ -351,7 +345,7 @@ impl<'a> CoatingFileSetup<'a> {
             series_csv: format!("{stem}_series.csv"),
             average_tablet_csv: format!("{stem}_average_tablet.csv"),
             tablets_csv: format!("{stem}_tablets.csv"),
-        })
+        }
     }
 }
 
@@ -363,7 +357,7 @@ pub fn write_coating_files(
     results: &CoatingResults,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<()> {
-    let document = CoatingFile::of(trajectory, results)?;
+    let document = CoatingFile::of(trajectory, results);
     for (entry, result) in document.setups.iter().zip(&results.setups) {
         let files = [
             (&entry.series_csv, series_csv(result)),
