@@ -200,19 +200,20 @@ impl StudyConfig {
 
     /// The pan as recorded in trajectories (SI units; a pan read from
     /// `pan.mesh_file` by its mesh's radius and length, see
-    /// [`pancoat_dem::pan::Pan::with_walls`]).
-    pub fn pan_record(&self) -> PanRecord {
+    /// [`pancoat_dem::pan::Pan::with_walls`]); the error of a mesh file
+    /// that cannot be read. A [`crate::study::Study`] works it out once.
+    pub fn pan_record(&self) -> anyhow::Result<PanRecord> {
         let mut record = PanRecord {
             radius_m: self.pan.radius_m(),
             length_m: self.pan.length_m(),
             speed_rpm: self.pan.speed_rpm,
         };
         if self.pan.mesh_file.is_some() {
-            if let Ok(Some(mesh)) = pancoat_dem::pan::pan_mesh(&self.pan) {
+            if let Some(mesh) = pancoat_dem::pan::pan_mesh(&self.pan)? {
                 (record.radius_m, record.length_m) = pancoat_dem::pan::mesh_size_m(&mesh);
             }
         }
-        record
+        Ok(record)
     }
 
     /// The config with the command line's overrides applied.

@@ -63,6 +63,9 @@ pub struct Study {
     tablet: Tablet,
     dem: SimulationSetup,
     spray: Vec<SpraySetup>,
+    /// The pan as trajectories record it, worked out once (a mesh pan's
+    /// size read from its mesh).
+    pan: PanRecord,
     warnings: Vec<String>,
 }
 
@@ -133,16 +136,16 @@ impl TryFrom<StudyConfig> for Study {
             config.seed,
         );
         dem.validate()?;
-        let spray = spray_setups(&config, &config.pan_record())?;
+        let pan = config.pan_record()?;
+        let spray = spray_setups(&config, &pan)?;
         check_spray_in_mesh(&dem, &spray)?;
-        let warnings = flow_regime_warning(&config.pan_record())
-            .into_iter()
-            .collect();
+        let warnings = flow_regime_warning(&pan).into_iter().collect();
         Ok(Study {
             config,
             tablet,
             dem,
             spray,
+            pan,
             warnings,
         })
     }
@@ -204,7 +207,7 @@ impl Study {
 
     /// The pan as recorded in trajectories (SI units).
     pub fn pan_record(&self) -> PanRecord {
-        self.config.pan_record()
+        self.pan
     }
 
     /// Stage 1, the DEM: see [`simulate::simulate`].
