@@ -124,6 +124,13 @@ def test_frames_equal_trajectory_convert_csv(cli, trajectory_path, tmp_path):
     np.testing.assert_array_equal(traj[-1].positions_m, traj[10].positions_m)
     with pytest.raises(IndexError):
         traj[11]
+    # The CSV file read back gives the same frames (the CSV reader
+    # normalises each quaternion: a change in the last bit at most).
+    from_csv = pancoat.open_trajectory(converted, shape="biconvex")
+    np.testing.assert_array_equal(from_csv.times_s, traj.times_s)
+    for a, b in zip(from_csv, traj):
+        np.testing.assert_array_equal(a.positions_m, b.positions_m)
+        np.testing.assert_allclose(a.quaternions, b.quaternions, rtol=0, atol=4e-16)
 
 
 def test_dump_import_equals_cli(cli, tmp_path):
