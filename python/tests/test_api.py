@@ -258,14 +258,20 @@ def test_ctrl_c_stops_the_coating(trajectory_path):
     started = time.perf_counter()
     long_coat()
     whole = time.perf_counter() - started
+    # Python's own Ctrl-C handler, also where the tests were started in the
+    # background (a shell starts background jobs with SIGINT ignored).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     # SIGINT from another thread a fifth into the call, as Ctrl-C would.
     timer = threading.Timer(0.2 * whole, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     started = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt):
-        long_coat()
-    stopped_after = time.perf_counter() - started
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            long_coat()
+    finally:
+        stopped_after = time.perf_counter() - started
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
     # Stopped at the next frame (11 in all), not at the end of the call.
     assert stopped_after < 0.7 * whole, (stopped_after, whole)
 
