@@ -510,7 +510,7 @@ def _nan(value: Optional[float]) -> float:
 
 
 def sweep(
-    trajectory: Union[PathLike, Trajectory],
+    trajectory: Union[PathLike, Trajectory, Sequence[Union[PathLike, Trajectory]]],
     angles_deg: Sequence[float],
     *,
     pixels: int = 400,
@@ -522,9 +522,15 @@ def sweep(
     """The thickness ratio at each angle and where it crosses 1, as
     ``pancoat sweep`` does (same defaults: 400 pixels across the zone, 6
     rays per frame, 8 blocks of frames for the standard errors); ``setup``
-    holds the other set-up keys of docs/coating.md."""
+    holds the other set-up keys of docs/coating.md. A list of trajectories
+    (independent beds: the replicas of a run, ``replica-K/trajectory.pctraj``)
+    is taken together as ``pancoat sweep A B ...`` takes them: each angle's
+    mean ratio with a standard error that holds for a rerun with another
+    seed, each replica's crossings in ``replica_crossings``."""
+    many = isinstance(trajectory, (list, tuple))
+    given = list(trajectory) if many else [trajectory]
     text = _native.sweep_angles(
-        _trajectory_arg(trajectory),
+        [_trajectory_arg(t) for t in given],
         [float(a) for a in angles_deg],
         json.dumps(setup),
         pixels,

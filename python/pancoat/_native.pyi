@@ -52,7 +52,7 @@ def coat(
     progress: _Progress = None,
 ) -> Coating: ...
 def sweep_angles(
-    trajectory: Union[_Path, Trajectory],
+    trajectories: List[Union[_Path, Trajectory]],
     angles_deg: List[float],
     setup_json: str = "{}",
     pixels: int = 400,

@@ -705,13 +705,16 @@ fn coat(
 }
 
 /// The thickness ratio at each of `angles_deg` and where it crosses 1
-/// (as `pancoat sweep`); returns sweep.json's text.
+/// (as `pancoat sweep`); `trajectories` holds one trajectory (a path or an
+/// opened one) per independent bed, taken together as the command line
+/// takes several (their mean ratio with an error combining the beds'
+/// scatter and each one's batch means). Returns sweep.json's text.
 #[pyfunction]
-#[pyo3(signature = (trajectory, angles_deg, setup_json="{}", pixels=400, rays=6, blocks=8, progress=None))]
+#[pyo3(signature = (trajectories, angles_deg, setup_json="{}", pixels=400, rays=6, blocks=8, progress=None))]
 #[allow(clippy::too_many_arguments)]
 fn sweep_angles(
     py: Python<'_>,
-    trajectory: &Bound<'_, PyAny>,
+    trajectories: Vec<Bound<'_, PyAny>>,
     angles_deg: Vec<f64>,
     setup_json: &str,
     pixels: u32,
@@ -728,19 +731,26 @@ fn sweep_angles(
         blocks,
         template,
     };
-    let mut frames = frames_of(trajectory)?;
-    let (mut source, path) = frames.take()?;
     let mut reporter = PyProgress::new(progress);
-    let (swept, source) = py.detach(|| {
-        // Combined as the command line combines its trajectories (one here).
-        let swept = sweep(&mut source, &path, &options, &mut reporter)
-            .and_then(|result| combine_sweeps(&[result]))
-            .and_then(|result| Ok(serde_json::to_string(&result)?));
-        (swept, source)
-    });
-    frames.give_back(source);
-    let swept = swept.map_err(|e| to_py(e, Kind::Coating));
-    reporter.finish(py, swept)
+    let mut sweeps = Vec::with_capacity(trajectories.len());
+    for trajectory in &trajectories {
+        let mut frames = frames_of(trajectory)?;
+        let (mut source, path) = frames.take()?;
+        let (swept, source) = py.detach(|| {
+            let swept = sweep(&mut source, &path, &options, &mut reporter);
+            (swept, source)
+        });
+        frames.give_back(source);
+        let swept = swept.map_err(|e| to_py(e, Kind::Coating));
+        match swept {
+            Ok(result) => sweeps.push(result),
+            Err(error) => return reporter.finish(py, Err(error)),
+        }
+    }
+    let combined = combine_sweeps(&sweeps)
+        .and_then(|result| Ok(serde_json::to_string(&result)?))
+        .map_err(|e| to_py(e, Kind::Coating));
+    reporter.finish(py, combined)
 }
 
 /// The four built-in tablets as `pancoat shapes --json` lists them.

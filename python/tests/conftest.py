@@ -40,3 +40,11 @@ def small_run(tmp_path_factory):
 @pytest.fixture(scope="session")
 def trajectory_path(small_run) -> str:
     return str(small_run[0] / "trajectory.pctraj")
+
+
+@pytest.fixture(scope="session")
+def second_trajectory_path(tmp_path_factory) -> str:
+    """Another bed of the same study (seed 4), through `Study.simulate`."""
+    out = tmp_path_factory.mktemp("run") / "second"
+    study = pancoat.Study.default(tablets=60, duration_s=0.5, seed=4)
+    return study.simulate(out).path

@@ -162,6 +162,17 @@ def test_sweep_equals_cli_sweep_json(cli, trajectory_path, tmp_path):
     assert len(result.thickness_ratio) == 6
 
 
+def test_a_sweep_of_replicas_equals_cli_sweep_json(cli, trajectory_path, second_trajectory_path, tmp_path):
+    out = tmp_path / "sweep2"
+    beds = [trajectory_path, second_trajectory_path]
+    subprocess.run([str(cli), "sweep", *beds, "--spray-angle", "30:60:15", "--out", str(out)],
+                   check=True, capture_output=True)
+    expected = json.loads((out / "sweep.json").read_text())
+    result = pancoat.sweep(beds, [30, 45, 60])
+    assert result.to_dict() == expected
+    assert result.replicas == 2 and len(result.replica_crossings) == 2
+
+
 def test_shapes_equal_cli_json(cli):
     done = subprocess.run([str(cli), "shapes", "--json"], check=True, capture_output=True, text=True)
     assert pancoat.shapes() == json.loads(done.stdout)
