@@ -16,7 +16,7 @@ use pancoat::dem::Preset;
 use pancoat::geometry::clump::DEFAULT_MIN_RADIUS_FRACTION;
 use pancoat::geometry::{builtin_tablet, ShapeName, Surface, TabletMesh};
 use pancoat::progress::{Cancelled, Progress};
-use pancoat::report::ShapeRow;
+use pancoat::results::ShapeRow;
 use pancoat::study::checkpoint::DEFAULT_CHECKPOINT_EVERY_S;
 use pancoat::study::coat::{coat_frames, sorted_json, CoatingFile, FrameSource};
 use pancoat::study::import::ImportSettings;

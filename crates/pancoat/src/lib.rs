@@ -26,4 +26,5 @@ pub use pancoat_dem as dem;
 pub use pancoat_geometry as geometry;
 pub use pancoat_trajectory as trajectory;
 pub mod report;
+pub mod results;
 pub mod study;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
-use pancoat::report::ShapeRow;
+use pancoat::results::ShapeRow;
 use pancoat::study::IMPORTED_TABLET_SPHERES;
 use pancoat_geometry::clump::{write_template, DEFAULT_MIN_RADIUS_FRACTION};
 use pancoat_geometry::{

@@ -47,8 +47,9 @@ use pancoat_trajectory::PanRecord;
 use crate::config::{StudyConfig, StudyOverrides};
 use crate::progress::Progress;
 
+pub use crate::results::RunResults;
 pub use coat::{CoatingFile, FrameSource};
-pub use run::{RunOptions, RunResults};
+pub use run::RunOptions;
 pub use simulate::{BedFiles, DemOptions, SimulationOutcome};
 
 /// Spheres of the clump fitted to an imported mesh when `tablets.spheres` is

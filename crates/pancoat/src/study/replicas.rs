@@ -19,13 +19,11 @@ use pancoat_coating::replicas::combine_results;
 use super::checkpoint::{stage_of, Checkpoint, Checkpointer, Job, Stage};
 use super::coat::write_coating_files;
 use super::outputs::{claim_output_folder, RUN_OUTPUTS};
-use super::run::{
-    continue_run, cov_fits, provenance, run_one, ReplicaRuns, RunOptions, RunOutcome, RunResults,
-    RunStart,
-};
+use super::run::{continue_run, cov_fits, provenance, run_one, RunOptions, RunOutcome, RunStart};
 use super::Study;
 use crate::progress::Progress;
-use crate::report::{write_report, PanSection, RayCountPoint, ReportInput, ShapeRow};
+use crate::report::{write_report, PanSection, ReportInput};
+use crate::results::{write_results_json, RayCountPoint, ReplicaRuns, RunResults, ShapeRow};
 
 /// How the combined standard error is made (`docs/config.md`, "Replicas").
 pub const COMBINATION: &str = "mean over the replicas; standard error sqrt(sum(s_i^2 + tau^2)) / n, with s_i each replica's batch-means error and tau^2 the DerSimonian-Laird estimate of the bed-to-bed variance beyond them";
@@ -195,6 +193,7 @@ fn take_together(
         pan: Some(&section),
         replicas: &replicas,
     };
+    write_results_json(out, &results)?;
     write_report(out, &input)?;
     progress.note(&format!(
         "{} replicas taken together in {:.1} s",

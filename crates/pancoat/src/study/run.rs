@@ -10,17 +10,14 @@ use std::time::Instant;
 use anyhow::Context;
 use pancoat_coating::analysis::{fit_power_law, PowerLaw};
 use pancoat_coating::{CoatingResults, SpraySetup};
-use pancoat_trajectory::PanRecord;
-use serde::Serialize;
 
 use super::checkpoint::{Checkpointer, DemState, Job, Stage};
 use super::coat::{coat_frames, write_coating_files, FrameSource};
 use super::simulate::{dem_note, run_dem, DemOptions};
 use super::Study;
 use crate::progress::Progress;
-use crate::report::{
-    write_report, BedSnapshot, PanSection, Provenance, RayCountPoint, ReportInput, ShapeRow,
-};
+use crate::report::{write_report, BedSnapshot, PanSection, ReportInput};
+use crate::results::{write_results_json, Provenance, RayCountPoint, RunResults, ShapeRow};
 
 /// `provenance.dem_engine` of a run whose DEM was pancoat's own.
 pub const BUILTIN_ENGINE: &str = "builtin";
@@ -44,43 +41,6 @@ pub struct RunOptions {
     pub dem_engine: Option<String>,
     /// The DEM's bed files and checkpoints.
     pub dem: DemOptions,
-}
-
-/// Which runs a study's numbers are the mean of (`results.json`, key
-/// `replicas`).
-#[derive(Debug, Clone, Serialize)]
-pub struct ReplicaRuns {
-    /// Replicas.
-    pub count: usize,
-    /// Their filling seeds.
-    pub seeds: Vec<u64>,
-    /// Their folders, relative to the study's.
-    pub folders: Vec<String>,
-    /// How each quantity's standard error combines the replicas, in words.
-    pub combination: String,
-}
-
-/// What a run produced: the numbers of `results.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunResults {
-    /// With replicas: which beds the numbers are the mean of (absent for
-    /// one run). Every set-up of `coating` then holds the replicas' mean
-    /// and, under `replicas`, each quantity over them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub replicas: Option<ReplicaRuns>,
-    /// Where the numbers came from.
-    pub provenance: Provenance,
-    /// The tablet's summary.
-    pub tablet: ShapeRow,
-    /// The pan.
-    pub pan: PanRecord,
-    /// The coating of every configured spray set-up.
-    pub coating: CoatingResults,
-    /// Normalised sample ratio against rays per frame (Fig. A1).
-    pub ray_study: Vec<RayCountPoint>,
-    /// The fit `CoV = a t^b` of each set-up's inter-tablet CoV (Fig. 8),
-    /// over t >= 1 s.
-    pub inter_tablet_cov_fit: Vec<Option<PowerLaw>>,
 }
 
 /// One run of `study` into `out` (a study of one replica): DEM (unless
@@ -195,6 +155,7 @@ pub(crate) fn continue_run(
         pan: Some(&section),
         replicas: &[],
     };
+    write_results_json(out, &results)?;
     write_report(out, &input)?;
     progress.note(&format!(
         "report written in {:.1} s",
