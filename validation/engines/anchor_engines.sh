@@ -14,13 +14,8 @@ out="${1:?usage: anchor_engines.sh OUT [PANCOAT_BINARY]}"
 pancoat="${2:-$root/target/release/pancoat}"
 config="$root/validation/anchor_pancoat.toml"
 mkdir -p "$out"
-run() {  # NAME ARGS...
-  local name="$1"; shift
-  [[ -f "$out/$name/results.json" ]] && return
-  /usr/bin/time -f "%e s wall, %M kB peak" -o "$out/$name.time" \
-    "$pancoat" run "$config" "$@" --out "$out/$name" --quiet --force > "$out/$name.log" 2>&1
-  "$pancoat" trajectory convert "$out/$name/trajectory.pctraj" "$out/$name/trajectory.csv" > /dev/null
-}
+source "$root/validation/run_case.sh"
+run() { run_case "$pancoat" "$config" "$out" "$@"; }  # NAME ARGS...
 RAYON_NUM_THREADS=1 run builtin
 run lammps-np1 --engine lammps --ranks 1
 run lammps-np2 --engine lammps --ranks 2
