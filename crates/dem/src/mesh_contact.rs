@@ -17,6 +17,8 @@
 //! both the wall and the baffle for a sphere in the corner between them.
 
 use glam::DVec3;
+use pancoat_geometry::triangle::closest_point_on_triangle;
+pub use pancoat_geometry::triangle::TriangleRegion;
 
 use crate::contact::ContactKinematics;
 
@@ -27,25 +29,13 @@ pub struct WallTriangle {
     pub corners: [DVec3; 3],
 }
 
-/// Where on a triangle its closest point to a sphere's centre lies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Region {
-    /// Inside the face.
-    Face,
-    /// On an edge (`k`: from corner k to corner k+1).
-    Edge(u8),
-    /// At a corner.
-    Vertex(u8),
-}
-
-impl Region {
-    /// Faces before edges before vertices.
-    fn rank(self) -> u8 {
-        match self {
-            Region::Face => 0,
-            Region::Edge(_) => 1,
-            Region::Vertex(_) => 2,
-        }
+/// Faces before edges before vertices: the order in which candidate
+/// contacts are taken (see the module doc).
+fn region_rank(region: TriangleRegion) -> u8 {
+    match region {
+        TriangleRegion::Face => 0,
+        TriangleRegion::Edge(_) => 1,
+        TriangleRegion::Vertex(_) => 2,
     }
 }
 
@@ -55,7 +45,7 @@ pub struct MeshContact {
     /// The triangle.
     pub triangle: usize,
     /// Where on it.
-    pub region: Region,
+    pub region: TriangleRegion,
     /// The closest point of the triangle to the sphere's centre, m.
     pub point: DVec3,
     /// Unit normal from the contact point towards the sphere's centre.
@@ -64,42 +54,11 @@ pub struct MeshContact {
     pub overlap_m: f64,
 }
 
-/// The closest point of `triangle` to `p`, and its region.
-pub fn closest_point(triangle: &WallTriangle, p: DVec3) -> (DVec3, Region) {
-    let [a, b, c] = triangle.corners;
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return (a, Region::Vertex(0));
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return (b, Region::Vertex(1));
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return (a + ab * v, Region::Edge(0));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return (c, Region::Vertex(2));
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return (a + ac * w, Region::Edge(2));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (b + (c - b) * w, Region::Edge(1));
-    }
-    let denominator = 1.0 / (va + vb + vc);
-    let (v, w) = (vb * denominator, vc * denominator);
-    (a + ab * v + ac * w, Region::Face)
+/// The closest point of `triangle` to `p`, and its region (the geometry
+/// crate's [`closest_point_on_triangle`], Ericson 2005, 5.1.5).
+#[inline]
+pub fn closest_point(triangle: &WallTriangle, p: DVec3) -> (DVec3, TriangleRegion) {
+    closest_point_on_triangle(p, triangle.corners)
 }
 
 /// The contacts of a sphere (`centre`, `radius_m`) with the triangles
@@ -144,9 +103,8 @@ pub fn sphere_mesh_contacts_into(
         })
     }));
     found.sort_by(|x, y| {
-        x.region
-            .rank()
-            .cmp(&y.region.rank())
+        region_rank(x.region)
+            .cmp(&region_rank(y.region))
             .then(y.overlap_m.total_cmp(&x.overlap_m))
             .then(x.triangle.cmp(&y.triangle))
     });
@@ -274,40 +232,11 @@ pub fn carry_history_into(
 mod tests {
     use super::*;
 
-    fn tri(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> WallTriangle {
-        WallTriangle {
-            corners: [a, b, c].map(DVec3::from_array),
-        }
-    }
-
-    #[test]
-    fn closest_points_in_each_region() {
-        let t = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
-        let at = |x: f64, y: f64, z: f64| closest_point(&t, DVec3::new(x, y, z));
-        let (p, region) = at(0.2, 0.2, 1.0);
-        assert_eq!(region, Region::Face);
-        assert!((p - DVec3::new(0.2, 0.2, 0.0)).length() < 1e-15);
-        assert_eq!(at(-1.0, -1.0, 0.5), (DVec3::ZERO, Region::Vertex(0)));
-        assert_eq!(at(2.0, -0.5, 0.0), (DVec3::X, Region::Vertex(1)));
-        assert_eq!(at(-0.5, 2.0, 0.0), (DVec3::Y, Region::Vertex(2)));
-        assert_eq!(
-            at(0.5, -1.0, 0.3),
-            (DVec3::new(0.5, 0.0, 0.0), Region::Edge(0))
-        );
-        assert_eq!(
-            at(-1.0, 0.5, 0.3),
-            (DVec3::new(0.0, 0.5, 0.0), Region::Edge(2))
-        );
-        let (p, region) = at(1.0, 1.0, 0.0);
-        assert_eq!(region, Region::Edge(1));
-        assert!((p - DVec3::new(0.5, 0.5, 0.0)).length() < 1e-15);
-    }
-
     #[test]
     fn history_follows_a_turning_normal_and_not_a_sharp_bend() {
         let contact = |normal: DVec3| MeshContact {
             triangle: 0,
-            region: Region::Edge(0),
+            region: TriangleRegion::Edge(0),
             point: DVec3::ZERO,
             normal,
             overlap_m: 1e-5,

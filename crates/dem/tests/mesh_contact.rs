@@ -4,7 +4,7 @@
 //! both.
 
 use glam::DVec3;
-use pancoat_dem::mesh_contact::{sphere_mesh_contacts, Region, WallTriangle};
+use pancoat_dem::mesh_contact::{sphere_mesh_contacts, TriangleRegion, WallTriangle};
 
 /// The plane z = 0 over [0, n] x [0, n] as 2 n^2 triangles (each square cut
 /// on a diagonal that alternates, so that edges and vertices of every kind
@@ -118,7 +118,7 @@ fn a_convex_edge_is_felt_once_along_the_bisector() {
     let contacts = sphere_mesh_contacts(centre, 0.1, &wall, all(&wall));
     assert_eq!(contacts.len(), 1, "{contacts:?}");
     let c = contacts[0];
-    assert!(matches!(c.region, Region::Edge(_)));
+    assert!(matches!(c.region, TriangleRegion::Edge(_)));
     assert!((c.point - DVec3::new(0.0, 0.4, 0.0)).length() < 1e-12);
     assert!((c.normal - DVec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-12);
     assert!((c.overlap_m - (0.1 - 0.05 * 2f64.sqrt())).abs() < 1e-12);
@@ -269,7 +269,7 @@ fn the_static_hertz_overlap_on_a_mesh_floor_carries_the_weight() {
 fn the_wall_moves_at_omega_cross_r_at_the_contact() {
     let contact = MeshContact {
         triangle: 0,
-        region: Region::Face,
+        region: TriangleRegion::Face,
         point: DVec3::new(0.0, -0.0358, 0.01),
         normal: DVec3::Y,
         overlap_m: 1e-5,

@@ -24,6 +24,7 @@ pub mod pose;
 pub mod reference;
 pub mod shapes;
 pub mod tablet;
+pub mod triangle;
 
 pub use clump::{fit_clump, Clump, ClumpOptions, ClumpSphere};
 pub use io::{export_mesh, import_mesh, ImportOptions, MeshFormat};

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use crate::mesh::TabletMesh;
 use crate::GeometryError;
 
-pub use solid::{closest_point_on_triangle, distance_to_triangles};
+pub use solid::distance_to_triangles;
 
 /// Surface points the fit follows and the assessment measures.
 pub const SURFACE_SAMPLES: usize = 6000;

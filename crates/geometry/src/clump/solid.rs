@@ -3,6 +3,7 @@
 use glam::{DVec3, UVec3};
 
 use crate::mesh::TabletMesh;
+use crate::triangle::closest_point_on_triangle;
 
 /// Points of a regular grid that lie inside a closed mesh.
 pub(super) struct SolidGrid {
@@ -131,40 +132,7 @@ pub(super) fn is_inside(p: DVec3, triangles: &[[DVec3; 3]]) -> bool {
 pub fn distance_to_triangles(p: DVec3, triangles: &[[DVec3; 3]]) -> f64 {
     triangles
         .iter()
-        .map(|t| p.distance_squared(closest_point_on_triangle(p, *t)))
+        .map(|t| p.distance_squared(closest_point_on_triangle(p, *t).0))
         .fold(f64::INFINITY, f64::min)
         .sqrt()
-}
-
-/// The point of triangle `[a, b, c]` closest to `p` (Voronoi-region method).
-pub fn closest_point_on_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> DVec3 {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let denom = 1.0 / (va + vb + vc);
-    a + ab * (vb * denom) + ac * (vc * denom)
 }
