@@ -330,13 +330,21 @@ impl Simulation {
                 *force = f;
                 *torque = tq;
                 if let Some(h) = kick {
-                    *v += f * (h / m);
-                    *l += tq * h;
+                    half_kick(v, l, (f, tq), *m, h);
                     *w = rigid::angular_velocity(*q, *l, *moments);
                 }
             },
         );
     }
+}
+
+/// Half a kick of the velocity-Verlet step: `v += F/m h` and `L += T h`
+/// with `h = dt/2`, for a tablet's velocity `v` and world-frame angular
+/// momentum `L` under its loads `(F, T)`.
+#[inline(always)]
+fn half_kick(v: &mut DVec3, l: &mut DVec3, (force, torque): (DVec3, DVec3), mass: f64, h: f64) {
+    *v += force * (h / mass);
+    *l += torque * h;
 }
 
 /// What the tablet pass reads.
@@ -466,11 +474,10 @@ impl<'a> TabletChunk<'a> {
             let (f, tq) = sums.of_tablet(k, mass);
             self.state.force[i] = f;
             self.state.torque[i] = tq;
-            *v += f * (h / mass);
-            *l += tq * h;
+            half_kick(v, l, (f, tq), mass, h);
         }
-        *v += self.state.force[i] * (h / mass);
-        *l += self.state.torque[i] * h;
+        let loads = (self.state.force[i], self.state.torque[i]);
+        half_kick(v, l, loads, mass, h);
         self.state.position[i] += *v * pass.dt_s;
     }
 
