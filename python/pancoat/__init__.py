@@ -35,6 +35,10 @@ from ._native import (
     TrajectoryError,
 )
 
+#: The study's two spray angles, degrees below the horizontal (Table 2):
+#: what :func:`coat` sprays at when no angles are given.
+STUDY_SPRAY_ANGLES_DEG = tuple(_native.STUDY_SPRAY_ANGLES_DEG)
+
 __all__ = [
     "Study",
     "RunResults",
@@ -56,6 +60,7 @@ __all__ = [
     "CoatingError",
     "SimulationError",
     "PancoatWarning",
+    "STUDY_SPRAY_ANGLES_DEG",
 ]
 
 __version__ = _native.version()
@@ -443,7 +448,7 @@ def _trajectory_arg(trajectory: Union[PathLike, Trajectory]):
 
 def coat(
     trajectory: Union[PathLike, Trajectory],
-    spray_angles_deg: Sequence[float] = (30, 60),
+    spray_angles_deg: Sequence[float] = STUDY_SPRAY_ANGLES_DEG,
     shape: Optional[str] = None,
     *,
     frame_interval_s: Optional[float] = None,

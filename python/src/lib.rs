@@ -808,6 +808,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shapes_json, m)?)?;
     m.add_function(wrap_pyfunction!(tablet_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
+    m.add(
+        "STUDY_SPRAY_ANGLES_DEG",
+        pyo3::types::PyTuple::new(py, pancoat::coating::STUDY_SPRAY_ANGLES_DEG)?,
+    )?;
     m.add("PancoatError", py.get_type::<PancoatError>())?;
     m.add("ConfigError", py.get_type::<ConfigError>())?;
     m.add("TrajectoryError", py.get_type::<TrajectoryError>())?;

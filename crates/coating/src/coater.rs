@@ -21,7 +21,7 @@ use crate::results::{
 };
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
-use crate::setup::{SprayGeometry, SpraySetup};
+use crate::setup::{Projection, SprayGeometry, SpraySetup};
 use crate::tablet_maps::{TabletMaps, TabletThickness};
 use crate::view::View;
 use crate::zone::ZoneGrid;
@@ -441,8 +441,8 @@ impl SetupState {
 
     fn image_view(&self, geometry: &SprayGeometry, bed_distance_m: Option<f64>) -> Option<View> {
         match self.setup.image_projection {
-            RayKind::Cylinder => Some(View::Orthographic(*geometry)),
-            RayKind::Cone => bed_distance_m.map(|d| View::Perspective(*geometry, d)),
+            Projection::Orthographic => Some(View::Orthographic(*geometry)),
+            Projection::Perspective => bed_distance_m.map(|d| View::Perspective(*geometry, d)),
         }
     }
 
@@ -763,7 +763,7 @@ impl SetupState {
     fn nozzle_clearance(&self) -> NozzleClearance {
         NozzleClearance::summarise(
             &self.series.frame_clearance,
-            (self.setup.image_projection == RayKind::Cylinder)
+            (self.setup.image_projection == Projection::Orthographic)
                 .then_some(&self.series.frame_pixels_behind_nozzle_plane[..]),
             self.grid.pixels_in_zone,
         )

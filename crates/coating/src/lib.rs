@@ -59,7 +59,10 @@ pub use results::{
     TimeSeries, Uncertainty,
 };
 pub use scene::Scene;
-pub use setup::{RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, ZoneAxis};
+pub use setup::{
+    Projection, RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, ZoneAxis,
+    STUDY_SPRAY_ANGLES_DEG,
+};
 pub use tablet_maps::TabletMaps;
 pub use view::View;
 pub use zone::ZoneGrid;

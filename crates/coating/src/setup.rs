@@ -7,6 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::CoatingError;
 
+/// The study's two spray angles, degrees below the horizontal (Table 2, Section
+/// 3.1: 30 and 60 degrees): the set-ups a study, `pancoat coat`
+/// and the Python package's `coat` use when none are given.
+pub const STUDY_SPRAY_ANGLES_DEG: [f64; 2] = [30.0, 60.0];
+
 /// Which side of the pan the spray points to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -67,22 +72,15 @@ pub enum SprayPattern {
     Measured,
 }
 
-/// The two sprays of the study's Fig. 4, for the ray sampler and for the
-/// image method alike: rays parallel to the spray direction through the
-/// zone (the elliptic cylinder; the image method then projects the bed
-/// orthographically), or from the nozzle through the zone placed on the bed
-/// (the elliptic cone; a perspective projection). In configs and in
-/// `coating.json` an image method's kind is written `orthographic` or
-/// `perspective`; `cylinder` and `cone` are read as well.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+/// The two kinds of rays of the study's Fig. 4 that the ray sampler casts:
+/// parallel to the spray direction through the zone (the elliptic
+/// cylinder), or from the nozzle through the zone placed on the bed (the
+/// elliptic cone). The image method's counterpart is [`Projection`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RayKind {
-    /// Parallel to the spray axis (elliptic cylinder): the study's image
-    /// method.
-    #[default]
-    #[serde(rename = "orthographic", alias = "cylinder")]
+    /// Parallel to the spray axis (elliptic cylinder).
     Cylinder,
     /// From the nozzle (elliptic cone).
-    #[serde(rename = "perspective", alias = "cone")]
     Cone,
 }
 
@@ -95,6 +93,34 @@ impl RayKind {
         match self {
             RayKind::Cylinder => "cylinder",
             RayKind::Cone => "cone",
+        }
+    }
+}
+
+/// How the image method projects the bed onto the spray zone (Section 3.2,
+/// Fig. 4): orthographically along the spray direction (the elliptic
+/// cylinder, the study's) or in perspective from the nozzle (the elliptic
+/// cone). Written `orthographic` or `perspective` in configs and in
+/// `coating.json`; the ray names `cylinder` and `cone` are read as the same
+/// two.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Projection {
+    /// Parallel to the spray axis: the study's image method.
+    #[default]
+    #[serde(alias = "cylinder")]
+    Orthographic,
+    /// From the nozzle.
+    #[serde(alias = "cone")]
+    Perspective,
+}
+
+impl Projection {
+    /// The rays whose spray this projection renders.
+    pub fn ray_kind(self) -> RayKind {
+        match self {
+            Projection::Orthographic => RayKind::Cylinder,
+            Projection::Perspective => RayKind::Cone,
         }
     }
 }
@@ -127,9 +153,9 @@ pub struct SpraySetup {
     pub rays_per_frame: u32,
     /// Seed of the ray sampler. Default 0.
     pub seed: u64,
-    /// The rays of the image method: the elliptic cylinder (orthographic,
-    /// the study's; the default) or the cone (perspective).
-    pub image_projection: RayKind,
+    /// The image method's projection: orthographic (the elliptic cylinder,
+    /// the study's; the default) or perspective (the cone).
+    pub image_projection: Projection,
     /// Distance from the nozzle to the bed along the spray axis, mm, where the
     /// cone's ellipse is placed. Default none: found per frame as the first
     /// tablet hit by the spray axis (see [`crate::bed`]).
@@ -196,7 +222,7 @@ impl Default for SpraySetup {
             volume_rate_per_pixel_m3_s: 1e-13,
             rays_per_frame: 6,
             seed: 0,
-            image_projection: RayKind::Cylinder,
+            image_projection: Projection::Orthographic,
             bed_distance_mm: None,
             nozzle_clearance_mm: 0.0,
             gun_to_bed_mm: None,
@@ -540,16 +566,20 @@ mod names {
             assert_eq!(json, format!("\"{}\"", side.name()));
             assert_eq!(SpraySide::from_name(side.name()), Some(side));
         }
-        // The image method's kind keeps its written names; the ray names
-        // are read too.
-        let written = RayKind::ALL.map(|k| serde_json::to_string(&k).expect("serialises"));
+        // The image method's projection keeps its written names; the ray
+        // names are read too.
+        let written = [Projection::Orthographic, Projection::Perspective]
+            .map(|k| serde_json::to_string(&k).expect("serialises"));
         assert_eq!(written, ["\"orthographic\"", "\"perspective\""]);
-        for (text, kind) in [
-            ("\"cylinder\"", RayKind::Cylinder),
-            ("\"cone\"", RayKind::Cone),
-            ("\"perspective\"", RayKind::Cone),
+        for (text, projection) in [
+            ("\"cylinder\"", Projection::Orthographic),
+            ("\"cone\"", Projection::Perspective),
+            ("\"perspective\"", Projection::Perspective),
+            ("\"orthographic\"", Projection::Orthographic),
         ] {
-            assert_eq!(serde_json::from_str::<RayKind>(text).expect("reads"), kind);
+            let read = serde_json::from_str::<Projection>(text).expect("reads");
+            assert_eq!(read, projection);
         }
+        assert_eq!(Projection::Perspective.ray_kind(), RayKind::Cone);
     }
 }

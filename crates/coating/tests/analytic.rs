@@ -8,7 +8,7 @@ use glam::{DQuat, DVec3};
 use pancoat_coating::analysis::{relative_standard_deviation, rsd_cap_band};
 use pancoat_coating::colour::{colour_to_id, id_to_colour, MAX_COLOUR_ID};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{RayKind, SpraySetup};
+use pancoat_coating::{Projection, SpraySetup};
 use pancoat_geometry::Pose;
 
 /// The study's Section 4.3: beta 1.94 gives 0.064 at alpha 1.7 and 0.058
@@ -119,7 +119,7 @@ fn tilted_flat_tablet_perspective_image_matches_projected_areas() {
     let (diameter, height) = flat_dimensions();
     let radius = diameter / 2.0;
     let setup = SpraySetup {
-        image_projection: RayKind::Cone,
+        image_projection: Projection::Perspective,
         ..SpraySetup::at_angle(30.0)
     };
     let direction = setup.geometry().direction;
@@ -226,7 +226,7 @@ fn mass_is_conserved_every_frame() {
         },
         SpraySetup {
             pixels_across: 400,
-            image_projection: RayKind::Cone,
+            image_projection: Projection::Perspective,
             ..SpraySetup::at_angle(60.0)
         },
     ];

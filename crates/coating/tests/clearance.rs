@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use glam::DVec3;
-use pancoat_coating::{RayKind, SpraySetup};
+use pancoat_coating::{Projection, SpraySetup};
 use pancoat_geometry::Pose;
 
 fn vertical_spray() -> SpraySetup {
@@ -77,7 +77,7 @@ fn tablets_above_the_plane_and_around_the_nozzle_are_counted() {
         orientation: face_up,
     };
     let perspective = SpraySetup {
-        image_projection: RayKind::Cone,
+        image_projection: Projection::Perspective,
         bed_distance_mm: Some(20.0),
         ..vertical_spray()
     };

@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{CoatingResults, RayKind, SpraySetup};
+use pancoat_coating::{CoatingResults, Projection, SpraySetup};
 
 fn run() -> CoatingResults {
     let setups = vec![
@@ -17,7 +17,7 @@ fn run() -> CoatingResults {
         SpraySetup {
             pixels_across: 300,
             rays_per_frame: 5000,
-            image_projection: RayKind::Cone,
+            image_projection: Projection::Perspective,
             ..SpraySetup::at_angle(60.0)
         },
     ];

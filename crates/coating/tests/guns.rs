@@ -241,7 +241,7 @@ fn a_gun_set_at_a_distance_from_the_bed_follows_it_but_not_behind_its_mount() {
     let bed = random_bed(&mut rng, 0.009, 13, 1, -0.032);
     let set_at = |mm: f64| SpraySetup {
         gun_to_bed_mm: Some(mm),
-        image_projection: pancoat_coating::RayKind::Cone,
+        image_projection: pancoat_coating::Projection::Perspective,
         ..downwards(0.0)
     };
     let coater = sprayed(vec![set_at(12.0), set_at(60.0), downwards(0.0)], &[bed]);

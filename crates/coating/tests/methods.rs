@@ -6,11 +6,11 @@ mod common;
 
 use common::*;
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{RayKind, SpraySetup};
+use pancoat_coating::{Projection, RayKind, SpraySetup};
 
 /// Largest difference between the image's and the rays' cap and band
 /// fractions, in binomial standard errors of the rays, and the fractions.
-fn disagreement(pixels: u32, rays: u32, projection: RayKind, frames: usize) -> (f64, f64) {
+fn disagreement(pixels: u32, rays: u32, projection: Projection, frames: usize) -> (f64, f64) {
     let setup = SpraySetup {
         pixels_across: pixels,
         rays_per_frame: rays,
@@ -29,7 +29,7 @@ fn disagreement(pixels: u32, rays: u32, projection: RayKind, frames: usize) -> (
     let result = &results.setups[0];
     image[0] = result.series.frame_cap_pixels.iter().sum();
     image[1] = result.series.frame_band_pixels.iter().sum();
-    let hits = match projection {
+    let hits = match projection.ray_kind() {
         RayKind::Cylinder => result.main.cylinder_hits_cap_band,
         RayKind::Cone => result.main.cone_hits_cap_band,
     };
@@ -52,7 +52,7 @@ fn disagreement(pixels: u32, rays: u32, projection: RayKind, frames: usize) -> (
 /// the gap is larger in absolute terms.
 #[test]
 fn image_method_and_rays_agree_as_both_grow() {
-    for projection in [RayKind::Cylinder, RayKind::Cone] {
+    for projection in [Projection::Orthographic, Projection::Perspective] {
         let (sigmas, fine_gap) = disagreement(800, 100_000, projection, 3);
         assert!(
             sigmas < 4.0,

@@ -196,12 +196,15 @@ fn id_png_round_trips_through_the_colour_code() {
 #[test]
 fn occlusion_culling_leaves_the_image_unchanged() {
     use pancoat_coating::image::{render_frame, render_frame_without_occlusion};
-    use pancoat_coating::{RayKind, View, ZoneGrid};
+    use pancoat_coating::{Projection, View, ZoneGrid};
     let scene =
         pancoat_coating::Scene::new(vec![model("biconvex")], vec![0; 6 * 6 * 5]).expect("scene");
     let mut rng = SplitMix64::new(12);
     let poses = random_bed(&mut rng, 0.0065, 6, 5, -0.012);
-    for (theta, projection) in [(30.0, RayKind::Cylinder), (75.0, RayKind::Cone)] {
+    for (theta, projection) in [
+        (30.0, Projection::Orthographic),
+        (75.0, Projection::Perspective),
+    ] {
         let setup = SpraySetup {
             pixels_across: 400,
             ..SpraySetup::at_angle(theta)
@@ -214,8 +217,8 @@ fn occlusion_culling_leaves_the_image_unchanged() {
             setup.pixels_down(),
         );
         let view = match projection {
-            RayKind::Cylinder => View::Orthographic(g),
-            RayKind::Cone => View::Perspective(g, 0.02),
+            Projection::Orthographic => View::Orthographic(g),
+            Projection::Perspective => View::Perspective(g, 0.02),
         };
         let mut culled = IdBuffer::new(grid.width, grid.height);
         let mut reference = IdBuffer::new(grid.width, grid.height);

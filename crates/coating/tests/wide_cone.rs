@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use glam::{DQuat, DVec3};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{Coater, RayKind, SpraySetup};
+use pancoat_coating::{Coater, Projection, SpraySetup};
 use pancoat_geometry::Pose;
 
 /// Nozzle to the zone's plane, m.
@@ -18,7 +18,7 @@ const BED_DISTANCE_M: f64 = 0.012;
 
 fn cone_setup() -> SpraySetup {
     SpraySetup {
-        image_projection: RayKind::Cone,
+        image_projection: Projection::Perspective,
         bed_distance_mm: Some(BED_DISTANCE_M * 1e3),
         rays_per_frame: 200_000,
         seed: 3,

@@ -13,7 +13,7 @@ use pancoat::study::coat::{
     coat_frames, timing_note, write_coating_files, write_id_pngs, FrameSource,
 };
 use pancoat::study::outputs::{claim_output_folder, COAT_OUTPUTS};
-use pancoat_coating::{CoatingResults, RayKind, SpraySetup, SpraySide};
+use pancoat_coating::{CoatingResults, Projection, SpraySetup, SpraySide, STUDY_SPRAY_ANGLES_DEG};
 use pancoat_trajectory::parse_numbers;
 
 use crate::cli::import::ImportArgs;
@@ -134,7 +134,7 @@ fn spray_setups(args: &CoatArgs) -> anyhow::Result<Vec<SpraySetup>> {
         return Ok(setups);
     }
     let angles = if args.spray_angles.is_empty() {
-        vec![30.0, 60.0]
+        STUDY_SPRAY_ANGLES_DEG.to_vec()
     } else {
         args.spray_angles.clone()
     };
@@ -172,7 +172,7 @@ fn base_setup(args: &CoatArgs) -> anyhow::Result<SpraySetup> {
     setup.side = args.side;
     setup.seed = args.seed;
     if args.cone_image {
-        setup.image_projection = RayKind::Cone;
+        setup.image_projection = Projection::Perspective;
     }
     Ok(setup)
 }
