@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks the module graph of every crate: no circle between the files of a
 crate (a module `use`s or names another through `crate::`/`super::`, tests
-excluded), and no module under crates/pancoat/src/commands/ uses another
+excluded), none between its folders (every file of a folder counted as the
+folder), and no module under crates/pancoat/src/commands/ uses another
 command module. Prints each offence and exits 1, or exits 0."""
 import os
 import re
@@ -83,6 +84,22 @@ def circles(edges):
     return out
 
 
+def folder_circles(edges):
+    """Circles between whole folders: each module counted as the top-level
+    module (folder) it lies in, so that `report/mod.rs -> study` and
+    `study/run.rs -> report` make a circle though no two files do."""
+
+    def top(module):
+        return module.split("::")[0]
+
+    folders = {top(m): set() for m in edges}
+    for module, targets in edges.items():
+        for target in targets:
+            if top(target) != top(module):
+                folders[top(module)].add(top(target))
+    return [c for c in circles(folders) if len(c) > 1]
+
+
 failed = False
 crates = os.path.join(root, "crates")
 for crate in sorted(os.listdir(crates)):
@@ -93,6 +110,12 @@ for crate in sorted(os.listdir(crates)):
     for component in circles(edges):
         failed = True
         print(f"crates/{crate}: the modules {', '.join(component)} use each other in a circle")
+    for component in folder_circles(edges):
+        failed = True
+        print(
+            f"crates/{crate}: the folders {', '.join(component)} use each other in a circle "
+            "(through files inside them, e.g. a folder's mod.rs and a file of another folder)"
+        )
     if crate == "pancoat":
         for module, targets in edges.items():
             if module.startswith("commands::"):

@@ -21,6 +21,7 @@
 pub mod config;
 pub mod decks;
 pub mod progress;
+pub mod regime;
 pub use pancoat_coating as coating;
 pub use pancoat_dem as dem;
 pub use pancoat_geometry as geometry;

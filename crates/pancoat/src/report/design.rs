@@ -11,7 +11,7 @@ use pancoat_geometry::ShapeName;
 use super::figure::{chart, escape, svg_figure, Figure};
 use super::page::{page_head, render_check};
 use super::plots::Series;
-use crate::study::design::{DesignPoint, DesignResults};
+use crate::results::design::{DesignPoint, DesignResults};
 
 /// The colour of a best angle on the map's scale (20 deg blue .. 70 deg red).
 fn angle_colour(angle_deg: f64) -> String {

@@ -98,7 +98,7 @@ fn frames_in_all(input: &ReportInput<'_>) -> usize {
 
 pub(super) fn verdict(input: &ReportInput<'_>) -> String {
     let mut lines = Vec::new();
-    if let Some(warning) = crate::study::flow_regime_warning(&input.results.pan) {
+    if let Some(warning) = crate::regime::flow_regime_warning(&input.results.pan) {
         lines.push(format!("<li class=\"warning\">{}</li>", escape(&warning)));
     }
     for s in &input.results.coating.setups {

@@ -72,7 +72,7 @@ impl Job {
 /// How far a run has come.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Stage {
+pub enum PipelineStage {
     /// Filling, settling, carrying over or rotating the pan.
     Dem,
     /// Spraying the trajectory.
@@ -83,14 +83,14 @@ pub enum Stage {
     Finished,
 }
 
-impl Stage {
+impl PipelineStage {
     /// Its name in messages.
     pub fn name(self) -> &'static str {
         match self {
-            Stage::Dem => "DEM",
-            Stage::Coating => "coating",
-            Stage::Report => "report",
-            Stage::Finished => "finished",
+            PipelineStage::Dem => "DEM",
+            PipelineStage::Coating => "coating",
+            PipelineStage::Report => "report",
+            PipelineStage::Finished => "finished",
         }
     }
 }
@@ -118,7 +118,7 @@ pub struct Checkpoint {
     /// What was asked for.
     pub job: Job,
     /// How far the run has come.
-    pub stage: Stage,
+    pub stage: PipelineStage,
     /// Wall seconds of each finished stage, for the provenance.
     #[serde(default)]
     pub stage_wall_s: Vec<(String, f64)>,
@@ -180,7 +180,7 @@ struct CheckpointRef<'a> {
     config_hash: String,
     config: &'a StudyConfig,
     job: &'a Job,
-    stage: Stage,
+    stage: PipelineStage,
     stage_wall_s: &'a [(String, f64)],
     dem: Option<DemStateRef<'a>>,
 }
@@ -194,12 +194,12 @@ struct VersionOnly {
 /// The stage field of a checkpoint, read without the engine's state.
 #[derive(Deserialize)]
 struct StageOnly {
-    stage: Stage,
+    stage: PipelineStage,
 }
 
 /// The stage of the checkpoint in `dir`, `None` when there is none or it
 /// cannot be read (what `pancoat resume` would then say is its own).
-pub fn stage_of(dir: &Path) -> Option<Stage> {
+pub fn stage_of(dir: &Path) -> Option<PipelineStage> {
     let text = std::fs::read(dir.join(CHECKPOINT_FILE)).ok()?;
     serde_json::from_slice::<StageOnly>(&text)
         .ok()
@@ -257,7 +257,11 @@ impl Checkpointer {
 
     /// Writes the checkpoint of `stage` (with the DEM's state, if any)
     /// atomically: a temporary file, fsync, rename.
-    pub fn save(&mut self, stage: Stage, dem: Option<DemStateRef<'_>>) -> anyhow::Result<()> {
+    pub fn save(
+        &mut self,
+        stage: PipelineStage,
+        dem: Option<DemStateRef<'_>>,
+    ) -> anyhow::Result<()> {
         if !self.enabled() {
             return Ok(());
         }

@@ -19,62 +19,14 @@ use std::time::Instant;
 use anyhow::Context;
 use pancoat_coating::SpraySetup;
 use pancoat_geometry::io::write_atomically;
-use pancoat_geometry::ShapeName;
-use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{Checkpoint, Stage, CHECKPOINT_FILE};
+use super::checkpoint::{Checkpoint, PipelineStage, CHECKPOINT_FILE};
 use super::sweep::{combine_sweeps, sweep, SweepOptions, SweepResult};
 use super::{resume, DemOptions, FrameSource, Study};
 pub use crate::config::DesignConfig;
 use crate::config::StudyConfig;
 use crate::progress::Progress;
-
-/// One point of the grid.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PointSpec {
-    /// The tablet shape.
-    pub shape: ShapeName,
-    /// Pan speed, rpm.
-    pub speed_rpm: f64,
-    /// Tablets in the pan.
-    pub tablet_count: usize,
-    /// Friction coefficient (`None`: the config's).
-    pub friction: Option<f64>,
-}
-
-impl PointSpec {
-    /// The point's folder name, e.g. `flat-20rpm-1000` or
-    /// `flat-20rpm-1000-mu0.5`.
-    pub fn label(&self) -> String {
-        let mut label = format!(
-            "{}-{}rpm-{}",
-            self.shape.as_str(),
-            self.speed_rpm,
-            self.tablet_count
-        );
-        if let Some(mu) = self.friction {
-            label.push_str(&format!("-mu{mu}"));
-        }
-        label
-    }
-
-    /// `base` with this point's shape, speed, count and friction.
-    pub fn config(&self, base: &StudyConfig) -> StudyConfig {
-        let mut config = base.clone();
-        config.design = None;
-        config.tablets.shape = self.shape;
-        config.tablets.mesh_file = None;
-        config.tablets.clump_file = None;
-        config.tablets.spheres = None;
-        config.tablets.count = self.tablet_count;
-        config.pan.speed_rpm = self.speed_rpm;
-        if let Some(mu) = self.friction {
-            config.materials.tablet_tablet.friction = mu;
-            config.materials.tablet_pan.friction = mu;
-        }
-        config
-    }
-}
+pub use crate::results::design::{DesignPoint, DesignResults, PointSpec};
 
 impl DesignConfig {
     /// Every point, shape by shape, then friction, fill and speed.
@@ -126,44 +78,6 @@ impl DesignConfig {
         );
         Ok(())
     }
-}
-
-/// The answer at one point.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct DesignPoint {
-    /// Where it stood in the grid.
-    pub spec: PointSpec,
-    /// Its folder under `points/`.
-    pub label: String,
-    /// The hash of its config ([`StudyConfig::hash`]): a point is reused
-    /// only for the same config.
-    pub config_hash: String,
-    /// `omega^2 R / g` of the pan.
-    pub froude_number: f64,
-    /// The first angle at which the thickness ratio (with replicas, their
-    /// mean) crosses 1, degrees.
-    pub best_angle_deg: Option<f64>,
-    /// Its standard uncertainty, degrees.
-    pub best_angle_uncertainty_deg: Option<f64>,
-    /// The inter-tablet CoV there (interpolated between the two angles).
-    pub inter_tablet_cov_at_best: Option<f64>,
-    /// The sweep: every angle's ratio, its error and the crossings.
-    pub sweep: SweepResult,
-    /// Wall seconds of the DEM and of the sweep (0 when read back).
-    pub wall_s: [f64; 2],
-}
-
-/// A whole design (`results.json`).
-#[derive(Debug, Clone, Serialize)]
-pub struct DesignResults {
-    /// The pancoat that ran it.
-    pub pancoat_version: String,
-    /// The base config's hash.
-    pub config_hash: String,
-    /// The grid.
-    pub design: DesignConfig,
-    /// Every point, in the grid's order.
-    pub points: Vec<DesignPoint>,
 }
 
 /// Runs (or goes on with) every point of `grid` on `base` in `out`, with
@@ -285,7 +199,7 @@ fn run_point(
         spec: *spec,
         label: spec.label(),
         config_hash: hash,
-        froude_number: super::froude_number(&pan),
+        froude_number: crate::regime::froude_number(&pan),
         best_angle_deg: best.map(|c| c.spray_angle_deg),
         best_angle_uncertainty_deg: best.map(|c| c.uncertainty_deg),
         inter_tablet_cov_at_best: best.and_then(|c| cov_at(&swept, c.spray_angle_deg)),
@@ -323,12 +237,12 @@ fn dem_for_point(
         match Checkpoint::load(dir) {
             Ok(saved)
                 if saved.config.hash() == hash
-                    && saved.stage == Stage::Finished
+                    && saved.stage == PipelineStage::Finished
                     && trajectory.exists() =>
             {
                 return Ok(trajectory);
             }
-            Ok(saved) if saved.config.hash() == hash && saved.stage != Stage::Finished => {
+            Ok(saved) if saved.config.hash() == hash && saved.stage != PipelineStage::Finished => {
                 progress.note(&format!("continuing the DEM in {}", dir.display()));
                 resume(dir, checkpoint_every_s, progress)?;
                 return Ok(trajectory);
@@ -396,26 +310,6 @@ mod tests {
         assert_eq!(labels.len(), points.len(), "labels must be unique");
         assert!(labels.contains("flat-20rpm-1000"));
         grid.validate().expect("valid");
-    }
-
-    #[test]
-    fn a_point_changes_only_its_own_keys() {
-        let base = StudyConfig::default();
-        let spec = PointSpec {
-            shape: ShapeName::Star,
-            speed_rpm: 30.0,
-            tablet_count: 600,
-            friction: Some(0.3),
-        };
-        let config = spec.config(&base);
-        assert_eq!(config.tablets.shape, ShapeName::Star);
-        assert_eq!(config.tablets.count, 600);
-        assert_eq!(config.pan.speed_rpm, 30.0);
-        assert_eq!(config.materials.tablet_pan.friction, 0.3);
-        assert_eq!(config.materials.tablet_tablet.friction, 0.3);
-        assert_eq!(config.pan.radius_mm, base.pan.radius_mm);
-        assert_eq!(config.dem, base.dem);
-        assert_eq!(spec.label(), "star-30rpm-600-mu0.3");
     }
 
     #[test]

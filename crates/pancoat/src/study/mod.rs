@@ -38,7 +38,7 @@ pub mod sweep;
 use std::path::Path;
 
 use anyhow::{bail, Context};
-use pancoat_coating::SpraySetup;
+use pancoat_coating::{SpraySetup, STUDY_SPRAY_ANGLES_DEG};
 use pancoat_dem::{ShapeTemplate, SimulationSetup};
 use pancoat_geometry::clump::read_template;
 use pancoat_geometry::{ClumpOptions, ClumpSphere, ImportOptions, Tablet};
@@ -68,39 +68,6 @@ pub struct Study {
     /// size read from its mesh).
     pan: PanRecord,
     warnings: Vec<String>,
-}
-
-/// The Froude number omega^2 R / g of a pan (Section 3.1: 0.016 at 20 rpm
-/// and R = 35.8 mm).
-pub fn froude_number(pan: &PanRecord) -> f64 {
-    let omega = pan.speed_rpm * std::f64::consts::TAU / 60.0;
-    omega * omega * pan.radius_m / 9.81
-}
-
-/// The bed's regime for a Froude number, from Mellmann (2001): slumping
-/// below 1e-4, rolling and cascading up to 0.1 (the study's, Section 4.3),
-/// cataracting up to 1, centrifuging above.
-pub fn flow_regime(froude: f64) -> &'static str {
-    match froude {
-        f if f < 1e-4 => "slumping",
-        f if f <= 0.1 => "rolling/cascading",
-        f if f < 1.0 => "cataracting",
-        _ => "centrifuging",
-    }
-}
-
-/// A warning when the pan runs outside the study's rolling/cascading
-/// regime, where its spray zone, bed surface and results do not apply.
-pub fn flow_regime_warning(pan: &PanRecord) -> Option<String> {
-    let froude = froude_number(pan);
-    let regime = flow_regime(froude);
-    (regime != "rolling/cascading").then(|| {
-        format!(
-            "warning: the pan's Froude number omega^2 R / g is {froude:.3} ({} rpm, radius {:.1} mm): the bed is {regime} (Mellmann 2001), outside the rolling/cascading regime (1e-4 to 0.1) of the study (0.016); the free surface the spray sees and the study's results do not apply there (`pan.speed_rpm`, `pan.radius_mm`)",
-            pan.speed_rpm,
-            pan.radius_m * 1e3
-        )
-    })
 }
 
 impl TryFrom<StudyConfig> for Study {
@@ -140,7 +107,9 @@ impl TryFrom<StudyConfig> for Study {
         let pan = config.pan_record()?;
         let spray = spray_setups(&config, &pan)?;
         check_spray_in_mesh(&dem, &spray)?;
-        let warnings = flow_regime_warning(&pan).into_iter().collect();
+        let warnings = crate::regime::flow_regime_warning(&pan)
+            .into_iter()
+            .collect();
         Ok(Study {
             config,
             tablet,
@@ -259,9 +228,9 @@ pub fn resume(
     checkpoint_every_s: Option<f64>,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<Resumed> {
-    use checkpoint::{Checkpoint, Checkpointer, Job, Stage};
+    use checkpoint::{Checkpoint, Checkpointer, Job, PipelineStage};
     let saved = Checkpoint::load(dir)?;
-    if saved.stage == Stage::Finished {
+    if saved.stage == PipelineStage::Finished {
         bail!(
             "{}: the run finished; nothing to continue (its outputs are there)",
             dir.display()
@@ -280,12 +249,12 @@ pub fn resume(
     match (&saved.job, saved.stage) {
         (Job::Simulate { .. }, _) => {
             let outcome = simulate::run_dem(&study, dir, saved.dem, &mut checkpoints, progress)?;
-            checkpoints.save(Stage::Finished, None)?;
+            checkpoints.save(PipelineStage::Finished, None)?;
             Ok(Resumed::Simulated(outcome))
         }
         (Job::Run { .. }, stage) => {
             let start = match stage {
-                Stage::Dem => run::RunStart::Dem(saved.dem.map(Box::new)),
+                PipelineStage::Dem => run::RunStart::Dem(saved.dem.map(Box::new)),
                 _ => run::RunStart::Coating,
             };
             let outcome = run::continue_run(&study, dir, start, &mut checkpoints, progress)?;
@@ -310,7 +279,7 @@ pub fn resume(
 /// the pan.
 fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<SpraySetup>> {
     if config.spray.is_empty() {
-        let setups = vec![SpraySetup::at_angle(30.0), SpraySetup::at_angle(60.0)];
+        let setups = STUDY_SPRAY_ANGLES_DEG.map(SpraySetup::at_angle).to_vec();
         for setup in &setups {
             setup.validate(Some(pan)).with_context(|| {
                 format!(

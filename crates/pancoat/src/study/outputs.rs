@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::bail;
 use pancoat_trajectory::partial_path;
 
-use super::checkpoint::{stage_of, Stage, CHECKPOINT_FILE};
+use super::checkpoint::{stage_of, PipelineStage, CHECKPOINT_FILE};
 
 /// The files `pancoat simulate` writes.
 pub const SIMULATE_OUTPUTS: [&str; 3] = ["trajectory.pctraj", "diagnostics.csv", CHECKPOINT_FILE];
@@ -54,7 +54,7 @@ pub fn claim_output_folder(out: &Path, names: &[&str], force: bool) -> anyhow::R
         }
         return Ok(());
     }
-    if checkpoint.exists() && stage_of(out) != Some(Stage::Finished) {
+    if checkpoint.exists() && stage_of(out) != Some(PipelineStage::Finished) {
         bail!(
             "{} holds an unfinished run ({CHECKPOINT_FILE}): continue it with `pancoat resume {}`, or give --force to start again there",
             out.display(),

@@ -16,7 +16,7 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use pancoat_coating::replicas::combine_results;
 
-use super::checkpoint::{stage_of, Checkpoint, Checkpointer, Job, Stage};
+use super::checkpoint::{stage_of, Checkpoint, Checkpointer, Job, PipelineStage};
 use super::coat::write_coating_files;
 use super::outputs::{claim_output_folder, RUN_OUTPUTS};
 use super::run::{continue_run, cov_fits, provenance, run_one, RunOptions, RunOutcome, RunStart};
@@ -56,7 +56,7 @@ pub(crate) fn run_replicas(
     if resuming {
         checkpoints.stage_wall_s = Checkpoint::load(out)?.stage_wall_s;
     }
-    checkpoints.save(Stage::Dem, None)?;
+    checkpoints.save(PipelineStage::Dem, None)?;
     let mut outcomes = Vec::with_capacity(count);
     for index in 0..count {
         let t = Instant::now();
@@ -80,12 +80,12 @@ pub(crate) fn run_replicas(
             &format!("replica {}", index + 1),
             t.elapsed().as_secs_f64(),
         );
-        checkpoints.save(Stage::Dem, None)?;
+        checkpoints.save(PipelineStage::Dem, None)?;
         outcomes.push(outcome);
     }
-    checkpoints.save(Stage::Report, None)?;
+    checkpoints.save(PipelineStage::Report, None)?;
     let results = take_together(study, out, &outcomes, &mut checkpoints, progress)?;
-    checkpoints.save(Stage::Finished, None)?;
+    checkpoints.save(PipelineStage::Finished, None)?;
     Ok(results)
 }
 
@@ -129,8 +129,10 @@ fn continue_replica(
     // The coating is done again (and timed again) whatever stage it reached.
     checkpoints.stage_wall_s.retain(|(name, _)| name == "DEM");
     let start = match stage {
-        Stage::Dem => RunStart::Dem(saved.dem.map(Box::new)),
-        Stage::Coating | Stage::Report | Stage::Finished => RunStart::Coating,
+        PipelineStage::Dem => RunStart::Dem(saved.dem.map(Box::new)),
+        PipelineStage::Coating | PipelineStage::Report | PipelineStage::Finished => {
+            RunStart::Coating
+        }
     };
     continue_run(replica, dir, start, &mut checkpoints, progress)
 }

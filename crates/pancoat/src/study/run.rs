@@ -11,7 +11,7 @@ use anyhow::Context;
 use pancoat_coating::analysis::{fit_power_law, PowerLaw};
 use pancoat_coating::{CoatingResults, SpraySetup};
 
-use super::checkpoint::{Checkpointer, DemState, Job, Stage};
+use super::checkpoint::{Checkpointer, DemState, Job, PipelineStage};
 use super::coat::{coat_frames, write_coating_files, FrameSource};
 use super::simulate::{dem_note, run_dem, DemOptions};
 use super::Study;
@@ -65,7 +65,7 @@ pub(crate) fn run_one(
         progress.warn(&format!("reusing {}", existing.display()));
         RunStart::Reuse(options.dem_engine.clone())
     } else {
-        checkpoints.save(Stage::Dem, None)?;
+        checkpoints.save(PipelineStage::Dem, None)?;
         RunStart::Dem(None)
     };
     continue_run(study, out, start, &mut checkpoints, progress)
@@ -115,7 +115,7 @@ pub(crate) fn continue_run(
         RunStart::Coating => dem_note(study)?,
         RunStart::Reuse(_) => format!("trajectory reused ({dem_engine})"),
     };
-    checkpoints.save(Stage::Coating, None)?;
+    checkpoints.save(PipelineStage::Coating, None)?;
     let trajectory = out.join("trajectory.pctraj");
     let t = Instant::now();
     let tablet_maps = study.config().coating.tablet_maps;
@@ -130,7 +130,7 @@ pub(crate) fn continue_run(
         &coated.main,
         progress,
     )?;
-    checkpoints.save(Stage::Report, None)?;
+    checkpoints.save(PipelineStage::Report, None)?;
     let t = Instant::now();
     let results = RunResults {
         replicas: None,
@@ -161,7 +161,7 @@ pub(crate) fn continue_run(
         "report written in {:.1} s",
         t.elapsed().as_secs_f64()
     ));
-    checkpoints.save(Stage::Finished, None)?;
+    checkpoints.save(PipelineStage::Finished, None)?;
     Ok(RunOutcome {
         results,
         snapshots: coated.snapshots,

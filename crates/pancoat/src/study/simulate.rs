@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context;
-use pancoat_dem::{Simulation, SimulationSetup, Stage as DemStage};
+use pancoat_dem::{Simulation, SimulationSetup, Stage};
 use pancoat_geometry::io::write_atomically;
 use pancoat_trajectory::import::tablet_shape_record;
 use pancoat_trajectory::{partial_path, Frame, TrajectoryHeader, TrajectoryWriter};
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{Checkpointer, DemState, DemStateRef, Job, Stage};
+use super::checkpoint::{Checkpointer, DemState, DemStateRef, Job, PipelineStage};
 use super::Study;
 use crate::progress::{Cancelled, Progress};
 
@@ -70,9 +70,9 @@ pub fn simulate(
     let mut checkpoints = Checkpointer::new(out, study.config(), job, options.checkpoint_every_s);
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
-    checkpoints.save(Stage::Dem, None)?;
+    checkpoints.save(PipelineStage::Dem, None)?;
     let outcome = run_dem(study, out, None, &mut checkpoints, progress)?;
-    checkpoints.save(Stage::Finished, None)?;
+    checkpoints.save(PipelineStage::Finished, None)?;
     Ok(outcome)
 }
 
@@ -106,7 +106,7 @@ pub(crate) fn run_dem(
         }
         None => (fresh, DiagnosticsLog::new(), 0),
     };
-    if sim.stage != DemStage::Rotate {
+    if sim.stage != Stage::Rotate {
         match &bed.load {
             Some(path) => sim = carry_over_bed(path, setup, &mut log, progress)?,
             None => prepare_bed(&mut sim, &mut log, checkpoints, progress)?,
@@ -316,14 +316,14 @@ fn prepare_bed(
                 trajectory_frames: 0,
                 diagnostics: &log.text,
             };
-            failure = checkpoints.save(Stage::Dem, Some(state)).err();
+            failure = checkpoints.save(PipelineStage::Dem, Some(state)).err();
         }
         if cancelled {
             stop.request();
         }
     };
     let mut prepared = || -> Result<bool, pancoat_dem::DemError> {
-        if sim.stage == DemStage::Fill {
+        if sim.stage == Stage::Fill {
             sim.fill(&mut observe)?;
         }
         sim.settle(&mut observe)
@@ -428,7 +428,7 @@ impl Rotation<'_> {
                     trajectory_frames: writer.frames_written(),
                     diagnostics: &log.text,
                 };
-                checkpoints.save(Stage::Dem, Some(state))?;
+                checkpoints.save(PipelineStage::Dem, Some(state))?;
             }
             if cancelled {
                 writer.finish()?;

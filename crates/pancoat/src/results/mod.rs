@@ -1,5 +1,6 @@
 //! The numbers of a run, `results.json`: a leaf that the study writes and
-//! the report reads ([`RunResults`] and its parts).
+//! the report reads ([`RunResults`] and its parts), with those of a sweep
+//! ([`sweep`]) and of a design ([`design`]).
 
 use std::path::Path;
 
@@ -10,6 +11,9 @@ use pancoat_geometry::io::write_atomically;
 use pancoat_geometry::Tablet;
 use pancoat_trajectory::PanRecord;
 use serde::Serialize;
+
+pub mod design;
+pub mod sweep;
 
 /// Which runs a study's numbers are the mean of (`results.json`, key
 /// `replicas`).
