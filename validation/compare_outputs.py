@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """compare_outputs.py BASE NEW [BIN_A BIN_B]: every file under BASE (written by
 validation/outputs.sh) against NEW, byte for byte, after masking what is wall time
-(stage_wall_s, steps_per_s, 'done in', the report's wall rows) and the folders' and
+(stage_wall_s, a design point's wall_s, steps_per_s, 'done in', the report's wall rows) and the folders' and
 binaries' own paths. Exit status 1 when a file differs or is missing."""
 import json, os, re, sys
 base, new = sys.argv[1], sys.argv[2]
@@ -12,8 +12,16 @@ def mask(path, data, root):
         text = text.replace(binary, 'BIN')
     text = text.replace(root, 'ROOT')
     name = os.path.basename(path)
-    if name == 'results.json':
-        j = json.loads(text); j['provenance']['stage_wall_s'] = 'masked'
+    if name in ('results.json', 'point.json'):
+        j = json.loads(text)
+        if 'provenance' in j:
+            j['provenance']['stage_wall_s'] = 'masked'
+        # A design's points carry their wall seconds (DEM, sweep).
+        for point in j.get('points', []) if isinstance(j.get('points'), list) else []:
+            if isinstance(point, dict) and 'wall_s' in point:
+                point['wall_s'] = 'masked'
+        if 'wall_s' in j:
+            j['wall_s'] = 'masked'
         return json.dumps(j, indent=1)
     if name == 'checkpoint.json':
         j = json.loads(text); j['stage_wall_s'] = 'masked'

@@ -8,7 +8,8 @@
 #   TEMPLATE       its clump template (default ../shared/anchors/common/tablet7.multisphere)
 # Runs: the default study (`run`), `coat` of the dump, `sweep` of the run's trajectory,
 # `reproduce` of two shapes for 0.5 s, `simulate` of 100 tablets, `shapes`, `config`,
-# `trajectory info`; about 3.5 minutes on 2 cores.
+# `trajectory info`, a `design` of two points and a `run` in a pan with 4 baffles; about
+# 5 minutes on 2 cores.
 set -u
 bin=$1; out=$2; dump=$3
 template=${4:-../shared/anchors/common/tablet7.multisphere}
@@ -24,4 +25,9 @@ rm -rf "$out"; mkdir -p "$out"
 "$bin" shapes > "$out/shapes.txt"; "$bin" shapes --json > "$out/shapes.json"
 "$bin" config --print-default > "$out/config.toml"
 "$bin" trajectory info "$out/sim/trajectory.pctraj" > "$out/info.txt" 2>&1
+"$bin" design --out "$out/design" --speeds 20 --tablets 100 --shapes flat,star --duration 0.3 \
+  --spray-angle 20:70:25 --quiet > "$out/design.stdout" 2> "$out/design.stderr"
+printf 'seed = 2\n[tablets]\nshape = "flat"\ncount = 150\n[pan]\nbaffles = 4\nmesh_segments = 48\n[dem]\nduration_s = 0.3\n' \
+  > "$out/baffled.toml"
+"$bin" run "$out/baffled.toml" --out "$out/baffled" --quiet > "$out/baffled.stdout" 2> "$out/baffled.stderr"
 echo "wrote $out"
