@@ -30,6 +30,17 @@ fn glass() -> Material {
     }
 }
 
+/// A contact of `overlap_m` along `normal` with no relative motion.
+fn at_rest(overlap_m: f64, radius_eff_m: f64, normal: DVec3) -> ContactKinematics {
+    ContactKinematics {
+        overlap_m,
+        normal,
+        relative_velocity: DVec3::ZERO,
+        radius_eff_m,
+        mass_eff_kg: 1e-3,
+    }
+}
+
 #[test]
 fn hertz_force_follows_the_closed_form() {
     let law = mix(&glass(), &glass(), &frictionless(1.0));
@@ -37,13 +48,7 @@ fn hertz_force_follows_the_closed_form() {
     assert!((law.youngs_eff_pa - e_star).abs() < 1e-6 * e_star);
     let r_star = 0.005;
     for overlap in [1e-7, 1e-6, 1e-5, 1e-4] {
-        let contact = ContactKinematics {
-            overlap_m: overlap,
-            normal: DVec3::Y,
-            relative_velocity: DVec3::ZERO,
-            radius_eff_m: r_star,
-            mass_eff_kg: 1e-3,
-        };
+        let contact = at_rest(overlap, r_star, DVec3::Y);
         let mut shear = DVec3::ZERO;
         let force = contact_force(&law, &contact, &mut shear, 1e-7);
         let expected = 4.0 / 3.0 * e_star * r_star.sqrt() * overlap.powf(1.5);
@@ -63,13 +68,7 @@ fn hertz_energy_is_the_potential_of_the_normal_force() {
     let law = mix(&glass(), &glass(), &frictionless(0.5));
     let r_star = 0.002;
     for overlap in [1e-7, 1e-6, 1e-5, 1e-4] {
-        let contact = ContactKinematics {
-            overlap_m: overlap,
-            normal: DVec3::Z,
-            relative_velocity: DVec3::ZERO,
-            radius_eff_m: r_star,
-            mass_eff_kg: 1e-3,
-        };
+        let contact = at_rest(overlap, r_star, DVec3::Z);
         let mut shear = DVec3::ZERO;
         let force = contact_force(&law, &contact, &mut shear, 1e-7).z;
         let h = 1e-4 * overlap;
