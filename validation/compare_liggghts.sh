@@ -13,10 +13,11 @@
 # (autocorrelation-corrected, see bed_metrics.py).  The "band" column is the looser check
 # |diff| <= 2*sqrt((std_a^2+std_b^2)/2): within the instantaneous fluctuation of the bed.
 # Exit status: 0 if every metric agrees by the strict criterion, 1 otherwise, 2 on bad input.
+# Needs numpy: PYTHON names the interpreter (default python3), e.g. a venv's.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 if [[ $# -lt 2 ]]; then
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 csv="$1"; dump="$2"; shift 2
@@ -32,10 +33,15 @@ while [[ $# -gt 0 ]]; do
     *) echo "compare_liggghts.sh: unknown option '$1' (use --start, --end, --dt, --pancoat-start, --pancoat-end, or -- for bed_metrics options)" >&2; exit 2 ;;
   esac
 done
+python="${PYTHON:-python3}"
+if ! "$python" -c "import numpy" 2>/dev/null; then
+  echo "compare_liggghts.sh: '$python' has no numpy: pip install numpy, or set PYTHON to a Python that has it (e.g. PYTHON=venv/bin/python)" >&2
+  exit 2
+fi
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
-python3 "$here/bed_metrics.py" "$csv" --format csv --start "${pstart:-$start}" --end "${pend:-$end}" ${extra[@]+"${extra[@]}"} > "$tmp/a.json"
-python3 "$here/bed_metrics.py" "$dump" --format auto --dt "$dt" --start "$start" --end "$end" ${extra[@]+"${extra[@]}"} > "$tmp/b.json"
-python3 - "$tmp/a.json" "$tmp/b.json" <<'EOF'
+"$python" "$here/bed_metrics.py" "$csv" --format csv --start "${pstart:-$start}" --end "${pend:-$end}" ${extra[@]+"${extra[@]}"} > "$tmp/a.json"
+"$python" "$here/bed_metrics.py" "$dump" --format auto --dt "$dt" --start "$start" --end "$end" ${extra[@]+"${extra[@]}"} > "$tmp/b.json"
+"$python" - "$tmp/a.json" "$tmp/b.json" <<'EOF'
 import json, math, sys
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 print("pancoat : %s  (%d frames, t = %.3g..%.3g s)" % (a["source"], a["frames"], a["t_first_s"], a["t_last_s"]))
