@@ -440,10 +440,7 @@ impl SetupState {
     }
 
     fn image_view(&self, geometry: &SprayGeometry, bed_distance_m: Option<f64>) -> Option<View> {
-        match self.setup.image_projection {
-            Projection::Orthographic => Some(View::Orthographic(*geometry)),
-            Projection::Perspective => bed_distance_m.map(|d| View::Perspective(*geometry, d)),
-        }
+        View::of(self.setup.image_projection, *geometry, bed_distance_m)
     }
 
     /// Where `gun` sprays from this frame, and its distance to the bed: at
@@ -635,12 +632,8 @@ impl SetupState {
         let geometry = *geometry;
         let (a, b) = (geometry.semi_major_m, geometry.semi_minor_m);
         for (k, kind) in RayKind::ALL.into_iter().enumerate() {
-            let view = match kind {
-                RayKind::Cylinder => View::Orthographic(geometry),
-                RayKind::Cone => match bed {
-                    Some(d) => View::Perspective(geometry, d),
-                    None => continue,
-                },
+            let Some(view) = View::of(kind.projection(), geometry, bed) else {
+                continue;
             };
             let seed = self.setup.seed ^ ((g as u64) << 40);
             let mut rng = SplitMix64::for_stream(seed, 2 * frame as u64 + k as u64);

@@ -75,7 +75,8 @@ pub enum SprayPattern {
 /// The two kinds of rays of the study's Fig. 4 that the ray sampler casts:
 /// parallel to the spray direction through the zone (the elliptic
 /// cylinder), or from the nozzle through the zone placed on the bed (the
-/// elliptic cone). The image method's counterpart is [`Projection`].
+/// elliptic cone). Each is cast in the view of its [`Projection`], the
+/// image method's counterpart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RayKind {
     /// Parallel to the spray axis (elliptic cylinder).
@@ -87,6 +88,15 @@ pub enum RayKind {
 impl RayKind {
     /// Both kinds, cylinder first (the order of every per-kind array).
     pub const ALL: [RayKind; 2] = [RayKind::Cylinder, RayKind::Cone];
+
+    /// The projection whose view the rays follow: orthographic for the
+    /// cylinder, perspective for the cone.
+    pub fn projection(self) -> Projection {
+        match self {
+            RayKind::Cylinder => Projection::Orthographic,
+            RayKind::Cone => Projection::Perspective,
+        }
+    }
 
     /// The kind's name: `cylinder` or `cone`.
     pub fn name(self) -> &'static str {
@@ -113,16 +123,6 @@ pub enum Projection {
     /// From the nozzle.
     #[serde(alias = "cone")]
     Perspective,
-}
-
-impl Projection {
-    /// The rays whose spray this projection renders.
-    pub fn ray_kind(self) -> RayKind {
-        match self {
-            Projection::Orthographic => RayKind::Cylinder,
-            Projection::Perspective => RayKind::Cone,
-        }
-    }
 }
 
 /// One spray set-up, in config units. Every default is the study's.
@@ -580,6 +580,7 @@ mod names {
             let read = serde_json::from_str::<Projection>(text).expect("reads");
             assert_eq!(read, projection);
         }
-        assert_eq!(Projection::Perspective.ray_kind(), RayKind::Cone);
+        assert_eq!(RayKind::Cone.projection(), Projection::Perspective);
+        assert_eq!(RayKind::Cylinder.projection(), Projection::Orthographic);
     }
 }

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::setup::SprayGeometry;
+use crate::setup::{Projection, SprayGeometry};
 
 /// Points closer than this to the nozzle plane are not projected in the
 /// perspective view, m.
@@ -33,6 +33,20 @@ pub struct Projected {
 }
 
 impl View {
+    /// The view of `projection` for a spray of `geometry`: orthographic
+    /// always, perspective only with the bed's distance along the spray
+    /// axis, where the zone is placed (`None` without it).
+    pub fn of(
+        projection: Projection,
+        geometry: SprayGeometry,
+        bed_distance_m: Option<f64>,
+    ) -> Option<View> {
+        match projection {
+            Projection::Orthographic => Some(View::Orthographic(geometry)),
+            Projection::Perspective => bed_distance_m.map(|d| View::Perspective(geometry, d)),
+        }
+    }
+
     /// The spray geometry.
     pub fn geometry(&self) -> &SprayGeometry {
         match self {

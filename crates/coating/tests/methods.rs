@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{Projection, RayKind, SpraySetup};
+use pancoat_coating::{Projection, SpraySetup};
 
 /// Largest difference between the image's and the rays' cap and band
 /// fractions, in binomial standard errors of the rays, and the fractions.
@@ -29,9 +29,9 @@ fn disagreement(pixels: u32, rays: u32, projection: Projection, frames: usize) -
     let result = &results.setups[0];
     image[0] = result.series.frame_cap_pixels.iter().sum();
     image[1] = result.series.frame_band_pixels.iter().sum();
-    let hits = match projection.ray_kind() {
-        RayKind::Cylinder => result.main.cylinder_hits_cap_band,
-        RayKind::Cone => result.main.cone_hits_cap_band,
+    let hits = match projection {
+        Projection::Orthographic => result.main.cylinder_hits_cap_band,
+        Projection::Perspective => result.main.cone_hits_cap_band,
     };
     let cast = (rays as usize * frames) as f64;
     let pixels_total = (result.pixels_in_zone as usize * frames) as f64;

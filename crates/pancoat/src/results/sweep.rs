@@ -6,13 +6,11 @@ use serde::{Deserialize, Serialize};
 
 /// A number written by serde_json, which writes NaN as `null`: `null`
 /// reads back as NaN (a sweep of a short run may have undefined ratios).
-pub(crate) fn nan_from_null<'de, D: serde::Deserializer<'de>>(
-    deserializer: D,
-) -> Result<f64, D::Error> {
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
 }
 
-pub(crate) fn not_a_number() -> f64 {
+fn not_a_number() -> f64 {
     f64::NAN
 }
 
