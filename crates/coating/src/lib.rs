@@ -60,8 +60,8 @@ pub use results::{
 };
 pub use scene::Scene;
 pub use setup::{
-    Projection, RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, ZoneAxis,
-    STUDY_SPRAY_ANGLES_DEG,
+    Projection, RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, TurningWalls,
+    ZoneAxis, STUDY_SPRAY_ANGLES_DEG,
 };
 pub use tablet_maps::TabletMaps;
 pub use view::View;

@@ -378,9 +378,21 @@ impl SpraySetup {
     pub fn validate(&self, pan: Option<&PanRecord>) -> Result<(), CoatingError> {
         self.validate_numbers()?;
         if let Some(pan) = pan {
-            self.validate_in_pan(pan)?;
+            self.validate_in_pan(pan, None)?;
         }
         Ok(())
+    }
+
+    /// [`SpraySetup::validate`] in a pan whose walls inside its cylinder
+    /// (`pan`) turn with it: the nozzle must also stay clear of `walls`
+    /// (a mesh pan's baffles) as the pan turns.
+    pub fn validate_in_walls(
+        &self,
+        pan: &PanRecord,
+        walls: &dyn TurningWalls,
+    ) -> Result<(), CoatingError> {
+        self.validate_numbers()?;
+        self.validate_in_pan(pan, Some(walls))
     }
 
     fn validate_numbers(&self) -> Result<(), CoatingError> {
@@ -478,9 +490,13 @@ impl SpraySetup {
         Ok(())
     }
 
-    fn validate_in_pan(&self, pan: &PanRecord) -> Result<(), CoatingError> {
+    fn validate_in_pan(
+        &self,
+        pan: &PanRecord,
+        walls: Option<&dyn TurningWalls>,
+    ) -> Result<(), CoatingError> {
         for geometry in self.gun_geometries() {
-            self.validate_gun_in_pan(&geometry, pan)?;
+            self.validate_gun_in_pan(&geometry, pan, walls)?;
         }
         Ok(())
     }
@@ -489,6 +505,7 @@ impl SpraySetup {
         &self,
         geometry: &SprayGeometry,
         pan: &PanRecord,
+        walls: Option<&dyn TurningWalls>,
     ) -> Result<(), CoatingError> {
         let nozzle = geometry.nozzle_m;
         let which_gun = if self.guns > 1 {
@@ -507,6 +524,18 @@ impl SpraySetup {
                     "the nozzle{which_gun} is outside the pan (radius {} mm, length {} mm, centred on the origin, axis z)",
                     pan.radius_m * 1e3,
                     pan.length_m * 1e3
+                ),
+            ));
+        }
+        let rho_m = nozzle.truncate().length();
+        if walls.is_some_and(|walls| !walls.ring_is_clear(rho_m, nozzle.z)) {
+            return Err(self.invalid(
+                "nozzle_mm",
+                format!("{:?}", self.nozzle_mm),
+                format!(
+                    "the nozzle{which_gun}, {:.1} mm from the axis at z = {:.1} mm, is in the path of the pan's walls or baffles as the pan turns; move it towards the axis",
+                    rho_m * 1e3,
+                    nozzle.z * 1e3
                 ),
             ));
         }
@@ -529,6 +558,14 @@ impl SpraySetup {
         }
         Ok(())
     }
+}
+
+/// Walls inside a pan's cylinder that turn with it (a mesh pan's drum and
+/// baffles), which a nozzle must stay clear of whatever the pan's angle.
+pub trait TurningWalls {
+    /// Whether the circle of radius `rho_m` about the pan's axis at
+    /// height `z_m` (m) stays inside the walls however far the pan turns.
+    fn ring_is_clear(&self, rho_m: f64, z_m: f64) -> bool;
 }
 
 /// Whether `point` (m) lies strictly inside the pan's cylinder.

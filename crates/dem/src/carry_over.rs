@@ -114,8 +114,7 @@ impl Simulation {
         if !same_shapes {
             return Err(DemError::BedTabletsDiffer);
         }
-        let max_radius_m = crate::state::max_sphere_radius_m(&self.shapes);
-        let pan = crate::pan::Pan::with_walls(&setup.pan, max_radius_m)?;
+        let pan = setup.pan_at_rest()?;
         if pan.radius_m != self.pan.radius_m
             || pan.length_m != self.pan.length_m
             || pan.mesh != self.pan.mesh

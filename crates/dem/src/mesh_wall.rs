@@ -72,8 +72,9 @@ struct TriangleBounds {
 /// The pan's triangles in a uniform grid (see the module doc).
 #[derive(Debug, Clone)]
 pub struct MeshWall {
-    /// The pan's mesh in its own frame, m.
-    pub mesh: PanMesh,
+    /// The pan's mesh in its own frame, m (shared with the set-up that
+    /// read or built it).
+    pub mesh: Arc<PanMesh>,
     /// Its triangles as the contact code reads them.
     triangles: Vec<WallTriangle>,
     /// Each triangle's plane (its unit normal towards the tablets) and
@@ -109,7 +110,8 @@ impl MeshWall {
     /// holds the tablets) for spheres up to `max_radius_m`. A closed mesh
     /// always makes a wall; a soup fails when its point inside is too near
     /// the walls or its space leaks out (the error says where).
-    pub fn new(mesh: PanMesh, max_radius_m: f64) -> Result<Self, DemError> {
+    pub fn new(mesh: impl Into<Arc<PanMesh>>, max_radius_m: f64) -> Result<Self, DemError> {
+        let mesh: Arc<PanMesh> = mesh.into();
         let reach_m = REACH_PER_RADIUS * max_radius_m;
         let triangles: Vec<WallTriangle> = (0..mesh.triangles.len())
             .map(|t| WallTriangle {

@@ -5,7 +5,10 @@
 //! ([`crate::mesh_wall`]; each sphere keeps a history per contact). The
 //! wall's velocity at a contact point `x` is `omega z x x` either way.
 
+use std::sync::{Arc, OnceLock};
+
 use glam::DVec3;
+use pancoat_geometry::pan::PanMesh;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{EndShape, PanConfig, WallModel};
@@ -45,20 +48,18 @@ impl Pan {
         }
     }
 
-    /// The pan of a config, at rest, its mesh (if any) made or read (see
-    /// [`pan_mesh`]) and put in a grid for spheres up to `max_radius_m`.
-    pub fn with_walls(config: &PanConfig, max_radius_m: f64) -> Result<Self, DemError> {
+    /// The pan of a config, at rest, with the wall of its mesh (`None`
+    /// for exact walls; see [`PanWalls::wall`]); a pan read from a file
+    /// takes its radius and length from the mesh ([`mesh_size_m`]).
+    pub fn with_wall(config: &PanConfig, wall: Option<SharedMeshWall>) -> Self {
         let mut pan = Pan::from_config(config);
-        if let Some(mesh) = pan_mesh(config)? {
+        if let Some(wall) = &wall {
             if config.mesh_file.is_some() {
-                (pan.radius_m, pan.length_m) = mesh_size_m(&mesh);
+                (pan.radius_m, pan.length_m) = mesh_size_m(&wall.0.mesh);
             }
-            pan.mesh = Some(SharedMeshWall(std::sync::Arc::new(MeshWall::new(
-                mesh,
-                max_radius_m,
-            )?)));
         }
-        Ok(pan)
+        pan.mesh = wall;
+        pan
     }
 
     /// The mesh wall, if any.
@@ -190,7 +191,7 @@ pub fn wall_overlap(pan: &Pan, wall: Wall, centre: DVec3, radius_m: f64) -> Wall
 /// The radius and length of a pan read from a file, m: its vertices'
 /// largest distance from the axis, and twice their largest distance from
 /// the mid-plane (the pan is centred on the origin).
-pub fn mesh_size_m(mesh: &pancoat_geometry::pan::PanMesh) -> (f64, f64) {
+pub fn mesh_size_m(mesh: &PanMesh) -> (f64, f64) {
     let (rho, low, high) = mesh.envelope();
     (rho, 2.0 * low.abs().max(high.abs()))
 }
@@ -221,7 +222,7 @@ pub fn pan_shape(config: &PanConfig) -> pancoat_geometry::pan::PanShape {
 /// the origin, normals towards the tablets), checked: read from
 /// `mesh_file`, or built from the radius, length, ends and baffles; `None`
 /// for exact walls. Errors name the key and the fix.
-pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanMesh>, DemError> {
+pub fn pan_mesh(config: &PanConfig) -> Result<Option<PanMesh>, DemError> {
     use pancoat_geometry::pan::PanPlacement;
     if config.wall_model() == WallModel::Exact {
         if config.baffles > 0 || config.end != EndShape::Flat || config.mesh_file.is_some() {
@@ -254,4 +255,66 @@ pub fn pan_mesh(config: &PanConfig) -> Result<Option<pancoat_geometry::pan::PanM
     mesh.check("the built pan")
         .map_err(|problem| DemError::PanMesh { problem })?;
     Ok(Some(mesh))
+}
+
+/// A set-up's pan walls, read or built once and then shared: the mesh of
+/// its pan config ([`pan_mesh`]) and that mesh's wall in a grid for the
+/// set-up's largest sphere ([`MeshWall`]). Each is kept with what it was
+/// made from and made again when asked for another config or radius, so a
+/// set-up changed after a first use never sees a stale wall. A cache, not
+/// part of a set-up's value: any two compare equal.
+#[derive(Clone, Default)]
+pub struct PanWalls {
+    mesh: OnceLock<(PanConfig, Option<Arc<PanMesh>>)>,
+    wall: OnceLock<(PanConfig, f64, Option<SharedMeshWall>)>,
+}
+
+impl PanWalls {
+    /// The mesh of `config` (`None` for exact walls), read or built on the
+    /// first call; errors name the key and the fix ([`pan_mesh`]).
+    pub fn mesh(&self, config: &PanConfig) -> Result<Option<Arc<PanMesh>>, DemError> {
+        if let Some((made_from, mesh)) = self.mesh.get() {
+            if made_from == config {
+                return Ok(mesh.clone());
+            }
+        }
+        let mesh = pan_mesh(config)?.map(Arc::new);
+        let _ = self.mesh.set((config.clone(), mesh.clone()));
+        Ok(mesh)
+    }
+
+    /// The wall of `config`'s mesh for spheres up to `max_radius_m`
+    /// (`None` for exact walls), put in its grid on the first call.
+    pub fn wall(
+        &self,
+        config: &PanConfig,
+        max_radius_m: f64,
+    ) -> Result<Option<SharedMeshWall>, DemError> {
+        if let Some((made_from, radius_m, wall)) = self.wall.get() {
+            if made_from == config && *radius_m == max_radius_m {
+                return Ok(wall.clone());
+            }
+        }
+        let wall = match self.mesh(config)? {
+            Some(mesh) => Some(SharedMeshWall(Arc::new(MeshWall::new(mesh, max_radius_m)?))),
+            None => None,
+        };
+        let _ = self.wall.set((config.clone(), max_radius_m, wall.clone()));
+        Ok(wall)
+    }
+}
+
+impl PartialEq for PanWalls {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for PanWalls {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PanWalls")
+            .field("mesh_made", &self.mesh.get().is_some())
+            .field("wall_made", &self.wall.get().is_some())
+            .finish()
+    }
 }

@@ -5,6 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use glam::{DQuat, DVec3};
+use pancoat_geometry::pan::PanMesh;
 use pancoat_geometry::Pose;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -16,8 +17,9 @@ use crate::error::DemError;
 use crate::fill;
 use crate::forces::{MeshHistory, WallHistory};
 use crate::material::{mix, Material};
+use crate::mesh_wall::SharedMeshWall;
 use crate::neighbour::NeighbourList;
-use crate::pan::{wall_overlap, Pan, Wall};
+use crate::pan::{wall_overlap, Pan, PanWalls, Wall};
 use crate::scratch::StepScratch;
 use crate::state::{max_sphere_radius_m, push_tablet, ShapeTemplate, Spheres, Tablets};
 use crate::timestep::TimeScales;
@@ -66,6 +68,10 @@ pub struct SimulationSetup {
     pub seed: u64,
     /// Gravity, m/s^2.
     pub gravity_m_s2: DVec3,
+    /// The pan's mesh and its wall, read or built on first use and shared
+    /// from then on by the checks, the engine and the caller
+    /// ([`SimulationSetup::pan_mesh`], [`SimulationSetup::pan_wall`]).
+    pub pan_walls: PanWalls,
 }
 
 impl SimulationSetup {
@@ -86,7 +92,26 @@ impl SimulationSetup {
             dem,
             seed,
             gravity_m_s2: GRAVITY_M_S2,
+            pan_walls: PanWalls::default(),
         }
+    }
+
+    /// The pan's mesh in its own frame (`None` for exact walls), read or
+    /// built once ([`crate::pan::pan_mesh`]).
+    pub fn pan_mesh(&self) -> Result<Option<Arc<PanMesh>>, DemError> {
+        self.pan_walls.mesh(&self.pan)
+    }
+
+    /// The wall of the pan's mesh for this set-up's largest sphere (`None`
+    /// for exact walls), put in its grid once.
+    pub fn pan_wall(&self) -> Result<Option<SharedMeshWall>, DemError> {
+        self.pan_walls
+            .wall(&self.pan, max_sphere_radius_m(&self.shapes))
+    }
+
+    /// The pan at rest with its walls ([`Pan::with_wall`]).
+    pub fn pan_at_rest(&self) -> Result<Pan, DemError> {
+        Ok(Pan::with_wall(&self.pan, self.pan_wall()?))
     }
 
     /// The materials with both Young's moduli times the stiffness factor
@@ -102,6 +127,7 @@ impl SimulationSetup {
             shapes: &self.shapes,
             tablet_shapes: &self.tablet_shapes,
             pan: &self.pan,
+            pan_walls: &self.pan_walls,
             materials: &self.materials,
             dem: &self.dem,
         })
@@ -283,7 +309,7 @@ impl Simulation {
         let time_scales = setup.validate()?;
         let laws = ContactLaws::of(setup, setup.dem.stiffness());
         let max_radius_m = max_sphere_radius_m(&setup.shapes);
-        let pan = Pan::with_walls(&setup.pan, max_radius_m)?;
+        let pan = setup.pan_at_rest()?;
         if pan.mesh_wall().is_some_and(|mesh| !mesh.has_room()) {
             return Err(DemError::InvalidPanWalls {
                 reason: format!(

@@ -6,6 +6,7 @@ use pancoat_geometry::pan::PanMesh;
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::error::DemError;
 use crate::material::{mix, Material, PairCoefficients};
+use crate::pan::PanWalls;
 use crate::state::ShapeTemplate;
 use crate::timestep::{time_scales, TimeScales};
 
@@ -230,11 +231,10 @@ fn check_count(setup: &SetupParts<'_>, mesh: Option<&PanMesh>) -> Result<(), Dem
         Some(mesh) => match mesh.tablet_space_volume_m3() {
             Some(volume_m3) => volume_m3,
             // A soup's space is found on the wall's grid.
-            None => crate::mesh_wall::MeshWall::new(
-                mesh.clone(),
-                crate::state::max_sphere_radius_m(setup.shapes),
-            )?
-            .tablet_space_volume_m3(),
+            None => setup
+                .pan_walls
+                .wall(setup.pan, crate::state::max_sphere_radius_m(setup.shapes))?
+                .map_or(0.0, |wall| wall.0.tablet_space_volume_m3()),
         },
         None => setup.pan.volume_m3(),
     };
@@ -296,6 +296,8 @@ pub struct SetupParts<'a> {
     pub tablet_shapes: &'a [u32],
     /// The pan.
     pub pan: &'a PanConfig,
+    /// Its mesh and wall, made once.
+    pub pan_walls: &'a PanWalls,
     /// Materials and pair coefficients (unscaled).
     pub materials: &'a MaterialsConfig,
     /// Time stepping, stiffness, output, settling.
@@ -308,10 +310,9 @@ pub fn validate(setup: SetupParts<'_>) -> Result<TimeScales, DemError> {
     check_pan(setup.pan)?;
     check_materials(setup.materials)?;
     check_dem(setup.dem)?;
-    // The pan's mesh (read or built) once, for both checks.
-    let mesh = crate::pan::pan_mesh(setup.pan)?;
-    check_shapes(&setup, mesh.as_ref())?;
-    check_count(&setup, mesh.as_ref())?;
+    let mesh = setup.pan_walls.mesh(setup.pan)?;
+    check_shapes(&setup, mesh.as_deref())?;
+    check_count(&setup, mesh.as_deref())?;
     check_time_step(&setup)
 }
 

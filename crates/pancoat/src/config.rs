@@ -10,7 +10,6 @@ use anyhow::Context;
 use pancoat_coating::SpraySetup;
 use pancoat_dem::{DemConfig, MaterialsConfig, PanConfig, Preset};
 use pancoat_geometry::ShapeName;
-use pancoat_trajectory::PanRecord;
 use serde::{Deserialize, Serialize};
 
 /// Which tablets, how many, and their clump.
@@ -196,24 +195,6 @@ impl StudyConfig {
             (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
         });
         format!("{hash:016x}")
-    }
-
-    /// The pan as recorded in trajectories (SI units; a pan read from
-    /// `pan.mesh_file` by its mesh's radius and length, see
-    /// [`pancoat_dem::pan::Pan::with_walls`]); the error of a mesh file
-    /// that cannot be read. A [`crate::study::Study`] works it out once.
-    pub fn pan_record(&self) -> anyhow::Result<PanRecord> {
-        let mut record = PanRecord {
-            radius_m: self.pan.radius_m(),
-            length_m: self.pan.length_m(),
-            speed_rpm: self.pan.speed_rpm,
-        };
-        if self.pan.mesh_file.is_some() {
-            if let Some(mesh) = pancoat_dem::pan::pan_mesh(&self.pan)? {
-                (record.radius_m, record.length_m) = pancoat_dem::pan::mesh_size_m(&mesh);
-            }
-        }
-        Ok(record)
     }
 
     /// The config with the command line's overrides applied.

@@ -25,7 +25,7 @@ use std::f64::consts::PI;
 
 use glam::{DMat3, DQuat, DVec3};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_dem::pan::{pan_mesh, pan_shape, Pan};
+use pancoat_dem::pan::{pan_shape, Pan};
 use pancoat_dem::{Material, PairCoefficients, SettleConfig, ShapeTemplate};
 use pancoat_geometry::clump::{write_template, ClumpSphere};
 use pancoat_geometry::io::write_atomically;
@@ -161,12 +161,12 @@ impl DeckCase {
         // A built pan as LIGGGHTS wants it: the same surface in fewer
         // triangles (its mesh walls cost per triangle); a file as given.
         let pan_mesh = match &config.pan.mesh_file {
-            Some(_) => pan_mesh(&config.pan)?.context("the pan file gave no mesh")?,
+            Some(_) => PanMesh::clone(&*setup.pan_mesh()?.context("the pan file gave no mesh")?),
             None => {
                 pan_shape(&config.pan).coarse_mesh(config.pan.mesh_segments, ENGINE_FACET_ASPECT)?
             }
         };
-        let pan = Pan::with_walls(&config.pan, largest_sphere)?;
+        let pan = setup.pan_at_rest()?;
         let free_radius_m = free_radius(&pan);
         let shape_label = match &config.tablets.mesh_file {
             Some(path) => std::path::absolute(path)

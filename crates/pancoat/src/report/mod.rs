@@ -43,24 +43,23 @@ pub struct PanSection {
 }
 
 impl PanSection {
-    /// The section of a pan's walls (mesh or exact) at `z = 0`.
+    /// The section at `z = 0` of a pan's walls: its `mesh` (`None` for the
+    /// exact cylinder), the pan's size and speed from `record`.
     pub fn of(
-        pan: &pancoat_dem::PanConfig,
+        mesh: Option<&pancoat_geometry::pan::PanMesh>,
         record: &pancoat_trajectory::PanRecord,
-    ) -> Result<Self> {
-        let outline_m = match pancoat_dem::pan::pan_mesh(pan)? {
-            Some(mesh) => mesh
-                .section(0.0)
+    ) -> Self {
+        let outline_m = mesh.map_or_else(Vec::new, |mesh| {
+            mesh.section(0.0)
                 .into_iter()
                 .map(|[p, q]| [p.truncate(), q.truncate()])
-                .collect(),
-            None => Vec::new(),
-        };
-        Ok(PanSection {
+                .collect()
+        });
+        PanSection {
             outline_m,
             radius_m: record.radius_m,
-            omega_rad_s: pan.omega_rad_s(),
-        })
+            omega_rad_s: record.speed_rpm * std::f64::consts::TAU / 60.0,
+        }
     }
 }
 

@@ -36,11 +36,14 @@ pub mod simulate;
 pub mod sweep;
 
 use std::path::Path;
+use std::sync::Arc;
 
 use anyhow::{bail, Context};
-use pancoat_coating::{SpraySetup, STUDY_SPRAY_ANGLES_DEG};
+use pancoat_coating::{SpraySetup, TurningWalls, STUDY_SPRAY_ANGLES_DEG};
+use pancoat_dem::mesh_wall::MeshWall;
 use pancoat_dem::{ShapeTemplate, SimulationSetup};
 use pancoat_geometry::clump::read_template;
+use pancoat_geometry::pan::PanMesh;
 use pancoat_geometry::{ClumpOptions, ClumpSphere, ImportOptions, Tablet};
 use pancoat_trajectory::PanRecord;
 
@@ -67,6 +70,9 @@ pub struct Study {
     /// The pan as trajectories record it, worked out once (a mesh pan's
     /// size read from its mesh).
     pan: PanRecord,
+    /// The pan's mesh (`None`: exact walls), read or built once; the DEM
+    /// set-up shares it.
+    pan_mesh: Option<Arc<PanMesh>>,
     warnings: Vec<String>,
 }
 
@@ -104,9 +110,14 @@ impl TryFrom<StudyConfig> for Study {
             config.seed,
         );
         dem.validate()?;
-        let pan = config.pan_record()?;
-        let spray = spray_setups(&config, &pan)?;
-        check_spray_in_mesh(&dem, &spray)?;
+        let pan_at_rest = dem.pan_at_rest()?;
+        let pan = PanRecord {
+            radius_m: pan_at_rest.radius_m,
+            length_m: pan_at_rest.length_m,
+            speed_rpm: config.pan.speed_rpm,
+        };
+        let spray = spray_setups(&config, &pan, pan_at_rest.mesh_wall())?;
+        let pan_mesh = dem.pan_mesh()?;
         let warnings = crate::regime::flow_regime_warning(&pan)
             .into_iter()
             .collect();
@@ -116,6 +127,7 @@ impl TryFrom<StudyConfig> for Study {
             dem,
             spray,
             pan,
+            pan_mesh,
             warnings,
         })
     }
@@ -178,6 +190,11 @@ impl Study {
     /// The pan as recorded in trajectories (SI units).
     pub fn pan_record(&self) -> PanRecord {
         self.pan
+    }
+
+    /// The pan's mesh in its own frame (`None` for exact walls).
+    pub fn pan_mesh(&self) -> Option<&PanMesh> {
+        self.pan_mesh.as_deref()
     }
 
     /// Stage 1, the DEM: see [`simulate::simulate`].
@@ -276,12 +293,20 @@ pub fn resume(
 }
 
 /// The configured spray set-ups, or the study's two; each checked against
-/// the pan.
-fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<SpraySetup>> {
+/// the pan and, in a mesh pan, against its walls as they turn.
+fn spray_setups(
+    config: &StudyConfig,
+    pan: &PanRecord,
+    wall: Option<&MeshWall>,
+) -> anyhow::Result<Vec<SpraySetup>> {
+    let check = |setup: &SpraySetup| match wall {
+        Some(wall) => setup.validate_in_walls(pan, &TurningMeshWall(wall)),
+        None => setup.validate(Some(pan)),
+    };
     if config.spray.is_empty() {
         let setups = STUDY_SPRAY_ANGLES_DEG.map(SpraySetup::at_angle).to_vec();
         for setup in &setups {
-            setup.validate(Some(pan)).with_context(|| {
+            check(setup).with_context(|| {
                 format!(
                     "the study's spray set-up at {} deg (no [[spray]] configured)",
                     setup.spray_angle_deg
@@ -291,39 +316,19 @@ fn spray_setups(config: &StudyConfig, pan: &PanRecord) -> anyhow::Result<Vec<Spr
         return Ok(setups);
     }
     for (k, setup) in config.spray.iter().enumerate() {
-        setup
-            .validate(Some(pan))
-            .with_context(|| format!("in [[spray]] number {}", k + 1))?;
+        check(setup).with_context(|| format!("in [[spray]] number {}", k + 1))?;
     }
     Ok(config.spray.clone())
 }
 
-/// In a pan with mesh walls, whether every nozzle stays clear of them as
-/// the pan turns (the ring its distance from the axis sweeps meets no
-/// baffle).
-fn check_spray_in_mesh(dem: &SimulationSetup, spray: &[SpraySetup]) -> anyhow::Result<()> {
-    let max_radius_m = pancoat_dem::state::max_sphere_radius_m(&dem.shapes);
-    let pan = pancoat_dem::pan::Pan::with_walls(&dem.pan, max_radius_m)?;
-    let Some(mesh) = pan.mesh_wall() else {
-        return Ok(());
-    };
-    for (k, setup) in spray.iter().enumerate() {
-        for gun in setup.gun_geometries() {
-            let nozzle = gun.nozzle_m;
-            let rho = nozzle.truncate().length();
-            if mesh.ring_is_clear(rho, nozzle.z, 0.0) {
-                continue;
-            }
-            bail!(
-                "in spray set-up {} (`nozzle_mm` = {:?}): the nozzle, {:.1} mm from the axis at z = {:.1} mm, is in the path of the pan's walls or baffles as the pan turns; move it towards the axis",
-                k + 1,
-                setup.nozzle_mm,
-                rho * 1e3,
-                nozzle.z * 1e3
-            );
-        }
+/// A mesh pan's walls as the nozzle check sees them: a nozzle's ring about
+/// the axis must stay inside them, clear of every baffle, as the pan turns.
+struct TurningMeshWall<'a>(&'a MeshWall);
+
+impl TurningWalls for TurningMeshWall<'_> {
+    fn ring_is_clear(&self, rho_m: f64, z_m: f64) -> bool {
+        self.0.ring_is_clear(rho_m, z_m, 0.0)
     }
-    Ok(())
 }
 
 /// Builds the tablet (mesh, mass properties, clump) of `config.tablets`.
@@ -377,5 +382,35 @@ mod tests {
         assert_eq!(study.spray_setups().len(), 2);
         assert_eq!(study.dem_setup().tablet_shapes.len(), 1000);
         assert_eq!(study.tablet().name, "biconvex");
+    }
+
+    #[test]
+    fn a_mesh_pan_is_resolved_once_and_shared() {
+        let mut config = StudyConfig::default();
+        config.tablets.count = 100;
+        config.pan.baffles = 4;
+        let study = Study::try_from(config).expect("a baffled pan");
+        let setup = study.dem_setup();
+        let mesh = setup.pan_mesh().expect("built").expect("a mesh pan");
+        let study_mesh = study.pan_mesh().expect("the study keeps it");
+        assert!(std::ptr::eq(&*mesh, study_mesh), "one mesh for both");
+        let wall = setup.pan_wall().expect("built").expect("a wall");
+        let again = setup.pan_wall().expect("built").expect("a wall");
+        assert!(Arc::ptr_eq(&wall.0, &again.0), "the wall is gridded once");
+        assert!(
+            Arc::ptr_eq(&wall.0.mesh, &mesh),
+            "the wall holds the same mesh"
+        );
+        let engine_pan = setup.pan_at_rest().expect("the pan");
+        let engine_wall = engine_pan.mesh.expect("a mesh wall");
+        assert!(
+            Arc::ptr_eq(&engine_wall.0, &wall.0),
+            "the engine gets it too"
+        );
+        let mut changed = setup.clone();
+        changed.pan.baffles = 6;
+        let other = changed.pan_mesh().expect("built").expect("a mesh pan");
+        assert!(!Arc::ptr_eq(&other, &mesh), "a changed pan is built anew");
+        assert!(other.parts.len() > mesh.parts.len(), "with its six baffles");
     }
 }

@@ -187,7 +187,7 @@ fn take_together(
         ray_study: mean_ray_study(&replicas),
         coating,
     };
-    let section = PanSection::of(&study.config().pan, &results.pan)?;
+    let section = PanSection::of(study.pan_mesh(), &results.pan);
     let input = ReportInput {
         results: &results,
         tablet: study.tablet(),

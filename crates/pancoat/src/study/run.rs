@@ -147,7 +147,7 @@ pub(crate) fn continue_run(
         coating: coated.main,
         ray_study: coated.ray_study,
     };
-    let section = PanSection::of(&study.config().pan, &results.pan)?;
+    let section = PanSection::of(study.pan_mesh(), &results.pan);
     let input = ReportInput {
         results: &results,
         tablet: study.tablet(),
