@@ -169,11 +169,11 @@ pub(super) fn provenance_table(input: &ReportInput<'_>) -> String {
                 .unwrap_or_else(|| "imported mesh".into())
         ),
     );
-    for (stage, seconds) in &p.stage_wall_s {
+    for (stage, seconds) in p.stage_wall_s.iter() {
         let _ = write!(
             out,
             "<tr><th>{} (wall)</th><td>{seconds:.1} s</td></tr>",
-            escape(stage)
+            escape(&stage.name())
         );
     }
     out.push_str("</table>");

@@ -14,6 +14,9 @@ use serde::Serialize;
 
 pub mod design;
 pub mod sweep;
+pub mod timing;
+
+pub use timing::{StageTimes, Stopwatch, TimedStage};
 
 /// Which runs a study's numbers are the mean of (`results.json`, key
 /// `replicas`).
@@ -71,7 +74,7 @@ pub struct Provenance {
     /// Simulated rotating time, s.
     pub rotating_time_s: f64,
     /// Wall-clock seconds per stage (not part of any physics output).
-    pub stage_wall_s: Vec<(String, f64)>,
+    pub stage_wall_s: StageTimes,
 }
 
 /// Normalised sample ratio against rays per frame (Fig. A1).

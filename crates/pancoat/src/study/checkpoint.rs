@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use super::BedFiles;
 use crate::config::StudyConfig;
+use crate::results::StageTimes;
 
 /// The checkpoint's file name in a run's output folder.
 pub const CHECKPOINT_FILE: &str = "checkpoint.json";
@@ -121,7 +122,7 @@ pub struct Checkpoint {
     pub stage: PipelineStage,
     /// Wall seconds of each finished stage, for the provenance.
     #[serde(default)]
-    pub stage_wall_s: Vec<(String, f64)>,
+    pub stage_wall_s: StageTimes,
     /// The DEM's state, while the DEM runs.
     pub dem: Option<DemState>,
 }
@@ -181,7 +182,7 @@ struct CheckpointRef<'a> {
     config: &'a StudyConfig,
     job: &'a Job,
     stage: PipelineStage,
-    stage_wall_s: &'a [(String, f64)],
+    stage_wall_s: &'a StageTimes,
     dem: Option<DemStateRef<'a>>,
 }
 
@@ -216,7 +217,7 @@ pub struct Checkpointer {
     last: Instant,
     /// Wall seconds of each finished stage (of this run and of the runs it
     /// continues), for the provenance.
-    pub stage_wall_s: Vec<(String, f64)>,
+    pub stage_wall_s: StageTimes,
 }
 
 impl Checkpointer {
@@ -230,7 +231,7 @@ impl Checkpointer {
             job,
             every: every_s.map(|s| Duration::from_secs_f64(s.max(0.0))),
             last: Instant::now(),
-            stage_wall_s: Vec::new(),
+            stage_wall_s: StageTimes::default(),
         }
     }
 

@@ -11,7 +11,6 @@
 //! continues the one that was stopped and runs the rest.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{bail, Context};
 use pancoat_coating::replicas::combine_results;
@@ -23,7 +22,9 @@ use super::run::{continue_run, cov_fits, provenance, run_one, RunOptions, RunOut
 use super::Study;
 use crate::progress::Progress;
 use crate::report::{write_report, PanSection, ReportInput};
-use crate::results::{write_results_json, RayCountPoint, ReplicaRuns, RunResults, ShapeRow};
+use crate::results::{
+    write_results_json, RayCountPoint, ReplicaRuns, RunResults, ShapeRow, Stopwatch, TimedStage,
+};
 
 /// How the combined standard error is made (`docs/config.md`, "Replicas").
 pub const COMBINATION: &str = "mean over the replicas; standard error sqrt(sum(s_i^2 + tau^2)) / n, with s_i each replica's batch-means error and tau^2 the DerSimonian-Laird estimate of the bed-to-bed variance beyond them";
@@ -59,7 +60,7 @@ pub(crate) fn run_replicas(
     checkpoints.save(PipelineStage::Dem, None)?;
     let mut outcomes = Vec::with_capacity(count);
     for index in 0..count {
-        let t = Instant::now();
+        let watch = Stopwatch::start(TimedStage::Replica(index));
         let dir = out.join(replica_folder(index));
         let replica = Study::try_from(study.config().replica(index))
             .with_context(|| format!("replica {} of {count}", index + 1))?;
@@ -75,11 +76,7 @@ pub(crate) fn run_replicas(
             claim_output_folder(&dir, &RUN_OUTPUTS, true)?;
             run_one(&replica, &dir, options, progress)?
         };
-        add_wall_s(
-            &mut checkpoints.stage_wall_s,
-            &format!("replica {}", index + 1),
-            t.elapsed().as_secs_f64(),
-        );
+        checkpoints.stage_wall_s.stop(watch);
         checkpoints.save(PipelineStage::Dem, None)?;
         outcomes.push(outcome);
     }
@@ -87,15 +84,6 @@ pub(crate) fn run_replicas(
     let results = take_together(study, out, &outcomes, &mut checkpoints, progress)?;
     checkpoints.save(PipelineStage::Finished, None)?;
     Ok(results)
-}
-
-/// Adds `wall_s` to the stage `name` (a resumed replica's time to the time
-/// it had taken before).
-fn add_wall_s(stages: &mut Vec<(String, f64)>, name: &str, wall_s: f64) {
-    match stages.iter_mut().find(|(n, _)| n == name) {
-        Some((_, total)) => *total += wall_s,
-        None => stages.push((name.to_string(), wall_s)),
-    }
 }
 
 /// Replica `dir` of a study being resumed: read again when it finished,
@@ -127,7 +115,7 @@ fn continue_replica(
     );
     checkpoints.stage_wall_s = saved.stage_wall_s.clone();
     // The coating is done again (and timed again) whatever stage it reached.
-    checkpoints.stage_wall_s.retain(|(name, _)| name == "DEM");
+    checkpoints.stage_wall_s.keep_only(TimedStage::Dem);
     let start = match stage {
         PipelineStage::Dem => RunStart::Dem(saved.dem.map(Box::new)),
         PipelineStage::Coating | PipelineStage::Report | PipelineStage::Finished => {
@@ -146,7 +134,7 @@ fn take_together(
     checkpoints: &mut Checkpointer,
     progress: &mut dyn Progress,
 ) -> anyhow::Result<RunResults> {
-    let t = Instant::now();
+    let watch = Stopwatch::start(TimedStage::Combination);
     let seeds: Vec<u64> = (0..outcomes.len())
         .map(|k| study.config().replica(k).seed)
         .collect();
@@ -165,7 +153,7 @@ fn take_together(
     write_coating_files(out, &source, &coating, progress)?;
     let first = &outcomes[0].results;
     let mut stage_wall_s = checkpoints.stage_wall_s.clone();
-    stage_wall_s.push(("combination".to_string(), t.elapsed().as_secs_f64()));
+    stage_wall_s.stop(watch);
     let replicas: Vec<RunResults> = outcomes.iter().map(|o| o.results.clone()).collect();
     let results = RunResults {
         replicas: Some(ReplicaRuns {
@@ -200,7 +188,7 @@ fn take_together(
     progress.note(&format!(
         "{} replicas taken together in {:.1} s",
         outcomes.len(),
-        t.elapsed().as_secs_f64()
+        watch.elapsed_s()
     ));
     Ok(results)
 }

@@ -17,7 +17,10 @@ use super::simulate::{dem_note, run_dem, DemOptions};
 use super::Study;
 use crate::progress::Progress;
 use crate::report::{write_report, BedSnapshot, PanSection, ReportInput};
-use crate::results::{write_results_json, Provenance, RayCountPoint, RunResults, ShapeRow};
+use crate::results::{
+    write_results_json, Provenance, RayCountPoint, RunResults, ShapeRow, StageTimes, Stopwatch,
+    TimedStage,
+};
 
 /// `provenance.dem_engine` of a run whose DEM was pancoat's own.
 pub const BUILTIN_ENGINE: &str = "builtin";
@@ -106,10 +109,9 @@ pub(crate) fn continue_run(
     };
     let dem_note = match start {
         RunStart::Dem(state) => {
-            let t = Instant::now();
+            let watch = Stopwatch::start(TimedStage::Dem);
             let outcome = run_dem(study, out, state.map(|s| *s), checkpoints, progress)?;
-            let wall_s = t.elapsed().as_secs_f64();
-            checkpoints.stage_wall_s.push(("DEM".to_string(), wall_s));
+            checkpoints.stage_wall_s.stop(watch);
             outcome.stiffness_note
         }
         RunStart::Coating => dem_note(study)?,
@@ -117,17 +119,14 @@ pub(crate) fn continue_run(
     };
     checkpoints.save(PipelineStage::Coating, None)?;
     let trajectory = out.join("trajectory.pctraj");
-    let t = Instant::now();
+    let watch = Stopwatch::start(TimedStage::Coating);
     let tablet_maps = study.config().coating.tablet_maps;
     let coated = coat(&trajectory, study.spray_setups(), tablet_maps, progress)?;
-    let wall_s = t.elapsed().as_secs_f64();
-    checkpoints
-        .stage_wall_s
-        .push(("coating".to_string(), wall_s));
+    checkpoints.stage_wall_s.stop(watch);
     write_coating_files(
         out,
         &trajectory.display().to_string(),
-        &coated.main,
+        &coated.coating,
         progress,
     )?;
     checkpoints.save(PipelineStage::Report, None)?;
@@ -138,13 +137,13 @@ pub(crate) fn continue_run(
             study,
             dem_note,
             dem_engine,
-            &coated.main,
+            &coated.coating,
             checkpoints.stage_wall_s.clone(),
         ),
         tablet: ShapeRow::of(study.tablet()),
         pan: study.pan_record(),
-        inter_tablet_cov_fit: cov_fits(&coated.main),
-        coating: coated.main,
+        inter_tablet_cov_fit: cov_fits(&coated.coating),
+        coating: coated.coating,
         ray_study: coated.ray_study,
     };
     let section = PanSection::of(study.pan_mesh(), &results.pan);
@@ -243,7 +242,8 @@ pub fn cov_fits(coating: &CoatingResults) -> Vec<Option<PowerLaw>> {
 
 /// What the coating pass produced.
 struct Coated {
-    main: CoatingResults,
+    /// The study's spray set-ups coated (without the ray-count study's).
+    coating: CoatingResults,
     snapshots: Vec<BedSnapshot>,
     ray_study: Vec<RayCountPoint>,
 }
@@ -325,7 +325,7 @@ fn coat(
         })
         .collect();
     Ok(Coated {
-        main: results,
+        coating: results,
         snapshots,
         ray_study,
     })
@@ -336,7 +336,7 @@ pub(crate) fn provenance(
     dem_note: String,
     dem_engine: String,
     coating: &CoatingResults,
-    stage_wall_s: Vec<(String, f64)>,
+    stage_wall_s: StageTimes,
 ) -> Provenance {
     let config = study.config();
     Provenance {
