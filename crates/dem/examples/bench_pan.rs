@@ -184,8 +184,8 @@ fn carried_over_bed(
         "filled, settled ({settled}) and carried over to stiffness x{} in {:.1} s wall, {:.2} s simulated, {} steps",
         timed.dem.stiffness(),
         started.elapsed().as_secs_f64(),
-        sim.time_s,
-        sim.step_count
+        sim.bed.time_s,
+        sim.bed.step_count
     );
     Ok(sim)
 }
@@ -267,15 +267,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     if let (Some(skin), Some(_)) = (options.skin, cached) {
         // A read bed keeps its own skin unless told otherwise.
-        let max_radius = sim.spheres.radius.iter().copied().fold(0.0, f64::max);
-        sim.dem.skin_fraction = Some(skin);
-        sim.neighbours.skin_m = skin * max_radius;
+        let max_radius = sim.bed.spheres.radius.iter().copied().fold(0.0, f64::max);
+        sim.model.dem.skin_fraction = Some(skin);
+        sim.bed.neighbours.skin_m = skin * max_radius;
     }
     sim.start_rotation();
-    let builds_before = sim.neighbours.builds;
+    let builds_before = sim.bed.neighbours.builds;
     sim.run_steps(options.steps);
-    let warmup_builds = sim.neighbours.builds - builds_before;
-    let sphere_count = sim.spheres.len() as f64;
+    let warmup_builds = sim.bed.neighbours.builds - builds_before;
+    let sphere_count = sim.bed.spheres.len() as f64;
     for &threads in &options.threads {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -299,10 +299,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     eprintln!(
         "time step {:e} s, stiffness x{}, {} spheres, {} listed pairs, {warmup_builds} rebuilds in {} warm-up steps",
-        sim.dt_s,
+        sim.model.dt_s,
         timed.dem.stiffness(),
-        sim.spheres.len(),
-        sim.neighbours.pairs.len(),
+        sim.bed.spheres.len(),
+        sim.bed.neighbours.pairs.len(),
         options.steps,
     );
     Ok(())

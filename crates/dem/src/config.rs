@@ -5,8 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::TangentialCap;
-use crate::material::{Material, PairCoefficients};
+use crate::law::contact::TangentialCap;
+use crate::law::material::{Material, PairCoefficients};
 
 /// The pan: a horizontal drum along z. Its walls are the exact cylinder
 /// with flat ends (the study's pan, the default), or a triangle mesh that
@@ -364,7 +364,7 @@ pub const DEFAULT_KINETIC_ENERGY_JUMP: f64 = 100.0;
 #[serde(default, deny_unknown_fields)]
 pub struct GuardConfig {
     /// Largest overlap allowed, as a fraction of the smaller sphere's
-    /// radius; default from the stiffness (see [`crate::guard::OVERLAP_LIMIT_FACTOR`]).
+    /// radius; default from the stiffness (see [`crate::run::guard::OVERLAP_LIMIT_FACTOR`]).
     pub max_overlap_ratio: Option<f64>,
     /// Largest factor by which the kinetic energy may grow between two
     /// output intervals while the pan rotates (over the larger of the last
@@ -410,7 +410,7 @@ pub struct DemConfig {
     pub skin_fraction: Option<f64>,
     /// Which part of the tangential force the Coulomb limit caps:
     /// `spring` (default, LIGGGHTS 3.x as in the study) or `total` (LAMMPS
-    /// `gran/hertz/history`); see [`crate::contact`].
+    /// `gran/hertz/history`); see [`crate::law::contact`].
     pub tangential_cap: TangentialCap,
     /// Settling criteria.
     pub settle: SettleConfig,
@@ -429,7 +429,7 @@ impl Default for DemConfig {
             duration_s: None,
             stiffness_scale: None,
             output_interval_s: 0.05,
-            max_rayleigh_fraction: crate::timestep::DEFAULT_RAYLEIGH_FRACTION,
+            max_rayleigh_fraction: crate::law::timestep::DEFAULT_RAYLEIGH_FRACTION,
             skin_fraction: None,
             tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),

@@ -74,7 +74,7 @@ pub enum DemError {
         /// Tablets asked for.
         count: usize,
     },
-    /// A guard found the bed blown up (see [`crate::guard`]).
+    /// A guard found the bed blown up (see [`crate::run::guard`]).
     #[error("the run stopped at t = {time_s:.4} s ({stage}): {violation}; likely cause: a time step too long for the stiffness (dt = {dt_s:e} s is {fraction:.2} of the Rayleigh time {rayleigh_s:.3e} s; try half of it with `dem.time_step_s`), or moduli, densities or sizes in the wrong units")]
     Blowup {
         /// Simulated time, s.

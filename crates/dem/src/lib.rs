@@ -10,38 +10,37 @@
 //! [`Simulation::settle`], [`Simulation::start_rotation`], then
 //! [`Simulation::run_observed`] / [`Simulation::step`]. Poses handed out
 //! ([`Simulation::pose`]) map the tablet MESH frame to the world frame.
+//!
+//! The folders follow a step's pipeline: [`law`] (the contact law, material
+//! mixing, time scales), [`walls`] (the exact pan and mesh walls),
+//! [`neighbours`] (the pair and wall lists, the tablets' Morton order),
+//! [`step`] (the force kernels and the rigid-body integration of one step) and
+//! [`run`] (the set-up, the simulation and its drivers: filling, settling,
+//! rotating, guards, carrying a bed over); beside them the inputs
+//! ([`config`], [`validate`]), the state ([`state`]) and the errors.
 #![warn(missing_docs)]
 
-mod carry_over;
 pub mod config;
-pub mod contact;
 pub mod error;
-mod fill;
-pub mod forces;
-pub mod guard;
-pub mod material;
-pub mod mesh_contact;
-pub mod mesh_wall;
-pub mod neighbour;
-pub mod order;
-pub mod pan;
-pub mod rigid;
-mod scratch;
-pub mod simulation;
+pub mod law;
+pub mod neighbours;
+pub mod run;
 pub mod state;
-mod step;
-pub mod timestep;
+pub mod step;
 pub mod validate;
+pub mod walls;
 
 pub use config::{
     DemConfig, EndShape, MaterialsConfig, MeshAxis, MeshUnits, PanConfig, Preset, SettleConfig,
     WallModel,
 };
-pub use contact::TangentialCap;
 pub use error::DemError;
-pub use material::{Material, PairCoefficients};
-pub use simulation::{
-    Diagnostics, Preparation, Simulation, SimulationSetup, Stage, StopRequest, GRAVITY_M_S2,
+pub use law::contact::TangentialCap;
+pub use law::material::{ContactLaws, Material, PairCoefficients};
+pub use law::timestep::TimeScales;
+pub use run::simulation::{
+    Diagnostics, DriverState, FillProgress, Simulation, SimulationSetup, Stage, StopRequest,
+    GRAVITY_M_S2,
 };
 pub use state::ShapeTemplate;
-pub use timestep::TimeScales;
+pub use step::bed::{BedState, Model};

@@ -6,7 +6,7 @@ use pancoat_geometry::{ClumpSphere, Pose, Tablet};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DemError;
-use crate::rigid;
+use crate::law::rigid;
 
 /// One tablet shape as the DEM sees it: mass and principal inertia of the
 /// true shape, and the clump's spheres in the principal frame.
@@ -176,6 +176,12 @@ pub struct Spheres {
 }
 
 impl Spheres {
+    /// The overlap of spheres `i` and `j`, `r_i + r_j - |x_i - x_j|`, m
+    /// (negative when apart); the force kernel computes it alike.
+    pub fn overlap_m(&self, i: usize, j: usize) -> f64 {
+        self.radius[i] + self.radius[j] - (self.position[i] - self.position[j]).length()
+    }
+
     /// Number of spheres.
     pub fn len(&self) -> usize {
         self.position.len()

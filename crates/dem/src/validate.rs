@@ -5,10 +5,10 @@ use pancoat_geometry::pan::PanMesh;
 
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
 use crate::error::DemError;
-use crate::material::{mix, Material, PairCoefficients};
-use crate::pan::PanWalls;
+use crate::law::material::{mix, Material, PairCoefficients};
+use crate::law::timestep::{time_scales, TimeScales};
 use crate::state::ShapeTemplate;
-use crate::timestep::{time_scales, TimeScales};
+use crate::walls::pan::PanWalls;
 
 /// The largest share of the pan's volume the tablets' own volume may take:
 /// a bed of packing fraction ~0.58 then fills about 60 % of the pan.

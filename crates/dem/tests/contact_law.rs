@@ -8,11 +8,11 @@ use common::{
     run_through_contact, sphere_mass, stiffer, youngs_eff, WallImpact,
 };
 use glam::DVec3;
-use pancoat_dem::contact::{
+use pancoat_dem::law::contact::{
     contact_force, damping_beta, hertz_contact_time, hertz_elastic_energy, hertz_max_overlap,
     ContactKinematics, PairLaw, TangentialCap,
 };
-use pancoat_dem::material::mix;
+use pancoat_dem::law::material::mix;
 use pancoat_dem::{Material, PairCoefficients, ShapeTemplate, Simulation};
 
 fn frictionless(restitution: f64) -> PairCoefficients {
@@ -241,7 +241,7 @@ fn add_head_on_pair(sim: &mut Simulation, gap: f64, speed: f64) {
             DVec3::ZERO,
         );
     }
-    sim.prepare();
+    sim.refresh();
 }
 
 /// One sample of an impact: time since first contact, overlap, force.
@@ -264,7 +264,7 @@ fn record_impact(
         if in_contact(sim) {
             let (overlap_m, force_n) = overlap_and_force(sim);
             samples.push(Sample {
-                time_s: samples.len() as f64 * sim.dt_s,
+                time_s: samples.len() as f64 * sim.model.dt_s,
                 overlap_m,
                 force_n,
             });
@@ -354,11 +354,11 @@ fn test1_binary_impact_follows_hertz_throughout() {
         );
         add_head_on_pair(&mut sim, 1.00001 * radius, 10.0);
         let samples = record_impact(&mut sim, |s| {
-            let distance = (s.tablets.position[1] - s.tablets.position[0]).length();
-            (2.0 * radius - distance, s.tablets.force[1].x)
+            let distance = (s.bed.tablets.position[1] - s.bed.tablets.position[0]).length();
+            (2.0 * radius - distance, s.bed.tablets.force[1].x)
         });
         assert_hertz_impact(&samples, e_star, radius / 2.0, mass / 2.0, 20.0);
-        let rebound = sim.tablets.velocity[1].x;
+        let rebound = sim.bed.tablets.velocity[1].x;
         assert!((rebound - 10.0).abs() < 1e-3, "elastic rebound {rebound}");
     }
 }
@@ -389,8 +389,8 @@ fn test2_sphere_on_a_rigid_plane_follows_hertz_throughout() {
         let mut sim = impact.simulation(DVec3::new(0.0, 0.0, 0.2));
         let samples = record_impact(&mut sim, |s| {
             (
-                s.tablets.position[0].z + radius - 1.0,
-                -s.tablets.force[0].z,
+                s.bed.tablets.position[0].z + radius - 1.0,
+                -s.bed.tablets.force[0].z,
             )
         });
         let e_star = youngs_eff(&material, &impact.wall);
@@ -401,7 +401,7 @@ fn test2_sphere_on_a_rigid_plane_follows_hertz_throughout() {
             sphere_mass(&material, radius),
             0.2,
         );
-        let rebound = sim.tablets.velocity[0].z;
+        let rebound = sim.bed.tablets.velocity[0].z;
         assert!((rebound + 0.2).abs() < 1e-4, "elastic rebound {rebound}");
     }
 }
@@ -413,7 +413,7 @@ fn rebound_ratio_pair(e: f64) -> f64 {
     let mut sim = empty_simulation(shape, materials(alumina(), alumina(), frictionless(e)), dt);
     add_head_on_pair(&mut sim, 1.0001 * radius, 3.9);
     run_through_contact(&mut sim, 1_000_000);
-    (sim.tablets.velocity[1].x - sim.tablets.velocity[0].x) / 7.8
+    (sim.bed.tablets.velocity[1].x - sim.bed.tablets.velocity[0].x) / 7.8
 }
 
 /// Chung & Ooi test 3: rebound / impact speed = e, sphere-sphere and

@@ -4,7 +4,7 @@
 //! both.
 
 use glam::DVec3;
-use pancoat_dem::mesh_contact::{sphere_mesh_contacts, TriangleRegion, WallTriangle};
+use pancoat_dem::walls::mesh_contact::{sphere_mesh_contacts, TriangleRegion, WallTriangle};
 
 /// The plane z = 0 over [0, n] x [0, n] as 2 n^2 triangles (each square cut
 /// on a diagonal that alternates, so that edges and vertices of every kind
@@ -152,9 +152,9 @@ fn a_sphere_in_the_corner_of_a_baffle_and_the_wall_feels_both() {
     assert!((baffle_contact.overlap_m - 0.02).abs() < 1e-12);
 }
 
-use pancoat_dem::contact::{contact_force, effective_radius};
-use pancoat_dem::material::mix;
-use pancoat_dem::mesh_contact::{carry_history, mesh_contact_kinematics, MeshContact};
+use pancoat_dem::law::contact::{contact_force, effective_radius};
+use pancoat_dem::law::material::mix;
+use pancoat_dem::walls::mesh_contact::{carry_history, mesh_contact_kinematics, MeshContact};
 use pancoat_dem::MaterialsConfig;
 
 /// A sphere moved by `step` each time step over `wall`, starting at

@@ -6,10 +6,10 @@
 mod common;
 
 use glam::DVec3;
-use pancoat_dem::contact::effective_radius;
-use pancoat_dem::material::mix;
-use pancoat_dem::mesh_contact::sphere_mesh_contacts;
-use pancoat_dem::mesh_wall::MeshWall;
+use pancoat_dem::law::contact::effective_radius;
+use pancoat_dem::law::material::mix;
+use pancoat_dem::walls::mesh_contact::sphere_mesh_contacts;
+use pancoat_dem::walls::mesh_wall::MeshWall;
 use pancoat_dem::{
     DemConfig, DemError, MaterialsConfig, PanConfig, Preset, ShapeTemplate, Simulation,
     SimulationSetup, WallModel,
@@ -172,9 +172,9 @@ fn sphere_at_rest_on_a_mesh_floor_sits_at_the_hertz_overlap() {
     let floor = -0.0358 * (std::f64::consts::PI / 126.0).cos();
     let start = DVec3::new(0.0, floor + SPHERE_RADIUS_M - expected, 0.0);
     common::add(&mut sim, start, DVec3::ZERO, DVec3::ZERO);
-    sim.prepare();
+    sim.refresh();
     sim.run_steps(50_000);
-    let position = sim.tablets.position[0];
+    let position = sim.bed.tablets.position[0];
     let overlap = floor + SPHERE_RADIUS_M - position.y;
     assert!(
         (overlap / expected - 1.0).abs() < 0.01,
@@ -184,7 +184,7 @@ fn sphere_at_rest_on_a_mesh_floor_sits_at_the_hertz_overlap() {
         (position - start).length() < 0.01 * expected,
         "moved to {position}"
     );
-    assert!(sim.tablets.velocity[0].length() < 1e-6);
+    assert!(sim.bed.tablets.velocity[0].length() < 1e-6);
 }
 
 fn flat_tablet() -> ShapeTemplate {
@@ -231,13 +231,13 @@ fn a_baffled_bed_is_the_same_for_one_and_two_threads_and_after_a_reload() {
         pool.install(|| bed(baffled_pan(), 100, 1500))
     };
     let (mut one, two) = (run_with(1), run_with(2));
-    assert!(one.tablets == two.tablets, "tablet states differ");
+    assert!(one.bed.tablets == two.bed.tablets, "tablet states differ");
     assert!(
-        one.mesh_history == two.mesh_history,
+        one.bed.mesh_history == two.bed.mesh_history,
         "wall histories differ"
     );
     assert!(
-        one.mesh_history.iter().any(|h| h.count > 0),
+        one.bed.mesh_history.iter().any(|h| h.count > 0),
         "no wall contact"
     );
     assert!(one.all_inside(0.0), "a tablet left the pan");
@@ -246,7 +246,7 @@ fn a_baffled_bed_is_the_same_for_one_and_two_threads_and_after_a_reload() {
     one.run_steps(300);
     resumed.run_steps(300);
     assert!(
-        one.tablets == resumed.tablets,
+        one.bed.tablets == resumed.bed.tablets,
         "the reloaded state went its own way"
     );
 }
@@ -260,10 +260,11 @@ fn baffles_turn_with_the_pan_and_lift_the_bed() {
     let baffled = bed(baffled_pan(), 150, steps);
     let omega = PanConfig::default().omega_rad_s();
     let turned = omega * steps as f64 * 2.5e-5;
-    assert!((baffled.pan.angle_rad - turned).abs() < 1e-9 * turned);
+    assert!((baffled.bed.pan.angle_rad - turned).abs() < 1e-9 * turned);
     let plain = bed(PanConfig::default(), 150, steps);
     let highest = |sim: &Simulation| {
-        sim.tablets
+        sim.bed
+            .tablets
             .position
             .iter()
             .map(|p| p.y)
@@ -321,8 +322,8 @@ fn walls_that_cannot_hold_tablets_are_refused_before_any_work() {
 /// The angle of the bed's centre of mass from the downward vertical,
 /// towards the rising wall (+x), degrees.
 fn com_angle_deg(sim: &Simulation) -> f64 {
-    let n = sim.tablets.len() as f64;
-    let com = sim.tablets.position.iter().copied().sum::<DVec3>() / n;
+    let n = sim.bed.tablets.len() as f64;
+    let com = sim.bed.tablets.position.iter().copied().sum::<DVec3>() / n;
     com.x.atan2(-com.y).to_degrees()
 }
 

@@ -6,7 +6,7 @@
 mod common;
 
 use glam::DVec3;
-use pancoat_dem::pan::Pan;
+use pancoat_dem::walls::pan::Pan;
 use pancoat_dem::{
     DemConfig, MaterialsConfig, PanConfig, ShapeTemplate, Simulation, SimulationSetup,
 };
@@ -64,21 +64,21 @@ fn sphere_on_the_floor_is_carried_up_on_plus_x() {
         DVec3::ZERO,
         DVec3::ZERO,
     );
-    sim.prepare();
+    sim.refresh();
     sim.run_steps(4000);
     sim.start_rotation();
-    let wall_speed = sim.pan.omega_rad_s * setup.pan.radius_m();
+    let wall_speed = sim.bed.pan.omega_rad_s * setup.pan.radius_m();
     sim.run_steps(400);
-    let velocity = sim.tablets.velocity[0];
+    let velocity = sim.bed.tablets.velocity[0];
     assert!(
         (velocity.x / (2.0 / 7.0 * wall_speed) - 1.0).abs() < 0.1,
         "centre speed {} vs 2/7 omega R = {}",
         velocity.x,
         2.0 / 7.0 * wall_speed
     );
-    assert!(sim.tablets.angular_velocity[0].z > 0.0);
+    assert!(sim.bed.tablets.angular_velocity[0].z > 0.0);
     sim.run_steps(2000);
-    let position = sim.tablets.position[0];
+    let position = sim.bed.tablets.position[0];
     assert!(position.x > 0.5 * radius, "carried to x = {}", position.x);
     assert!(position.y > floor + radius, "climbed: y = {}", position.y);
 }
@@ -105,11 +105,12 @@ fn rotating_bed_leans_to_plus_x() {
     sim.fill(&mut |_| {}).expect("fills");
     sim.settle(&mut |_| {}).expect("settles");
     let centre = |s: &Simulation| {
-        let mass: f64 = s.tablets.mass.iter().sum();
-        s.tablets
+        let mass: f64 = s.bed.tablets.mass.iter().sum();
+        s.bed
+            .tablets
             .position
             .iter()
-            .zip(&s.tablets.mass)
+            .zip(&s.bed.tablets.mass)
             .map(|(x, m)| *x * *m)
             .sum::<DVec3>()
             / mass
@@ -117,7 +118,7 @@ fn rotating_bed_leans_to_plus_x() {
     let at_rest = centre(&sim);
     assert!(at_rest.x.abs() < 2e-3, "bed at rest is centred: {at_rest}");
     sim.start_rotation();
-    sim.run_steps((1.0 / sim.dt_s).round() as u64);
+    sim.run_steps((1.0 / sim.model.dt_s).round() as u64);
     let turning = centre(&sim);
     assert!(
         turning.x - at_rest.x > 2e-3,

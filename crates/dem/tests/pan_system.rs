@@ -3,8 +3,8 @@
 mod common;
 
 use glam::DVec3;
-use pancoat_dem::contact::effective_radius;
-use pancoat_dem::material::mix;
+use pancoat_dem::law::contact::effective_radius;
+use pancoat_dem::law::material::mix;
 use pancoat_dem::{
     DemConfig, DemError, MaterialsConfig, PairCoefficients, PanConfig, Preset, ShapeTemplate,
     Simulation, SimulationSetup,
@@ -50,9 +50,9 @@ fn sphere_at_rest_on_the_floor_stays_at_rest_at_the_hertz_overlap() {
     .powf(2.0 / 3.0);
     let start = DVec3::new(0.0, floor + radius - expected, 0.0);
     common::add(&mut sim, start, DVec3::ZERO, DVec3::ZERO);
-    sim.prepare();
+    sim.refresh();
     sim.run_steps(100_000);
-    let position = sim.tablets.position[0];
+    let position = sim.bed.tablets.position[0];
     let overlap = floor + radius - position.y;
     assert!(
         (overlap / expected - 1.0).abs() < 0.01,
@@ -62,7 +62,7 @@ fn sphere_at_rest_on_the_floor_stays_at_rest_at_the_hertz_overlap() {
         (position - start).length() < 0.01 * expected,
         "moved to {position}"
     );
-    assert!(sim.tablets.velocity[0].length() < 1e-6);
+    assert!(sim.bed.tablets.velocity[0].length() < 1e-6);
 }
 
 /// A flat tablet laid on the floor comes to rest and stays there.
@@ -76,16 +76,16 @@ fn tablet_on_the_floor_stays_at_rest() {
         orientation: lying,
     };
     sim.add_tablet(0, pose, DVec3::ZERO, DVec3::ZERO);
-    sim.prepare();
+    sim.refresh();
     sim.run_steps(20_000);
-    let rested = sim.tablets.position[0];
+    let rested = sim.bed.tablets.position[0];
     sim.run_steps(20_000);
-    let drift = (sim.tablets.position[0] - rested).length();
+    let drift = (sim.bed.tablets.position[0] - rested).length();
     assert!(drift < 1e-6, "drifted {drift:e} m");
     assert!(
-        sim.tablets.velocity[0].length() < 1e-4,
+        sim.bed.tablets.velocity[0].length() < 1e-4,
         "{}",
-        sim.tablets.velocity[0]
+        sim.bed.tablets.velocity[0]
     );
     assert!(sim.all_inside(1e-4));
 }
@@ -101,7 +101,7 @@ fn energy_bed(pair: PairCoefficients) -> (Simulation, impl Fn(&Simulation) -> f6
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
     let floor_energy: f64 =
-        sim.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
+        sim.bed.tablets.mass.iter().sum::<f64>() * 9.81 * PanConfig::default().radius_m();
     let total = move |s: &Simulation| {
         s.kinetic_energy() + s.potential_energy() + s.elastic_energy() + floor_energy
     };
@@ -125,7 +125,7 @@ fn elastic_frictionless_bed_conserves_energy() {
         assert!(
             error < 1e-3,
             "relative energy error {error:e} at t = {}",
-            sim.time_s
+            sim.bed.time_s
         );
     }
     assert!(
@@ -189,10 +189,13 @@ fn one_and_two_threads_give_identical_states() {
     };
     let (one, two) = (run_with(1), run_with(2));
     assert!(one.diagnostics().contacts > 20, "{:?}", one.diagnostics());
-    assert!(one.tablets == two.tablets, "tablet states differ");
-    assert!(one.neighbours == two.neighbours, "contact histories differ");
+    assert!(one.bed.tablets == two.bed.tablets, "tablet states differ");
     assert!(
-        one.wall_history == two.wall_history,
+        one.bed.neighbours == two.bed.neighbours,
+        "contact histories differ"
+    );
+    assert!(
+        one.bed.wall_history == two.bed.wall_history,
         "wall histories differ"
     );
 }
@@ -204,9 +207,12 @@ fn serialised_state_resumes_bit_identically() {
     let mut resumed: Simulation = serde_json::from_str(&text).expect("reads back");
     sim.run_steps(300);
     resumed.run_steps(300);
-    assert!(sim.tablets == resumed.tablets, "tablet states differ");
     assert!(
-        sim.neighbours == resumed.neighbours,
+        sim.bed.tablets == resumed.bed.tablets,
+        "tablet states differ"
+    );
+    assert!(
+        sim.bed.neighbours == resumed.bed.neighbours,
         "contact histories differ"
     );
 }
@@ -237,7 +243,7 @@ fn prepared_bed(stop_at: Option<usize>) -> Simulation {
         return sim;
     };
     let mut resumed: Simulation = serde_json::from_str(&text).expect("reads back");
-    if resumed.stage == pancoat_dem::Stage::Fill {
+    if resumed.drivers.stage == pancoat_dem::Stage::Fill {
         resumed.fill(&mut |_| {}).expect("fills");
     }
     resumed.settle(&mut |_| {}).expect("settles");
@@ -252,7 +258,7 @@ fn filling_and_settling_continue_bit_identically_from_a_saved_state() {
     let mut count = Simulation::new(&preparation_setup()).expect("valid");
     let mut observe = |s: &Simulation| {
         calls += 1;
-        stages.push(s.stage);
+        stages.push(s.drivers.stage);
     };
     count.fill(&mut observe).expect("fills");
     count.settle(&mut observe).expect("settles");
@@ -272,14 +278,17 @@ fn filling_and_settling_continue_bit_identically_from_a_saved_state() {
 /// `whole` (a bed stopped at observer call `stop` and gone on).
 fn assert_same_bed(whole: &Simulation, other: &Simulation, stop: usize) {
     assert!(
-        whole.tablets == other.tablets,
+        whole.bed.tablets == other.bed.tablets,
         "stopped at call {stop}: tablets differ"
     );
     assert!(
-        whole.neighbours == other.neighbours,
+        whole.bed.neighbours == other.bed.neighbours,
         "stopped at call {stop}: contact histories differ"
     );
-    assert_eq!(whole.step_count, other.step_count, "stopped at call {stop}");
+    assert_eq!(
+        whole.bed.step_count, other.bed.step_count,
+        "stopped at call {stop}"
+    );
 }
 
 /// A stop asked for by the observer (Ctrl-C in Python) ends filling or
@@ -312,7 +321,7 @@ fn a_stop_request_ends_filling_and_settling_where_they_can_go_on() {
             "stop at call {stop_at} of {total_calls}: {outcome:?}"
         );
         assert_eq!(calls, stop_at, "stopped right after the asking call");
-        if sim.stage == pancoat_dem::Stage::Fill {
+        if sim.drivers.stage == pancoat_dem::Stage::Fill {
             sim.fill(&mut |_| {}).expect("fills");
         }
         sim.settle(&mut |_| {}).expect("settles");
@@ -400,7 +409,7 @@ fn no_tablet_leaves_the_rotating_pan() {
     sim.fill(&mut |_| {}).expect("fills");
     sim.settle(&mut |_| {}).expect("settles");
     sim.start_rotation();
-    let per_second = (1.0 / sim.dt_s).round() as u64;
+    let per_second = (1.0 / sim.model.dt_s).round() as u64;
     for second in 0..10 {
         for _ in 0..20 {
             sim.run_steps(per_second / 20);
@@ -433,12 +442,12 @@ fn poses_map_the_mesh_frame_to_the_world() {
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
     sim.run_steps(500);
-    for t in 0..sim.tablets.len() {
+    for t in 0..sim.bed.tablets.len() {
         let pose = sim.pose(t);
-        let first = sim.tablets.sphere_range(t).start;
+        let first = sim.bed.tablets.sphere_range(t).start;
         for (k, sphere) in tablet.clump.spheres.iter().enumerate() {
             let world = pose.transform_point(sphere.centre);
-            let engine = sim.spheres.position[first + k];
+            let engine = sim.bed.spheres.position[first + k];
             assert!(
                 (world - engine).length() < 1e-12,
                 "tablet {t} sphere {k}: {world} vs {engine}"
@@ -461,22 +470,22 @@ fn settled_bed_carries_over_to_a_stiffer_contact() {
         "the soft bed settles"
     );
     let soft = sim.diagnostics().max_overlap_ratio;
-    let before = sim.tablets.position.clone();
+    let before = sim.bed.tablets.position.clone();
 
     let mut stiff = setup.clone();
     stiff.dem.stiffness_scale = Some(0.1);
     stiff.dem.time_step_s = Some(2.5e-6);
-    let max_radius = sim.spheres.radius.iter().copied().fold(0.0, f64::max);
-    let quick_skin = sim.neighbours.skin_m;
+    let max_radius = sim.bed.spheres.radius.iter().copied().fold(0.0, f64::max);
+    let quick_skin = sim.bed.neighbours.skin_m;
     sim.carry_over(&stiff, &mut |_| {}).expect("carries over");
-    assert_eq!(sim.dt_s, 2.5e-6);
+    assert_eq!(sim.model.dt_s, 2.5e-6);
     // The default skin follows the time step: 0.4 radii at 2.5e-5 s, 0.2
     // at 2.5e-6 s (docs/config.md).
     assert!(
         (quick_skin / max_radius - 0.4).abs() < 1e-12,
         "{quick_skin}"
     );
-    let skin = sim.neighbours.skin_m;
+    let skin = sim.bed.neighbours.skin_m;
     assert!((skin / max_radius - 0.2).abs() < 1e-12, "{skin}");
     let hard = sim.diagnostics().max_overlap_ratio;
     assert!(hard < soft / 10.0, "overlap {soft} -> {hard}");
@@ -484,7 +493,7 @@ fn settled_bed_carries_over_to_a_stiffer_contact() {
     assert!(sim.is_settled(), "{:?}", sim.diagnostics());
     let mut moved: Vec<f64> = before
         .iter()
-        .zip(&sim.tablets.position)
+        .zip(&sim.bed.tablets.position)
         .map(|(a, b)| (*a - *b).length())
         .collect();
     moved.sort_by(f64::total_cmp);
@@ -515,11 +524,11 @@ fn verlet_lists_hold_every_contact_that_all_pairs_find() {
     sim.fill(&mut |_| {}).expect("fills");
     sim.run_steps(6000);
     sim.start_rotation();
-    let (radius_m, half_length_m) = (sim.pan.radius_m, 0.5 * sim.pan.length_m);
+    let (radius_m, half_length_m) = (sim.bed.pan.radius_m, 0.5 * sim.bed.pan.length_m);
     let (mut pair_contacts, mut wall_contacts) = (0, 0);
     for _ in 0..160 {
         sim.run_steps(25);
-        let s = &sim.spheres;
+        let s = &sim.bed.spheres;
         let (pairs, wall_spheres) = (sim.listed_pairs(), sim.listed_wall_spheres());
         for i in 0..s.len() {
             for j in i + 1..s.len() {
@@ -574,17 +583,17 @@ fn contacts_that_begin_between_rebuilds_reach_the_hertz_overlap() {
     let dt = common::contact_time(e_star, radius, mass, speed) / 400.0;
 
     let mut wall = common::empty_simulation(shape.clone(), materials, dt);
-    let skin = wall.neighbours.skin_m;
-    let start_z = -wall.pan.length_m / 2.0 + radius + 0.3 * skin;
+    let skin = wall.bed.neighbours.skin_m;
+    let start_z = -wall.bed.pan.length_m / 2.0 + radius + 0.3 * skin;
     common::add(
         &mut wall,
         DVec3::new(0.0, 0.0, start_z),
         -speed * DVec3::Z,
         DVec3::ZERO,
     );
-    wall.prepare();
+    wall.refresh();
     let wall_overlap =
-        |sim: &Simulation| -(sim.spheres.position[0].z + sim.pan.length_m / 2.0 - radius);
+        |sim: &Simulation| -(sim.bed.spheres.position[0].z + sim.bed.pan.length_m / 2.0 - radius);
     let deepest = deepest_overlap(&mut wall, wall_overlap);
     let expected = hertz(mass, radius, speed);
     assert!(
@@ -606,9 +615,9 @@ fn contacts_that_begin_between_rebuilds_reach_the_hertz_overlap() {
         -speed * DVec3::X,
         DVec3::ZERO,
     );
-    pair.prepare();
+    pair.refresh();
     let pair_overlap = |sim: &Simulation| {
-        2.0 * radius - (sim.spheres.position[1] - sim.spheres.position[0]).length()
+        2.0 * radius - (sim.bed.spheres.position[1] - sim.bed.spheres.position[0]).length()
     };
     let deepest = deepest_overlap(&mut pair, pair_overlap);
     let expected = hertz(mass / 2.0, radius / 2.0, 2.0 * speed);
@@ -620,7 +629,7 @@ fn contacts_that_begin_between_rebuilds_reach_the_hertz_overlap() {
 
 /// Steps `sim` through one impact; the deepest `overlap` seen.
 fn deepest_overlap(sim: &mut Simulation, overlap: impl Fn(&Simulation) -> f64) -> f64 {
-    let builds = sim.neighbours.builds;
+    let builds = sim.bed.neighbours.builds;
     let mut deepest: f64 = 0.0;
     for _ in 0..20_000 {
         sim.step();
@@ -631,7 +640,7 @@ fn deepest_overlap(sim: &mut Simulation, overlap: impl Fn(&Simulation) -> f64) -
     }
     assert!(deepest > 0.0, "no impact");
     assert_eq!(
-        sim.neighbours.builds, builds,
+        sim.bed.neighbours.builds, builds,
         "the lists were rebuilt before the impact"
     );
     deepest
@@ -655,18 +664,18 @@ fn the_trajectory_does_not_depend_on_the_skin() {
         sim
     };
     let (thin, thick) = (run_with(0.1), run_with(0.5));
-    assert!(thin.neighbours.builds > thick.neighbours.builds + 10);
-    assert!(thin.neighbours.pairs.len() < thick.neighbours.pairs.len());
+    assert!(thin.bed.neighbours.builds > thick.bed.neighbours.builds + 10);
+    assert!(thin.bed.neighbours.pairs.len() < thick.bed.neighbours.pairs.len());
     assert!(
         thin.diagnostics().contacts > 100,
         "{:?}",
         thin.diagnostics()
     );
-    assert!(thin.tablets == thick.tablets, "the tablets differ");
+    assert!(thin.bed.tablets == thick.bed.tablets, "the tablets differ");
 }
 
 /// The steps keep the tablets renumbered along a space-filling curve
-/// (`pancoat_dem::order`); between calls they are back in the public
+/// (`pancoat_dem::neighbours::order`); between calls they are back in the public
 /// order. Tablets of two shapes taken in turns: after runs that renumber,
 /// every index still holds its own shape and mass, and no tablet jumps
 /// further than its speed allows (a tablet handed another's state would).
@@ -679,12 +688,13 @@ fn renumbering_keeps_every_tablet_at_its_public_index() {
     let mut sim = Simulation::new(&setup).expect("valid");
     sim.fill(&mut |_| {}).expect("fills");
     sim.start_rotation();
-    let shapes = sim.tablets.shape.clone();
-    let masses = sim.tablets.mass.clone();
+    let shapes = sim.bed.tablets.shape.clone();
+    let masses = sim.bed.tablets.mass.clone();
     assert_eq!(shapes, setup.tablet_shapes, "filled in the shapes' order");
     for _ in 0..6 {
-        let before = sim.tablets.position.clone();
+        let before = sim.bed.tablets.position.clone();
         let fastest = sim
+            .bed
             .tablets
             .velocity
             .iter()
@@ -692,16 +702,22 @@ fn renumbering_keeps_every_tablet_at_its_public_index() {
             .fold(0.0, f64::max);
         let steps = 500;
         sim.run_steps(steps);
-        assert!(sim.tablets.shape == shapes, "shapes moved between indices");
-        assert!(sim.tablets.mass == masses, "masses moved between indices");
-        let bound = 2.0 * (fastest + 1.0) * steps as f64 * sim.dt_s;
-        for (k, (a, b)) in before.iter().zip(&sim.tablets.position).enumerate() {
+        assert!(
+            sim.bed.tablets.shape == shapes,
+            "shapes moved between indices"
+        );
+        assert!(
+            sim.bed.tablets.mass == masses,
+            "masses moved between indices"
+        );
+        let bound = 2.0 * (fastest + 1.0) * steps as f64 * sim.model.dt_s;
+        for (k, (a, b)) in before.iter().zip(&sim.bed.tablets.position).enumerate() {
             assert!((*b - *a).length() < bound, "tablet {k} jumped {a} -> {b}");
         }
     }
     let identity: Vec<u32> = (0..160).collect();
     assert!(
-        sim.internal_order.len() == 160 && sim.internal_order != identity,
+        sim.bed.internal_order.len() == 160 && sim.bed.internal_order != identity,
         "the test must see a renumbered bed"
     );
 }
@@ -718,21 +734,24 @@ fn steps_split_into_calls_give_the_same_state() {
     for steps in [1, 299, 700, 999, 1] {
         split.run_steps(steps);
     }
-    assert_eq!(split.step_count, whole.step_count);
-    assert!(whole.tablets == split.tablets, "tablet states differ");
+    assert_eq!(split.bed.step_count, whole.bed.step_count);
     assert!(
-        whole.neighbours == split.neighbours,
+        whole.bed.tablets == split.bed.tablets,
+        "tablet states differ"
+    );
+    assert!(
+        whole.bed.neighbours == split.bed.neighbours,
         "contact histories differ"
     );
     assert!(
-        whole.wall_history == split.wall_history,
+        whole.bed.wall_history == split.bed.wall_history,
         "wall histories differ"
     );
 }
 
 #[test]
 fn guards_name_a_blown_up_tablet() {
-    use pancoat_dem::guard::Violation;
+    use pancoat_dem::run::guard::Violation;
     let bed = prepared_bed(None);
     assert_eq!(bed.check_guards(Some(bed.kinetic_energy())), Ok(()));
     // The default limit at the quick preset: the cap, well above the 15 %
@@ -744,14 +763,14 @@ fn guards_name_a_blown_up_tablet() {
     );
 
     let mut nan = bed.clone();
-    nan.tablets.velocity[7].y = f64::NAN;
+    nan.bed.tablets.velocity[7].y = f64::NAN;
     assert_eq!(
         nan.check_guards(None),
         Err(Violation::NotFinite { tablet: 7 })
     );
 
     let mut out = bed.clone();
-    out.tablets.position[3].x = 0.05;
+    out.bed.tablets.position[3].x = 0.05;
     assert!(matches!(
         out.check_guards(None),
         Err(Violation::OutsidePan { tablet: 3, .. })
@@ -759,7 +778,7 @@ fn guards_name_a_blown_up_tablet() {
 
     let mut fast = bed.clone();
     let before = fast.kinetic_energy();
-    for v in &mut fast.tablets.velocity {
+    for v in &mut fast.bed.tablets.velocity {
         *v = DVec3::new(0.0, 3.0, 0.0);
     }
     assert!(matches!(
@@ -772,7 +791,7 @@ fn guards_name_a_blown_up_tablet() {
     );
 
     let mut deep = bed.clone();
-    deep.dem.guards.max_overlap_ratio = Some(1e-4);
+    deep.model.dem.guards.max_overlap_ratio = Some(1e-4);
     let found = deep.check_guards(None);
     assert!(matches!(found, Err(Violation::Overlap { .. })), "{found:?}");
     let message = deep.blowup(found.expect_err("overlap")).to_string();

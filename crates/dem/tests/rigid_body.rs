@@ -48,7 +48,7 @@ fn any_materials() -> MaterialsConfig {
 }
 
 fn world_momentum_and_energy(sim: &pancoat_dem::Simulation) -> (DVec3, f64) {
-    (sim.tablets.angular_momentum[0], sim.kinetic_energy())
+    (sim.bed.tablets.angular_momentum[0], sim.kinetic_energy())
 }
 
 #[test]
@@ -60,7 +60,7 @@ fn torque_free_clump_conserves_energy_and_angular_momentum() {
         DVec3::ZERO,
         DVec3::new(3.0, -1.0, 2.0),
     );
-    sim.prepare();
+    sim.refresh();
     let (momentum_0, energy_0) = world_momentum_and_energy(&sim);
     for _ in 0..100 {
         sim.run_steps(1000);
@@ -74,7 +74,7 @@ fn torque_free_clump_conserves_energy_and_angular_momentum() {
         assert!(sim.max_quaternion_error() < 1e-12);
     }
     // The body really tumbled: the world angular velocity is not constant.
-    let omega = sim.tablets.angular_velocity[0];
+    let omega = sim.bed.tablets.angular_velocity[0];
     assert!(
         (omega - DVec3::new(3.0, -1.0, 2.0)).length() > 0.1,
         "omega {omega}"
@@ -92,12 +92,12 @@ fn min_spin_fraction(axis: usize) -> f64 {
     body[axis] = 10.0;
     // World omega for a mesh frame aligned with the world.
     add(&mut sim, DVec3::ZERO, DVec3::ZERO, principal_to_mesh * body);
-    sim.prepare();
+    sim.refresh();
     let mut smallest: f64 = 1.0;
     for _ in 0..400 {
         sim.run_steps(100);
-        let q = sim.tablets.orientation[0];
-        let body_omega = q.inverse() * sim.tablets.angular_velocity[0];
+        let q = sim.bed.tablets.orientation[0];
+        let body_omega = q.inverse() * sim.bed.tablets.angular_velocity[0];
         smallest = smallest.min(body_omega[axis] / 10.0);
     }
     smallest
@@ -157,7 +157,7 @@ fn eccentric_clump_impact_matches_the_impulse_law() {
         orientation: tilt,
     };
     sim.add_tablet(0, pose, velocity, omega);
-    sim.prepare();
+    sim.refresh();
     let energy_before = sim.kinetic_energy();
     common::run_through_contact(&mut sim, 1_000_000);
 
@@ -172,8 +172,8 @@ fn eccentric_clump_impact_matches_the_impulse_law() {
     let expected_velocity = velocity + impulse / mass;
     let expected_momentum = inertia * omega + rho.cross(impulse);
 
-    let got_velocity = sim.tablets.velocity[0];
-    let got_momentum = sim.tablets.angular_momentum[0];
+    let got_velocity = sim.bed.tablets.velocity[0];
+    let got_momentum = sim.bed.tablets.angular_momentum[0];
     let dv = (expected_velocity - velocity).length();
     let dl = (expected_momentum - inertia * omega).length();
     assert!(

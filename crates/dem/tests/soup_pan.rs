@@ -8,7 +8,7 @@
 mod common;
 
 use glam::DVec3;
-use pancoat_dem::mesh_wall::{MeshWall, SharedMeshWall};
+use pancoat_dem::walls::mesh_wall::{MeshWall, SharedMeshWall};
 use pancoat_dem::{
     DemConfig, DemError, MaterialsConfig, MeshUnits, PanConfig, Simulation, SimulationSetup,
 };
@@ -261,14 +261,18 @@ fn a_bed_in_the_soup_moves_as_in_the_closed_pan() {
     let steps = 4000;
     let in_soup = bed(soup_pan, 120, steps);
     let in_closed = bed(closed_pan, 120, steps);
-    let side = in_soup.pan.mesh_wall().map(|wall| wall.mesh.tablet_side);
+    let side = in_soup
+        .bed
+        .pan
+        .mesh_wall()
+        .map(|wall| wall.mesh.tablet_side);
     assert!(
         matches!(side, Some(TabletSide::ReachableFrom(_))),
         "the soup was read as {side:?}"
     );
     assert!(in_soup.all_inside(0.0), "a tablet left the soup");
     let mean = |sim: &Simulation| {
-        sim.tablets.position.iter().copied().sum::<DVec3>() / sim.tablets.len() as f64
+        sim.bed.tablets.position.iter().copied().sum::<DVec3>() / sim.bed.tablets.len() as f64
     };
     let gap = (mean(&in_soup) - mean(&in_closed)).length();
     assert!(gap < 1e-4, "centres of mass {gap:e} m apart");

@@ -415,7 +415,7 @@ impl PanMesh {
     /// normals face into, m^3 (minus the sum of the signed volumes of all
     /// parts; positive for a pan whose normals point towards the tablets).
     /// `None` for a soup, whose space only the wall's grid finds
-    /// (`pancoat_dem::mesh_wall::MeshWall::tablet_space_volume_m3`).
+    /// (`pancoat_dem::walls::mesh_wall::MeshWall::tablet_space_volume_m3`).
     pub fn tablet_space_volume_m3(&self) -> Option<f64> {
         match self.tablet_side {
             TabletSide::Normals => Some(self.signed_space_volume_m3()),

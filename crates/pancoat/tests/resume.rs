@@ -62,7 +62,7 @@ fn checkpoint_state(out: &Path) -> Option<(String, String, u64)> {
     let text = std::fs::read_to_string(out.join("checkpoint.json")).ok()?;
     let json: serde_json::Value = serde_json::from_str(&text).ok()?;
     let stage = json["stage"].as_str()?.to_string();
-    let dem_stage = json["dem"]["simulation"]["stage"]
+    let dem_stage = json["dem"]["simulation"]["drivers"]["stage"]
         .as_str()
         .unwrap_or("")
         .to_string();

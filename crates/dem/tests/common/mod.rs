@@ -167,7 +167,7 @@ impl WallImpact {
             materials(self.sphere, self.wall, self.pair),
             t_c / 2000.0,
         );
-        sim.laws.tablet_pan.tangential_cap = self.cap;
+        sim.model.laws.tablet_pan.tangential_cap = self.cap;
         let gap = 1e-4 * self.radius_m;
         add(
             &mut sim,
@@ -175,7 +175,7 @@ impl WallImpact {
             velocity,
             DVec3::ZERO,
         );
-        sim.prepare();
+        sim.refresh();
         sim
     }
 
@@ -183,7 +183,10 @@ impl WallImpact {
     pub fn rebound(&self, velocity: DVec3) -> (DVec3, DVec3) {
         let mut sim = self.simulation(velocity);
         run_through_contact(&mut sim, 1_000_000);
-        (sim.tablets.velocity[0], sim.tablets.angular_velocity[0])
+        (
+            sim.bed.tablets.velocity[0],
+            sim.bed.tablets.angular_velocity[0],
+        )
     }
 }
 

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Subcommand, ValueEnum};
-use pancoat::dem::pan::pan_shape;
+use pancoat::dem::walls::pan::pan_shape;
 use pancoat::dem::{EndShape, PanConfig};
 use pancoat::geometry::io::write_pan_stl;
 

@@ -25,7 +25,7 @@ use std::f64::consts::PI;
 
 use glam::{DMat3, DQuat, DVec3};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_dem::pan::{pan_shape, Pan};
+use pancoat_dem::walls::pan::{pan_shape, Pan};
 use pancoat_dem::{Material, PairCoefficients, SettleConfig, ShapeTemplate};
 use pancoat_geometry::clump::{write_template, ClumpSphere};
 use pancoat_geometry::io::write_atomically;

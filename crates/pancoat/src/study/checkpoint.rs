@@ -96,9 +96,17 @@ impl PipelineStage {
     }
 }
 
+/// The layout of the engine's state in a checkpoint: 2 since the
+/// simulation is written as its bed, model and drivers (1, the layout
+/// before, had their fields side by side and is not read).
+pub const ENGINE_STATE_FORMAT: u32 = 2;
+
 /// The DEM's state at a checkpoint.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DemState {
+    /// Its layout ([`ENGINE_STATE_FORMAT`]; 1 when the key is missing).
+    #[serde(default = "first_engine_state_format")]
+    pub engine_format: u32,
     /// The engine, whole.
     pub simulation: Simulation,
     /// Frames the trajectory held (synced) when the state was taken.
@@ -149,6 +157,17 @@ impl Checkpoint {
                 version.pancoat_version
             );
         }
+        let format: EngineFormatOnly = serde_json::from_slice(&text)
+            .with_context(|| format!("{} is not a whole pancoat checkpoint", path.display()))?;
+        if let Some(format) = format.dem {
+            if format.engine_format != ENGINE_STATE_FORMAT {
+                bail!(
+                    "{} holds the engine's state in layout {}, written by an earlier build of pancoat {ours}; this build reads layout {ENGINE_STATE_FORMAT}: continue it with that build, or start the run again with --force",
+                    path.display(),
+                    format.engine_format
+                );
+            }
+        }
         let checkpoint: Checkpoint = serde_json::from_slice(&text)
             .with_context(|| format!("{} is not a whole pancoat checkpoint", path.display()))?;
         let hash = checkpoint.config.hash();
@@ -166,6 +185,8 @@ impl Checkpoint {
 /// The DEM's state at a checkpoint, borrowed for writing.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct DemStateRef<'a> {
+    /// Its layout, [`ENGINE_STATE_FORMAT`].
+    pub engine_format: u32,
     /// The engine, whole.
     pub simulation: &'a Simulation,
     /// Frames the trajectory holds (synced).
@@ -190,6 +211,24 @@ struct CheckpointRef<'a> {
 #[derive(Deserialize)]
 struct VersionOnly {
     pancoat_version: String,
+}
+
+/// The engine state's layout of a checkpoint, read without the state.
+#[derive(Deserialize)]
+struct EngineFormatOnly {
+    dem: Option<EngineFormat>,
+}
+
+/// [`DemState::engine_format`] alone.
+#[derive(Deserialize)]
+struct EngineFormat {
+    #[serde(default = "first_engine_state_format")]
+    engine_format: u32,
+}
+
+/// The layout of checkpoints that do not name theirs.
+fn first_engine_state_format() -> u32 {
+    1
 }
 
 /// The stage field of a checkpoint, read without the engine's state.
@@ -279,5 +318,26 @@ impl Checkpointer {
         write_atomically(&self.dir.join(CHECKPOINT_FILE), &text)?;
         self.last = Instant::now();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_engine_state_of_another_layout_is_refused_by_name() {
+        let dir = std::env::temp_dir().join(format!("pancoat-layout-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp folder");
+        let old = format!(
+            r#"{{"pancoat_version": "{}", "dem": {{"simulation": {{"tablets": []}}, "trajectory_frames": 3}}}}"#,
+            env!("CARGO_PKG_VERSION")
+        );
+        std::fs::write(dir.join(CHECKPOINT_FILE), old).expect("written");
+        let error = Checkpoint::load(&dir).expect_err("layout 1 is not read");
+        let message = format!("{error:#}");
+        assert!(message.contains("in layout 1"), "{message}");
+        assert!(message.contains("--force"), "{message}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

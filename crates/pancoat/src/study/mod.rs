@@ -40,7 +40,7 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context};
 use pancoat_coating::{SpraySetup, TurningWalls, STUDY_SPRAY_ANGLES_DEG};
-use pancoat_dem::mesh_wall::MeshWall;
+use pancoat_dem::walls::mesh_wall::MeshWall;
 use pancoat_dem::{ShapeTemplate, SimulationSetup};
 use pancoat_geometry::clump::read_template;
 use pancoat_geometry::pan::PanMesh;

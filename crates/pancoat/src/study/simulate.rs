@@ -14,7 +14,9 @@ use pancoat_trajectory::import::tablet_shape_record;
 use pancoat_trajectory::{partial_path, Frame, TrajectoryHeader, TrajectoryWriter};
 use serde::{Deserialize, Serialize};
 
-use super::checkpoint::{Checkpointer, DemState, DemStateRef, Job, PipelineStage};
+use super::checkpoint::{
+    Checkpointer, DemState, DemStateRef, Job, PipelineStage, ENGINE_STATE_FORMAT,
+};
 use super::Study;
 use crate::progress::{Cancelled, Progress};
 
@@ -97,8 +99,8 @@ pub(crate) fn run_dem(
         Some(state) => {
             progress.warn(&format!(
                 "continuing the DEM at t = {:.3} s ({}, {} frames written)",
-                state.simulation.time_s,
-                state.simulation.stage.name(),
+                state.simulation.bed.time_s,
+                state.simulation.drivers.stage.name(),
                 state.trajectory_frames
             ));
             let log = DiagnosticsLog::continued(state.diagnostics, &state.simulation);
@@ -106,7 +108,7 @@ pub(crate) fn run_dem(
         }
         None => (fresh, DiagnosticsLog::new(), 0),
     };
-    if sim.stage != Stage::Rotate {
+    if sim.drivers.stage != Stage::Rotate {
         match &bed.load {
             Some(path) => sim = carry_over_bed(path, setup, &mut log, progress)?,
             None => prepare_bed(&mut sim, &mut log, checkpoints, progress)?,
@@ -130,8 +132,8 @@ pub(crate) fn run_dem(
     progress.note(&format!(
         "wrote {} and diagnostics.csv ({} steps, {} tablets)",
         trajectory.display(),
-        sim.step_count,
-        sim.tablets.len()
+        sim.bed.step_count,
+        sim.bed.tablets.len()
     ));
     Ok(SimulationOutcome {
         trajectory,
@@ -156,7 +158,7 @@ fn header(study: &Study, sim: &Simulation) -> TrajectoryHeader {
         shapes: vec![tablet_shape_record(study.tablet())],
         tablet_shapes: vec![0; config.tablets.count],
         pan: Some(study.pan_record()),
-        frame_interval_s: sim.steps_per_output() as f64 * sim.dt_s,
+        frame_interval_s: sim.steps_per_output() as f64 * sim.model.dt_s,
         source: "pancoat simulate".into(),
     }
 }
@@ -165,7 +167,7 @@ fn header(study: &Study, sim: &Simulation) -> TrajectoryHeader {
 fn summary(study: &Study, sim: &Simulation) -> String {
     let (config, setup) = (study.config(), study.dem_setup());
     let (tablet, pan) = setup.scaled_materials();
-    let scales = &sim.time_scales;
+    let scales = &sim.model.time_scales;
     format!(
         "pancoat simulate: {} x {} ({} spheres each), pan {} x {} mm at {} rpm\n\
          preset {}: stiffness x{} (tablet E {:.3e} Pa, pan E {:.3e} Pa), time step {:e} s \
@@ -180,7 +182,7 @@ fn summary(study: &Study, sim: &Simulation) -> String {
         config.dem.stiffness(),
         tablet.youngs_modulus_pa,
         pan.youngs_modulus_pa,
-        sim.dt_s,
+        sim.model.dt_s,
         scales.max_time_step_s,
         config.dem.max_rayleigh_fraction,
         scales.rayleigh_s,
@@ -217,7 +219,7 @@ fn estimate(study: &Study, sim: &Simulation) -> String {
         .map(|&s| setup.shapes[s as usize].sphere_radii.len())
         .sum();
     let simulated_s = config.dem.duration() + 0.5;
-    let steps = simulated_s / sim.dt_s;
+    let steps = simulated_s / sim.model.dt_s;
     let threads = rayon::current_num_threads().clamp(1, 2) as f64;
     let rate = reference_rate(config.dem.stiffness()) * threads / 2.0;
     let seconds = steps * spheres as f64 / rate;
@@ -257,7 +259,7 @@ impl DiagnosticsLog {
         DiagnosticsLog {
             text,
             last_wall: Instant::now(),
-            last_steps: sim.step_count,
+            last_steps: sim.bed.step_count,
             steps_per_s: 0.0,
         }
     }
@@ -265,10 +267,10 @@ impl DiagnosticsLog {
     fn record(&mut self, sim: &Simulation) {
         let elapsed = self.last_wall.elapsed().as_secs_f64();
         if elapsed > 0.0 {
-            self.steps_per_s = (sim.step_count - self.last_steps) as f64 / elapsed;
+            self.steps_per_s = (sim.bed.step_count - self.last_steps) as f64 / elapsed;
         }
         self.last_wall = Instant::now();
-        self.last_steps = sim.step_count;
+        self.last_steps = sim.bed.step_count;
         let d = sim.diagnostics();
         let rotation = d
             .rotation_time_s
@@ -304,14 +306,15 @@ fn prepare_bed(
         log.record(s);
         let status = format!(
             "{} tablets, t = {:.2} s, {:.0} steps/s",
-            s.tablets.len(),
-            s.time_s,
+            s.bed.tablets.len(),
+            s.bed.time_s,
             log.steps_per_s
         );
         progress.advance(0, &status);
         let cancelled = progress.cancelled();
         if failure.is_none() && (cancelled || checkpoints.due()) {
             let state = DemStateRef {
+                engine_format: ENGINE_STATE_FORMAT,
                 simulation: s,
                 trajectory_frames: 0,
                 diagnostics: &log.text,
@@ -323,7 +326,7 @@ fn prepare_bed(
         }
     };
     let mut prepared = || -> Result<bool, pancoat_dem::DemError> {
-        if sim.stage == Stage::Fill {
+        if sim.drivers.stage == Stage::Fill {
             sim.fill(&mut observe)?;
         }
         sim.settle(&mut observe)
@@ -336,7 +339,7 @@ fn prepare_bed(
     if !settled {
         progress.warn(&format!(
             "warning: the bed did not meet the settling criterion within dem.settle.max_time_s = {} s; rotating anyway",
-            sim.dem.settle.max_time_s
+            sim.model.dem.settle.max_time_s
         ));
     }
     Ok(())
@@ -361,7 +364,10 @@ fn carry_over_bed(
     progress.stage("carry over", None);
     sim.carry_over(setup, &mut |s: &Simulation| {
         log.record(s);
-        progress.advance(0, &format!("t = {:.3} s, dt {:e} s", s.time_s, s.dt_s));
+        progress.advance(
+            0,
+            &format!("t = {:.3} s, dt {:e} s", s.bed.time_s, s.model.dt_s),
+        );
     })
     .with_context(|| format!("cannot start from the bed {}", path.display()))?;
     Ok(sim)
@@ -388,7 +394,7 @@ impl Rotation<'_> {
         let path = self.out.join("trajectory.pctraj");
         let partial = partial_path(&path);
         let per_frame = sim.steps_per_output();
-        let frames = (self.duration_s / (per_frame as f64 * sim.dt_s)).round() as u64;
+        let frames = (self.duration_s / (per_frame as f64 * sim.model.dt_s)).round() as u64;
         progress.stage("rotate", Some(frames.max(1)));
         let mut writer = if self.frames_written == 0 {
             let mut writer = TrajectoryWriter::create(&partial, self.header)?;
@@ -424,6 +430,7 @@ impl Rotation<'_> {
             if cancelled || checkpoints.due() {
                 writer.sync()?;
                 let state = DemStateRef {
+                    engine_format: ENGINE_STATE_FORMAT,
                     simulation: sim,
                     trajectory_frames: writer.frames_written(),
                     diagnostics: &log.text,
@@ -477,8 +484,8 @@ fn frame(sim: &Simulation) -> Frame {
     Frame {
         time_s: sim.rotation_time_s().unwrap_or(0.0),
         poses: sim.poses(),
-        velocities: Some(sim.tablets.velocity.clone()),
-        angular_velocities: Some(sim.tablets.angular_velocity.clone()),
+        velocities: Some(sim.bed.tablets.velocity.clone()),
+        angular_velocities: Some(sim.bed.tablets.angular_velocity.clone()),
     }
 }
 

@@ -7,11 +7,13 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{contact_force, effective_mass, effective_radius, ContactKinematics, PairLaw};
-use crate::mesh_contact::{carry_history_into, mesh_contact_kinematics, MeshContact};
-use crate::neighbour::ContactHistory;
-use crate::pan::{wall_overlap, Pan, Wall};
+use crate::law::contact::{
+    contact_force, effective_mass, effective_radius, ContactKinematics, PairLaw,
+};
+use crate::neighbours::ContactHistory;
 use crate::state::{Spheres, Tablets};
+use crate::walls::mesh_contact::{carry_history_into, mesh_contact_kinematics, MeshContact};
+use crate::walls::pan::{wall_overlap, Pan, Wall};
 
 /// Force and torques of one sphere pair.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -50,13 +52,13 @@ pub const MESH_CONTACTS_KEPT: usize = 4;
 /// The tangential histories of one sphere with a mesh wall: one per
 /// contact of the last step, with its normal (world frame), so that the
 /// next step's contacts can take them over (see
-/// [`crate::mesh_contact::carry_history`]).
+/// [`crate::walls::mesh_contact::carry_history`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeshHistory {
     /// Contacts recorded.
     pub count: u8,
     /// Each one's unit normal (towards the sphere) and shear displacement
-    /// (m), as [`crate::mesh_contact::carry_history`] takes them.
+    /// (m), as [`crate::walls::mesh_contact::carry_history`] takes them.
     pub contacts: [(DVec3, DVec3); MESH_CONTACTS_KEPT],
 }
 
@@ -170,9 +172,9 @@ pub struct MeshWallStep<'a> {
     /// The pan.
     pub pan: &'a Pan,
     /// Its mesh.
-    pub mesh: &'a crate::mesh_wall::MeshWall,
+    pub mesh: &'a crate::walls::mesh_wall::MeshWall,
     /// The pan's turn at this step.
-    pub turn: crate::pan::Turn,
+    pub turn: crate::walls::pan::Turn,
     /// The tablet-pan contact law.
     pub law: &'a PairLaw,
     /// The time step, s.

@@ -3,9 +3,9 @@
 
 use glam::DVec3;
 
-use crate::forces::{pair_reach_sq, PairOutput, WallOutput};
-use crate::neighbour::NeighbourList;
+use crate::neighbours::NeighbourList;
 use crate::state::Spheres;
+use crate::step::forces::{pair_reach_sq, PairOutput, WallOutput};
 
 /// Pairs per work item of the pair kernel.
 pub(crate) const PAIRS_PER_CHUNK: usize = 256;

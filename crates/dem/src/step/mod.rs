@@ -1,5 +1,5 @@
 //! The time step: velocity Verlet with the free-rotor splitting of
-//! [`crate::rigid`], run as two parallel passes per step.
+//! [`rigid`], run as two parallel passes per step.
 //!
 //! 1. The tablet pass, per tablet: the loads of the last force pass summed
 //!    in a fixed order (its tablet pairs by partner, then its spheres' wall
@@ -15,27 +15,32 @@
 //!    for the pair, and each wall candidate writes its own.
 //!
 //! Between them, the neighbour list is rebuilt when the tablet pass asked for
-//! it. The steps keep the tablets in the internal order of [`crate::order`]
+//! it. The steps keep the tablets in the internal order of [`crate::neighbours::order`]
 //! (renewed on a schedule of step counts) and put them back in the public
 //! order when a run of steps ends. A run of steps ends with a last sum of
 //! loads and second half kick, so the state between calls is the full
 //! step's. Every sum is taken in an order that does not depend on how the
 //! work was split, so the results are the same for any number of threads.
 
+pub mod bed;
+pub mod forces;
+mod order;
+pub(crate) mod scratch;
+
 use glam::{DMat3, DQuat, DVec3};
 use rayon::prelude::*;
 
-use crate::contact::PairLaw;
-use crate::forces::{
+use crate::law::contact::PairLaw;
+use crate::law::rigid;
+use crate::neighbours::ContactHistory;
+use crate::neighbours::NeighbourList;
+use crate::state::{Spheres, Tablets};
+use crate::step::bed::{BedState, Model};
+use crate::step::forces::{
     mesh_wall_contact, pair_touches, touching_pair_contact, wall_contact, MeshScratch,
     MeshWallStep, PairOutput, WallHistory, WallOutput,
 };
-use crate::neighbour::ContactHistory;
-use crate::neighbour::NeighbourList;
-use crate::rigid;
-use crate::scratch::{StepScratch, PAIRS_PER_CHUNK};
-use crate::simulation::Simulation;
-use crate::state::{Spheres, Tablets};
+use crate::step::scratch::{StepScratch, PAIRS_PER_CHUNK};
 
 /// Tablets per work item of the tablet pass.
 const TABLETS_PER_CHUNK: usize = 32;
@@ -68,14 +73,20 @@ fn sphere_centre(position: DVec3, rotation: &DMat3, offset: DVec3) -> DVec3 {
     position + *rotation * offset
 }
 
-impl Simulation {
-    /// One velocity-Verlet step of `dt_s`.
-    pub fn step(&mut self) {
-        self.run_steps(1);
-    }
+/// The bed, its model and the step's scratch buffers, borrowed together
+/// for a run of steps (the simulation lends them, [`crate::run::simulation`]).
+pub(crate) struct Stepper<'a> {
+    /// The bed the steps advance.
+    pub bed: &'a mut BedState,
+    /// What the set-up fixed.
+    pub model: &'a Model,
+    /// The records one force pass leaves for the next tablet pass.
+    pub scratch: &'a mut StepScratch,
+}
 
+impl Stepper<'_> {
     /// Runs `steps` velocity-Verlet steps (see the module's documentation).
-    pub fn run_steps(&mut self, steps: u64) {
+    pub(crate) fn run_steps(&mut self, steps: u64) {
         if steps == 0 {
             return;
         }
@@ -87,26 +98,27 @@ impl Simulation {
             for _ in 0..steps {
                 if self.renumber_due() {
                     if loads == Loads::Fresh {
-                        self.sum_loads_and_kick(Some(0.5 * self.dt_s));
+                        self.sum_loads_and_kick(Some(0.5 * self.model.dt_s));
                     }
                     self.renumber();
                     loads = Loads::Stored;
                 }
                 let moved = self.tablet_pass(loads);
-                self.pan.angle_rad += self.pan.omega_rad_s * self.dt_s;
+                self.bed.pan.angle_rad += self.bed.pan.omega_rad_s * self.model.dt_s;
                 if moved
                     || !self
+                        .bed
                         .neighbours
-                        .is_current(&self.spheres, self.tablets.len())
+                        .is_current(&self.bed.spheres, self.bed.tablets.len())
                 {
                     self.rebuild_neighbours();
                 }
                 self.contact_forces();
-                self.time_s += self.dt_s;
-                self.step_count += 1;
+                self.bed.time_s += self.model.dt_s;
+                self.bed.step_count += 1;
                 loads = Loads::Fresh;
             }
-            self.sum_loads_and_kick(Some(0.5 * self.dt_s));
+            self.sum_loads_and_kick(Some(0.5 * self.model.dt_s));
         });
         self.leave_internal_order();
     }
@@ -116,11 +128,15 @@ impl Simulation {
     /// wall by more than the skin, so its wall histories are reset here
     /// (the kernel would reset them on its next look).
     pub(crate) fn rebuild_neighbours(&mut self) {
-        self.neighbours
-            .rebuild(&self.spheres, &self.tablets.first_sphere, &self.pan);
-        self.scratch.reset_pairs(&self.neighbours, &self.spheres);
-        let mut candidates = self.neighbours.wall_spheres.iter().peekable();
-        for (s, history) in self.wall_history.iter_mut().enumerate() {
+        self.bed.neighbours.rebuild(
+            &self.bed.spheres,
+            &self.bed.tablets.first_sphere,
+            &self.bed.pan,
+        );
+        self.scratch
+            .reset_pairs(&self.bed.neighbours, &self.bed.spheres);
+        let mut candidates = self.bed.neighbours.wall_spheres.iter().peekable();
+        for (s, history) in self.bed.wall_history.iter_mut().enumerate() {
             if candidates.peek().is_some_and(|&&c| c as usize == s) {
                 candidates.next();
             } else if *history != WallHistory::default() {
@@ -133,16 +149,16 @@ impl Simulation {
     /// be rebuilt.
     fn tablet_pass(&mut self, loads: Loads) -> bool {
         let sums = (loads == Loads::Fresh).then_some(LoadSums {
-            scratch: &self.scratch,
-            list: &self.neighbours,
-            gravity: self.gravity_m_s2,
+            scratch: self.scratch,
+            list: &self.bed.neighbours,
+            gravity: self.model.gravity_m_s2,
         });
         let Spheres {
             position: sphere_position,
             body_offset,
             ..
-        } = &mut self.spheres;
-        let reference = &self.neighbours.reference;
+        } = &mut self.bed.spheres;
+        let reference = &self.bed.neighbours.reference;
         let Tablets {
             position,
             velocity,
@@ -155,17 +171,17 @@ impl Simulation {
             force,
             torque,
             ..
-        } = &mut self.tablets;
+        } = &mut self.bed.tablets;
         let pass = TabletPass {
             sums,
-            half_dt_s: 0.5 * self.dt_s,
-            dt_s: self.dt_s,
+            half_dt_s: 0.5 * self.model.dt_s,
+            dt_s: self.model.dt_s,
             mass,
             moments: principal_moments,
             first_sphere,
             offsets: body_offset,
             reference: (reference.len() == sphere_position.len()).then_some(reference.as_slice()),
-            rebuild_limit_sq: self.neighbours.rebuild_limit_sq(),
+            rebuild_limit_sq: self.bed.neighbours.rebuild_limit_sq(),
         };
         let state = TabletState {
             position,
@@ -185,7 +201,7 @@ impl Simulation {
 
     /// Brings the sphere centres, neighbour lists and forces up to date
     /// after tablets were added or the state was changed from outside.
-    pub fn prepare(&mut self) {
+    pub(crate) fn refresh(&mut self) {
         self.enter_internal_order();
         self.update_angular_velocities();
         self.place_spheres();
@@ -197,7 +213,7 @@ impl Simulation {
 
     /// Sets every angular velocity from the momentum and orientation.
     pub(crate) fn update_angular_velocities(&mut self) {
-        let t = &mut self.tablets;
+        let t = &mut self.bed.tablets;
         t.angular_velocity
             .par_iter_mut()
             .zip(
@@ -212,8 +228,8 @@ impl Simulation {
 
     /// Sphere centres from their tablets' poses.
     pub(crate) fn place_spheres(&mut self) {
-        let t = &self.tablets;
-        let s = &mut self.spheres;
+        let t = &self.bed.tablets;
+        let s = &mut self.bed.spheres;
         s.position
             .par_iter_mut()
             .zip(s.owner.par_iter().zip(&s.body_offset))
@@ -227,21 +243,22 @@ impl Simulation {
 
     /// Pair and wall contact forces, side by side (the force pass).
     pub(crate) fn contact_forces(&mut self) {
-        if self.scratch.touching.len() != self.neighbours.pairs.len()
-            || self.scratch.tablet_pairs.len() != self.neighbours.tablet_pairs.len()
+        if self.scratch.touching.len() != self.bed.neighbours.pairs.len()
+            || self.scratch.tablet_pairs.len() != self.bed.neighbours.tablet_pairs.len()
         {
             // A state read back: its records are not serialised.
-            self.scratch.reset_pairs(&self.neighbours, &self.spheres);
+            self.scratch
+                .reset_pairs(&self.bed.neighbours, &self.bed.spheres);
         }
-        let (spheres, tablets, pan) = (&self.spheres, &self.tablets, &self.pan);
-        let (laws, dt_s) = (&self.laws, self.dt_s);
+        let (spheres, tablets, pan) = (&self.bed.spheres, &self.bed.tablets, &self.bed.pan);
+        let (laws, dt_s) = (&self.model.laws, self.model.dt_s);
         let NeighbourList {
             pairs,
             history,
             tablet_pair_start,
             wall_spheres,
             ..
-        } = &mut self.neighbours;
+        } = &mut self.bed.neighbours;
         let StepScratch {
             tablet_pairs: records,
             touching,
@@ -250,7 +267,7 @@ impl Simulation {
             chunk_start,
             walls: wall_records,
         } = &mut self.scratch;
-        let (wall_history, mesh_history) = (&mut self.wall_history, &mut self.mesh_history);
+        let (wall_history, mesh_history) = (&mut self.bed.wall_history, &mut self.bed.mesh_history);
         let bodies = Bodies { spheres, tablets };
         rayon::join(
             || {
@@ -306,11 +323,11 @@ impl Simulation {
     /// then, with `kick = Some(h)`, the second half kick `v += F/m h`,
     /// `L += T h` and the new angular velocity.
     pub(crate) fn sum_loads_and_kick(&mut self, kick: Option<f64>) {
-        let t = &mut self.tablets;
+        let t = &mut self.bed.tablets;
         let sums = LoadSums {
-            scratch: &self.scratch,
-            list: &self.neighbours,
-            gravity: self.gravity_m_s2,
+            scratch: self.scratch,
+            list: &self.bed.neighbours,
+            gravity: self.model.gravity_m_s2,
         };
         let state = t
             .force

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{damping_beta, PairLaw, TangentialCap};
+use crate::law::contact::{damping_beta, PairLaw, TangentialCap};
 
 /// An elastic material.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,5 +77,38 @@ pub fn mix(a: &Material, b: &Material, pair: &PairCoefficients) -> PairLaw {
         friction: pair.friction,
         damping_beta: damping_beta(pair.restitution),
         tangential_cap: TangentialCap::default(),
+    }
+}
+
+/// The contact laws of the two kinds of pair, after mixing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLaws {
+    /// Tablet-tablet.
+    pub tablet_tablet: PairLaw,
+    /// Tablet-pan.
+    pub tablet_pan: PairLaw,
+}
+
+impl ContactLaws {
+    /// The laws of tablets of `tablet` with each other and with a pan of
+    /// `pan`, each pair with its coefficients, slipping at the Coulomb cap
+    /// `cap`.
+    pub fn mixed(
+        tablet: &Material,
+        pan: &Material,
+        tablet_tablet: &PairCoefficients,
+        tablet_pan: &PairCoefficients,
+        cap: TangentialCap,
+    ) -> Self {
+        ContactLaws {
+            tablet_tablet: PairLaw {
+                tangential_cap: cap,
+                ..mix(tablet, tablet, tablet_tablet)
+            },
+            tablet_pan: PairLaw {
+                tangential_cap: cap,
+                ..mix(tablet, pan, tablet_pan)
+            },
+        }
     }
 }

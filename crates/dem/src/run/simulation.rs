@@ -12,18 +12,20 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{DemConfig, MaterialsConfig, PanConfig};
-use crate::contact::PairLaw;
 use crate::error::DemError;
-use crate::fill;
-use crate::forces::{MeshHistory, WallHistory};
-use crate::material::{mix, Material};
-use crate::mesh_wall::SharedMeshWall;
-use crate::neighbour::NeighbourList;
-use crate::pan::{wall_overlap, Pan, PanWalls, Wall};
-use crate::scratch::StepScratch;
+use crate::law::contact::PairLaw;
+use crate::law::material::{ContactLaws, Material};
+use crate::law::timestep::TimeScales;
+use crate::neighbours::NeighbourList;
+use crate::run::fill;
 use crate::state::{max_sphere_radius_m, push_tablet, ShapeTemplate, Spheres, Tablets};
-use crate::timestep::TimeScales;
+use crate::step::bed::{BedState, Model};
+use crate::step::forces::{MeshHistory, WallHistory};
+use crate::step::scratch::StepScratch;
+use crate::step::Stepper;
 use crate::validate;
+use crate::walls::mesh_wall::SharedMeshWall;
+use crate::walls::pan::{wall_overlap, Pan, PanWalls, Wall};
 
 /// Standard gravity along -y, m/s^2.
 pub const GRAVITY_M_S2: DVec3 = DVec3::new(0.0, -9.81, 0.0);
@@ -97,7 +99,7 @@ impl SimulationSetup {
     }
 
     /// The pan's mesh in its own frame (`None` for exact walls), read or
-    /// built once ([`crate::pan::pan_mesh`]).
+    /// built once ([`crate::walls::pan::pan_mesh`]).
     pub fn pan_mesh(&self) -> Result<Option<Arc<PanMesh>>, DemError> {
         self.pan_walls.mesh(&self.pan)
     }
@@ -112,6 +114,18 @@ impl SimulationSetup {
     /// The pan at rest with its walls ([`Pan::with_wall`]).
     pub fn pan_at_rest(&self) -> Result<Pan, DemError> {
         Ok(Pan::with_wall(&self.pan, self.pan_wall()?))
+    }
+
+    /// The contact laws with both Young's moduli times `stiffness_scale`.
+    pub fn contact_laws(&self, stiffness_scale: f64) -> ContactLaws {
+        let (tablet, pan) = self.materials.scaled(stiffness_scale);
+        ContactLaws::mixed(
+            &tablet,
+            &pan,
+            &self.materials.tablet_tablet,
+            &self.materials.tablet_pan,
+            self.dem.tangential_cap,
+        )
     }
 
     /// The materials with both Young's moduli times the stiffness factor
@@ -131,33 +145,6 @@ impl SimulationSetup {
             materials: &self.materials,
             dem: &self.dem,
         })
-    }
-}
-
-/// The contact laws of the two kinds of pair, after mixing.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ContactLaws {
-    /// Tablet-tablet.
-    pub tablet_tablet: PairLaw,
-    /// Tablet-pan.
-    pub tablet_pan: PairLaw,
-}
-
-impl ContactLaws {
-    /// The laws of `setup` with both Young's moduli times `stiffness_scale`.
-    pub fn of(setup: &SimulationSetup, stiffness_scale: f64) -> Self {
-        let (tablet, pan) = setup.materials.scaled(stiffness_scale);
-        let cap = setup.dem.tangential_cap;
-        ContactLaws {
-            tablet_tablet: PairLaw {
-                tangential_cap: cap,
-                ..mix(&tablet, &tablet, &setup.materials.tablet_tablet)
-            },
-            tablet_pan: PairLaw {
-                tangential_cap: cap,
-                ..mix(&tablet, &pan, &setup.materials.tablet_pan)
-            },
-        }
     }
 }
 
@@ -182,62 +169,19 @@ pub struct Diagnostics {
     pub steps: u64,
 }
 
-/// The whole engine state; serialisable for checkpoints (scratch buffers
-/// are rebuilt on the next step).
+/// The whole engine: the bed, the model the set-up fixed and the drivers'
+/// progress, kept apart as rapier keeps its sets apart from its pipeline,
+/// beside the scratch buffers of a step. Serialisable for checkpoints (an
+/// object of the three parts; the scratch buffers are rebuilt on the next
+/// step).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Simulation {
-    /// Shape templates.
-    pub shapes: Vec<ShapeTemplate>,
-    /// The tablets.
-    pub tablets: Tablets,
-    /// Their spheres.
-    pub spheres: Spheres,
-    /// Pair list and sphere-sphere contact history, in the numbering of
-    /// `internal_order` (see [`Simulation::listed_pairs`] for public
-    /// indices).
-    pub neighbours: NeighbourList,
-    /// The order in which the steps keep the tablets (see
-    /// [`crate::order`]): entry `r` is the public index of the tablet at
-    /// internal index `r`; empty before the first step. Between calls the
-    /// tablets and spheres are in the public order.
-    #[serde(default)]
-    pub internal_order: Vec<u32>,
-    /// Sphere-wall contact history, one per sphere.
-    pub wall_history: Vec<WallHistory>,
-    /// Sphere-mesh-wall contact history, one per sphere when the walls are
-    /// a mesh (empty otherwise).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub mesh_history: Vec<MeshHistory>,
-    /// The pan.
-    pub pan: Pan,
-    /// Contact laws.
-    pub laws: ContactLaws,
-    /// Time step, s.
-    pub dt_s: f64,
-    /// Gravity, m/s^2.
-    pub gravity_m_s2: DVec3,
-    /// Simulated time since the start of the run, s.
-    pub time_s: f64,
-    /// Run time at which rotation started, s.
-    pub rotation_start_s: Option<f64>,
-    /// Step count at which rotation started.
-    pub rotation_start_step: Option<u64>,
-    /// Steps taken.
-    pub step_count: u64,
-    /// The stage.
-    pub stage: Stage,
-    /// Shapes of the tablets still to insert.
-    pub pending: Vec<u32>,
-    /// The filling's random generator.
-    pub rng: ChaCha8Rng,
-    /// The run's DEM settings.
-    pub dem: DemConfig,
-    /// The time scales of the set-up.
-    pub time_scales: TimeScales,
-    /// How far filling and settling have gone, so that a state saved in the
-    /// middle of either continues exactly where it stopped.
-    #[serde(default)]
-    pub preparation: Preparation,
+    /// The bed as the last step left it.
+    pub bed: BedState,
+    /// What the set-up fixed for the whole run.
+    pub model: Model,
+    /// How far the run's drivers (filling, settling, rotating) have gone.
+    pub drivers: DriverState,
     /// Scratch buffers of the force pass (rebuilt on the next step).
     #[serde(skip)]
     pub(crate) scratch: StepScratch,
@@ -245,6 +189,26 @@ pub struct Simulation {
     /// [`Simulation::stop_request`]).
     #[serde(skip)]
     stop: StopRequest,
+}
+
+/// How far the drivers have taken the run: the stage, when rotation
+/// started, and what filling and settling still have to do.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DriverState {
+    /// The stage.
+    pub stage: Stage,
+    /// Run time at which rotation started, s.
+    pub rotation_start_s: Option<f64>,
+    /// Step count at which rotation started.
+    pub rotation_start_step: Option<u64>,
+    /// Shapes of the tablets still to insert.
+    pub pending: Vec<u32>,
+    /// The filling's random generator.
+    pub rng: ChaCha8Rng,
+    /// How far filling and settling have gone, so that a state saved in the
+    /// middle of either continues exactly where it stopped.
+    #[serde(default)]
+    pub fill_progress: FillProgress,
 }
 
 /// A request to stop filling or settling at the output interval where it
@@ -287,7 +251,7 @@ pub(crate) struct ContactStatistics {
 /// How far filling and settling have gone (see [`Simulation::fill`] and
 /// [`Simulation::settle`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Preparation {
+pub struct FillProgress {
     /// Batches in a row that placed no tablet.
     pub stalled_batches: usize,
     /// Settling intervals begun.
@@ -303,43 +267,87 @@ pub(crate) fn skin_m(dem: &DemConfig, shapes: &[ShapeTemplate]) -> f64 {
 }
 
 impl Simulation {
+    /// The bed, the model and the scratch buffers lent to a run of steps.
+    pub(crate) fn stepper(&mut self) -> Stepper<'_> {
+        Stepper {
+            bed: &mut self.bed,
+            model: &self.model,
+            scratch: &mut self.scratch,
+        }
+    }
+
+    /// One velocity-Verlet step of `dt_s`.
+    pub fn step(&mut self) {
+        self.stepper().run_steps(1);
+    }
+
+    /// Runs `steps` velocity-Verlet steps (see [`crate::step`]).
+    pub fn run_steps(&mut self, steps: u64) {
+        self.stepper().run_steps(steps);
+    }
+
+    /// Brings the sphere centres, neighbour lists and forces up to date
+    /// after tablets were added or the state was changed from outside.
+    pub fn refresh(&mut self) {
+        self.stepper().refresh();
+    }
+
+    /// The listed sphere pairs `[i, j]`, `i < j`, in public sphere indices
+    /// ([`BedState::listed_pairs`]).
+    pub fn listed_pairs(&self) -> Vec<[u32; 2]> {
+        self.bed.listed_pairs()
+    }
+
+    /// The spheres listed as wall candidates, public indices, ascending.
+    pub fn listed_wall_spheres(&self) -> Vec<u32> {
+        self.bed.listed_wall_spheres()
+    }
+}
+
+impl Simulation {
     /// Validates `setup` and makes an empty pan (tablets come with
     /// [`Simulation::fill`] or [`Simulation::add_tablet`]).
     pub fn new(setup: &SimulationSetup) -> Result<Self, DemError> {
         let time_scales = setup.validate()?;
-        let laws = ContactLaws::of(setup, setup.dem.stiffness());
+        let laws = setup.contact_laws(setup.dem.stiffness());
         let max_radius_m = max_sphere_radius_m(&setup.shapes);
         let pan = setup.pan_at_rest()?;
         if pan.mesh_wall().is_some_and(|mesh| !mesh.has_room()) {
             return Err(DemError::InvalidPanWalls {
                 reason: format!(
                     "no tablet fits in the pan: no place inside its mesh is {:.2} mm clear of the walls (the largest sphere of the clump, with a margin); use a larger pan or smaller baffles",
-                    1e3 * crate::mesh_wall::REACH_PER_RADIUS * max_radius_m
+                    1e3 * crate::walls::mesh_wall::REACH_PER_RADIUS * max_radius_m
                 ),
             });
         }
         Ok(Simulation {
-            shapes: setup.shapes.clone(),
-            tablets: Tablets::default(),
-            spheres: Spheres::default(),
-            neighbours: NeighbourList::new(skin_m(&setup.dem, &setup.shapes)),
-            wall_history: Vec::new(),
-            mesh_history: Vec::new(),
-            internal_order: Vec::new(),
-            pan,
-            laws,
-            dt_s: setup.dem.time_step(),
-            gravity_m_s2: setup.gravity_m_s2,
-            time_s: 0.0,
-            rotation_start_s: None,
-            rotation_start_step: None,
-            step_count: 0,
-            stage: Stage::Fill,
-            pending: setup.tablet_shapes.clone(),
-            rng: ChaCha8Rng::seed_from_u64(setup.seed),
-            dem: setup.dem,
-            time_scales,
-            preparation: Preparation::default(),
+            bed: BedState {
+                tablets: Tablets::default(),
+                spheres: Spheres::default(),
+                neighbours: NeighbourList::new(skin_m(&setup.dem, &setup.shapes)),
+                internal_order: Vec::new(),
+                wall_history: Vec::new(),
+                mesh_history: Vec::new(),
+                pan,
+                time_s: 0.0,
+                step_count: 0,
+            },
+            model: Model {
+                shapes: setup.shapes.clone(),
+                laws,
+                dt_s: setup.dem.time_step(),
+                gravity_m_s2: setup.gravity_m_s2,
+                dem: setup.dem,
+                time_scales,
+            },
+            drivers: DriverState {
+                stage: Stage::Fill,
+                rotation_start_s: None,
+                rotation_start_step: None,
+                pending: setup.tablet_shapes.clone(),
+                rng: ChaCha8Rng::seed_from_u64(setup.seed),
+                fill_progress: FillProgress::default(),
+            },
             scratch: StepScratch::default(),
             stop: StopRequest::default(),
         })
@@ -348,14 +356,14 @@ impl Simulation {
     /// Adds a tablet of shape `shape` whose MESH frame has pose `pose`, with
     /// centre-of-mass velocity and world angular velocity.
     pub fn add_tablet(&mut self, shape: u32, pose: Pose, velocity: DVec3, angular_velocity: DVec3) {
-        let template = &self.shapes[shape as usize];
+        let template = &self.model.shapes[shape as usize];
         let principal = Pose {
             position: pose.transform_point(template.centroid_mesh_m),
             orientation: (pose.orientation * template.principal_to_mesh).normalize(),
         };
         push_tablet(
-            &mut self.tablets,
-            &mut self.spheres,
+            &mut self.bed.tablets,
+            &mut self.bed.spheres,
             template,
             shape,
             principal,
@@ -363,62 +371,68 @@ impl Simulation {
             angular_velocity,
         );
         let added = template.sphere_radii.len();
-        self.wall_history
+        self.bed
+            .wall_history
             .extend(std::iter::repeat_n(WallHistory::default(), added));
-        if self.pan.mesh.is_some() {
-            self.mesh_history
+        if self.bed.pan.mesh.is_some() {
+            self.bed
+                .mesh_history
                 .extend(std::iter::repeat_n(MeshHistory::default(), added));
         }
     }
 
     /// The pose of tablet `t`'s MESH frame (what the coating uses).
     pub fn pose(&self, t: usize) -> Pose {
-        let template = &self.shapes[self.tablets.shape[t] as usize];
+        let template = &self.model.shapes[self.bed.tablets.shape[t] as usize];
         let orientation =
-            (self.tablets.orientation[t] * template.principal_to_mesh.inverse()).normalize();
+            (self.bed.tablets.orientation[t] * template.principal_to_mesh.inverse()).normalize();
         Pose {
-            position: self.tablets.position[t] - orientation * template.centroid_mesh_m,
+            position: self.bed.tablets.position[t] - orientation * template.centroid_mesh_m,
             orientation,
         }
     }
 
     /// Poses of all tablets (mesh frames).
     pub fn poses(&self) -> Vec<Pose> {
-        (0..self.tablets.len()).map(|t| self.pose(t)).collect()
+        (0..self.bed.tablets.len()).map(|t| self.pose(t)).collect()
     }
 
     /// Time since the start of rotation, s (`None` before it starts):
     /// steps since then times the time step, so frame times carry no
     /// accumulated rounding.
     pub fn rotation_time_s(&self) -> Option<f64> {
-        self.rotation_start_step
-            .map(|start| (self.step_count - start) as f64 * self.dt_s)
+        self.drivers
+            .rotation_start_step
+            .map(|start| (self.bed.step_count - start) as f64 * self.model.dt_s)
     }
 
     /// Starts the pan turning; the trajectory's time 0.
     pub fn start_rotation(&mut self) {
-        self.pan.omega_rad_s = self.pan.target_omega_rad_s;
-        self.rotation_start_s = Some(self.time_s);
-        self.rotation_start_step = Some(self.step_count);
-        self.stage = Stage::Rotate;
+        self.bed.pan.omega_rad_s = self.bed.pan.target_omega_rad_s;
+        self.drivers.rotation_start_s = Some(self.bed.time_s);
+        self.drivers.rotation_start_step = Some(self.bed.step_count);
+        self.drivers.stage = Stage::Rotate;
     }
 
     /// Steps per output interval (at least 1).
     pub fn steps_per_output(&self) -> u64 {
-        ((self.dem.output_interval_s / self.dt_s).round() as u64).max(1)
+        ((self.model.dem.output_interval_s / self.model.dt_s).round() as u64).max(1)
     }
 
     /// Total kinetic energy, J.
     pub fn kinetic_energy(&self) -> f64 {
-        (0..self.tablets.len())
-            .map(|t| self.tablets.kinetic_energy(t))
+        (0..self.bed.tablets.len())
+            .map(|t| self.bed.tablets.kinetic_energy(t))
             .sum()
     }
 
     /// Potential energy in gravity, `-sum m g . x`, J.
     pub fn potential_energy(&self) -> f64 {
-        (0..self.tablets.len())
-            .map(|t| -self.tablets.mass[t] * self.gravity_m_s2.dot(self.tablets.position[t]))
+        (0..self.bed.tablets.len())
+            .map(|t| {
+                -self.bed.tablets.mass[t]
+                    * self.model.gravity_m_s2.dot(self.bed.tablets.position[t])
+            })
             .sum()
     }
 
@@ -426,22 +440,18 @@ impl Simulation {
     /// `sum 8/15 E* sqrt(R*) delta^(5/2)` over sphere-sphere and
     /// sphere-wall contacts, J (the tangential springs are not counted).
     pub fn elastic_energy(&self) -> f64 {
-        let s = &self.spheres;
+        let s = &self.bed.spheres;
         let hertz = |law: &PairLaw, r_eff: f64, overlap: f64| {
-            crate::contact::hertz_elastic_energy(law.youngs_eff_pa, r_eff, overlap)
+            crate::law::contact::hertz_elastic_energy(law.youngs_eff_pa, r_eff, overlap)
         };
         let mut energy = 0.0;
-        for [i, j] in self.listed_pairs() {
-            let (i, j) = (i as usize, j as usize);
-            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
-            if overlap > 0.0 {
-                let r_eff = crate::contact::effective_radius(s.radius[i], s.radius[j]);
-                energy += hertz(&self.laws.tablet_tablet, r_eff, overlap);
-            }
+        for (i, j, overlap) in self.touching_pairs() {
+            let r_eff = crate::law::contact::effective_radius(s.radius[i], s.radius[j]);
+            energy += hertz(&self.model.laws.tablet_tablet, r_eff, overlap);
         }
         for k in 0..s.len() {
             for overlap in self.wall_overlaps(k) {
-                energy += hertz(&self.laws.tablet_pan, s.radius[k], overlap);
+                energy += hertz(&self.model.laws.tablet_pan, s.radius[k], overlap);
             }
         }
         energy
@@ -455,21 +465,21 @@ impl Simulation {
             ..
         } = self.contact_statistics();
         Diagnostics {
-            run_time_s: self.time_s,
+            run_time_s: self.bed.time_s,
             rotation_time_s: self.rotation_time_s(),
-            stage: self.stage,
-            tablets: self.tablets.len(),
+            stage: self.drivers.stage,
+            tablets: self.bed.tablets.len(),
             kinetic_energy_j: self.kinetic_energy(),
             contacts,
             max_overlap_ratio,
-            steps: self.step_count,
+            steps: self.bed.step_count,
         }
     }
 
     /// The contacts touching now (listed sphere pairs and sphere-wall) and
     /// the deepest of them, as overlap over the smaller radius.
     pub(crate) fn contact_statistics(&self) -> ContactStatistics {
-        let s = &self.spheres;
+        let s = &self.bed.spheres;
         let mut found = ContactStatistics {
             contacts: 0,
             max_overlap_ratio: 0.0,
@@ -482,12 +492,8 @@ impl Simulation {
                 found.deepest_tablet = Some(s.owner[sphere] as usize);
             }
         };
-        for [i, j] in self.listed_pairs() {
-            let (i, j) = (i as usize, j as usize);
-            let overlap = s.radius[i] + s.radius[j] - (s.position[i] - s.position[j]).length();
-            if overlap > 0.0 {
-                add(overlap / s.radius[i].min(s.radius[j]), i);
-            }
+        for (i, j, overlap) in self.touching_pairs() {
+            add(overlap / s.radius[i].min(s.radius[j]), i);
         }
         for k in 0..s.len() {
             for overlap in self.wall_overlaps(k) {
@@ -497,32 +503,51 @@ impl Simulation {
         found
     }
 
+    /// The listed sphere pairs that overlap now, `(i, j, overlap_m)` in
+    /// public sphere indices, `i < j`.
+    fn touching_pairs(&self) -> Vec<(usize, usize, f64)> {
+        let spheres = &self.bed.spheres;
+        self.listed_pairs()
+            .into_iter()
+            .map(|[i, j]| (i as usize, j as usize))
+            .map(|(i, j)| (i, j, spheres.overlap_m(i, j)))
+            .filter(|&(_, _, overlap_m)| overlap_m > 0.0)
+            .collect()
+    }
+
     /// The overlaps of sphere `k`'s contacts with the walls now, m.
     fn wall_overlaps(&self, k: usize) -> Vec<f64> {
-        let (centre, radius) = (self.spheres.position[k], self.spheres.radius[k]);
-        if let Some(mesh) = self.pan.mesh_wall() {
+        let (centre, radius) = (self.bed.spheres.position[k], self.bed.spheres.radius[k]);
+        if let Some(mesh) = self.bed.pan.mesh_wall() {
             let (mut found, mut kept) = (Vec::new(), Vec::new());
-            mesh.contacts_into(self.pan.to_pan_frame(centre), radius, &mut found, &mut kept);
+            mesh.contacts_into(
+                self.bed.pan.to_pan_frame(centre),
+                radius,
+                &mut found,
+                &mut kept,
+            );
             return kept.iter().map(|c| c.overlap_m).collect();
         }
         [Wall::Cylinder, Wall::LowEnd, Wall::HighEnd]
             .into_iter()
-            .map(|wall| wall_overlap(&self.pan, wall, centre, radius).overlap_m)
+            .map(|wall| wall_overlap(&self.bed.pan, wall, centre, radius).overlap_m)
             .filter(|&overlap| overlap > 0.0)
             .collect()
     }
 
     /// Whether every sphere is inside the pan (up to `tolerance_m`).
     pub fn all_inside(&self, tolerance_m: f64) -> bool {
-        (0..self.spheres.len()).all(|k| {
-            self.pan
-                .contains(self.spheres.position[k], 0.0, -tolerance_m)
+        (0..self.bed.spheres.len()).all(|k| {
+            self.bed
+                .pan
+                .contains(self.bed.spheres.position[k], 0.0, -tolerance_m)
         })
     }
 
     /// Unit quaternion check helper for tests: largest `| |q| - 1 |`.
     pub fn max_quaternion_error(&self) -> f64 {
-        self.tablets
+        self.bed
+            .tablets
             .orientation
             .iter()
             .map(|q: &DQuat| (q.length() - 1.0).abs())
@@ -530,7 +555,7 @@ impl Simulation {
     }
 }
 
-/// Filling and settling (see [`crate::fill`]).
+/// Filling and settling (the placement rules are in `run/fill.rs`).
 impl Simulation {
     /// A handle on the request that stops [`Simulation::fill`] or
     /// [`Simulation::settle`] at the next call of their observer (made by
@@ -543,25 +568,25 @@ impl Simulation {
     /// `on_interval` every output interval of the deposition. A state saved
     /// at one of those calls continues the same filling when called again.
     pub fn fill(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<(), DemError> {
-        self.stage = Stage::Fill;
-        let total = self.tablets.len() + self.pending.len();
+        self.drivers.stage = Stage::Fill;
+        let total = self.bed.tablets.len() + self.drivers.pending.len();
         loop {
-            if self.preparation.steps_left == 0 {
+            if self.drivers.fill_progress.steps_left == 0 {
                 let placed = self.insert_batch();
-                self.prepare();
-                if self.pending.is_empty() {
+                self.refresh();
+                if self.drivers.pending.is_empty() {
                     return Ok(());
                 }
-                let stalled = &mut self.preparation.stalled_batches;
+                let stalled = &mut self.drivers.fill_progress.stalled_batches;
                 *stalled = if placed == 0 { *stalled + 1 } else { 0 };
                 if *stalled >= fill::STALLED_BATCHES {
                     return Err(DemError::FillingStalled {
-                        placed: self.tablets.len(),
+                        placed: self.bed.tablets.len(),
                         count: total,
                     });
                 }
-                self.preparation.steps_left =
-                    (self.dem.settle.batch_fall_time_s / self.dt_s).ceil() as u64;
+                self.drivers.fill_progress.steps_left =
+                    (self.model.dem.settle.batch_fall_time_s / self.model.dt_s).ceil() as u64;
             }
             self.run_preparation_steps(on_interval)?;
         }
@@ -571,25 +596,26 @@ impl Simulation {
     /// criterion after every output interval (so at least one interval
     /// runs); returns whether it was met. A state saved at one of the calls
     /// of `on_interval` continues the same settling when called again.
-    /// Fails when a guard finds the bed blown up ([`crate::guard`]).
+    /// Fails when a guard finds the bed blown up ([`crate::run::guard`]).
     pub fn settle(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<bool, DemError> {
-        if self.stage != Stage::Settle {
-            self.stage = Stage::Settle;
-            self.preparation.settle_intervals = 0;
-            self.preparation.steps_left = 0;
+        if self.drivers.stage != Stage::Settle {
+            self.drivers.stage = Stage::Settle;
+            self.drivers.fill_progress.settle_intervals = 0;
+            self.drivers.fill_progress.steps_left = 0;
         }
-        let max_intervals = (self.dem.settle.max_time_s / self.dem.output_interval_s).ceil() as u64;
+        let max_intervals =
+            (self.model.dem.settle.max_time_s / self.model.dem.output_interval_s).ceil() as u64;
         loop {
-            if self.preparation.steps_left == 0 {
-                let begun = self.preparation.settle_intervals;
+            if self.drivers.fill_progress.steps_left == 0 {
+                let begun = self.drivers.fill_progress.settle_intervals;
                 if begun > 0 && self.is_settled() {
                     return Ok(true);
                 }
                 if begun >= max_intervals {
                     return Ok(self.is_settled());
                 }
-                self.preparation.settle_intervals += 1;
-                self.preparation.steps_left = self.steps_per_output();
+                self.drivers.fill_progress.settle_intervals += 1;
+                self.drivers.fill_progress.steps_left = self.steps_per_output();
             }
             self.run_preparation_steps(on_interval)?;
         }
@@ -602,15 +628,15 @@ impl Simulation {
         &mut self,
         on_interval: &mut dyn FnMut(&Simulation),
     ) -> Result<(), DemError> {
-        while self.preparation.steps_left > 0 {
-            let (run, at_output) = self.run_to_next_output(self.preparation.steps_left);
-            self.preparation.steps_left -= run;
+        while self.drivers.fill_progress.steps_left > 0 {
+            let (run, at_output) = self.run_to_next_output(self.drivers.fill_progress.steps_left);
+            self.drivers.fill_progress.steps_left -= run;
             if at_output {
                 self.check_guards(None).map_err(|v| self.blowup(v))?;
                 on_interval(self);
                 if self.stop.take() {
                     return Err(DemError::Stopped {
-                        time_s: self.time_s,
+                        time_s: self.bed.time_s,
                     });
                 }
             }
@@ -620,9 +646,9 @@ impl Simulation {
 
     /// Whether the mean kinetic energy per tablet is below the criterion.
     pub fn is_settled(&self) -> bool {
-        let n = self.tablets.len().max(1) as f64;
-        let mean_mass = self.tablets.mass.iter().sum::<f64>() / n;
-        let limit = 0.5 * mean_mass * self.dem.settle.speed_m_s.powi(2);
+        let n = self.bed.tablets.len().max(1) as f64;
+        let mean_mass = self.bed.tablets.mass.iter().sum::<f64>() / n;
+        let limit = 0.5 * mean_mass * self.model.dem.settle.speed_m_s.powi(2);
         self.kinetic_energy() / n < limit
     }
 
@@ -644,10 +670,10 @@ impl Simulation {
     /// at an output boundary.
     fn run_to_next_output(&mut self, at_most: u64) -> (u64, bool) {
         let per_interval = self.steps_per_output();
-        let to_output = per_interval - self.step_count % per_interval;
+        let to_output = per_interval - self.bed.step_count % per_interval;
         let run = to_output.min(at_most);
         self.run_steps(run);
-        (run, self.step_count % per_interval == 0)
+        (run, self.bed.step_count % per_interval == 0)
     }
 
     /// Inserts pending tablets until [`fill::FAILURES_PER_BATCH`] attempts
@@ -655,20 +681,20 @@ impl Simulation {
     fn insert_batch(&mut self) -> usize {
         let mut placed = 0;
         let mut failures = 0;
-        while let Some(&shape) = self.pending.first() {
+        while let Some(&shape) = self.drivers.pending.first() {
             if failures >= fill::FAILURES_PER_BATCH {
                 break;
             }
-            let pose = fill::random_pose(&self.pan, &mut self.rng);
+            let pose = fill::random_pose(&self.bed.pan, &mut self.drivers.rng);
             let bed = fill::Bed {
-                pan: &self.pan,
-                shapes: &self.shapes,
-                tablets: &self.tablets,
-                spheres: &self.spheres,
+                pan: &self.bed.pan,
+                shapes: &self.model.shapes,
+                tablets: &self.bed.tablets,
+                spheres: &self.bed.spheres,
             };
             if bed.fits(shape, &pose) {
-                self.pending.remove(0);
-                let pose = fill::mesh_pose(&self.shapes[shape as usize], pose);
+                self.drivers.pending.remove(0);
+                let pose = fill::mesh_pose(&self.model.shapes[shape as usize], pose);
                 self.add_tablet(shape, pose, DVec3::ZERO, DVec3::ZERO);
                 placed += 1;
                 failures = 0;

@@ -11,8 +11,8 @@ use glam::DVec3;
 use pancoat_geometry::Pose;
 use rand::Rng;
 
-use crate::pan::Pan;
 use crate::state::{ShapeTemplate, Spheres, Tablets};
+use crate::walls::pan::Pan;
 
 /// Consecutive failed insertion attempts that end a batch.
 pub(crate) const FAILURES_PER_BATCH: usize = 3000;

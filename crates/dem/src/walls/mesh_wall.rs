@@ -39,7 +39,9 @@ use pancoat_geometry::pan::{PanMesh, TabletSide};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::DemError;
-use crate::mesh_contact::{closest_point, sphere_mesh_contacts_into, MeshContact, WallTriangle};
+use crate::walls::mesh_contact::{
+    closest_point, sphere_mesh_contacts_into, MeshContact, WallTriangle,
+};
 
 /// The reach of the grid as a multiple of the largest sphere radius (it
 /// must exceed the filling's gap of 2 % of the radius).
@@ -550,7 +552,7 @@ impl MeshWall {
     }
 
     /// The contacts of a sphere at pan-frame `centre` (see
-    /// [`crate::mesh_contact::sphere_mesh_contacts`]), into `kept` (`found`
+    /// [`crate::walls::mesh_contact::sphere_mesh_contacts`]), into `kept` (`found`
     /// is scratch).
     pub fn contacts_into(
         &self,

@@ -6,11 +6,11 @@
 //! kinetic energy by more than a set factor.
 
 pub use crate::config::{GuardConfig, DEFAULT_KINETIC_ENERGY_JUMP};
-use crate::contact::hertz_max_overlap;
 use crate::error::DemError;
 pub use crate::error::Violation;
-use crate::simulation::Simulation;
-use crate::timestep::TYPICAL_IMPACT_SPEED_M_S;
+use crate::law::contact::hertz_max_overlap;
+use crate::law::timestep::TYPICAL_IMPACT_SPEED_M_S;
+use crate::run::simulation::Simulation;
 
 /// The default overlap limit is this many times the Hertz overlap of two
 /// tablets meeting at [`TYPICAL_IMPACT_SPEED_M_S`] (relative to the
@@ -28,20 +28,22 @@ impl Simulation {
     /// [`TYPICAL_IMPACT_SPEED_M_S`] of two of the lightest tablets on their
     /// smallest spheres, at most [`MAX_OVERLAP_LIMIT`].
     pub fn overlap_limit(&self) -> f64 {
-        if let Some(limit) = self.dem.guards.max_overlap_ratio {
+        if let Some(limit) = self.model.dem.guards.max_overlap_ratio {
             return limit;
         }
         let radius = self
+            .model
             .shapes
             .iter()
             .map(|s| s.min_radius_m())
             .fold(f64::INFINITY, f64::min);
         let mass = self
+            .model
             .shapes
             .iter()
             .map(|s| s.mass_kg)
             .fold(f64::INFINITY, f64::min);
-        let youngs_eff = self.laws.tablet_tablet.youngs_eff_pa;
+        let youngs_eff = self.model.laws.tablet_tablet.youngs_eff_pa;
         let overlap = hertz_max_overlap(
             youngs_eff,
             radius / 2.0,
@@ -55,7 +57,7 @@ impl Simulation {
     /// against the guards; `previous_kinetic_energy_j`, when given, also
     /// arms the energy guard (while rotating).
     pub fn check_guards(&self, previous_kinetic_energy_j: Option<f64>) -> Result<(), Violation> {
-        let t = &self.tablets;
+        let t = &self.bed.tablets;
         for k in 0..t.len() {
             let finite = t.position[k].is_finite()
                 && t.velocity[k].is_finite()
@@ -66,7 +68,7 @@ impl Simulation {
         }
         self.check_overlaps()?;
         for k in 0..t.len() {
-            if !self.pan.contains(t.position[k], 0.0, 0.0) {
+            if !self.bed.pan.contains(t.position[k], 0.0, 0.0) {
                 return Err(Violation::OutsidePan {
                     tablet: k,
                     position: t.position[k],
@@ -75,9 +77,9 @@ impl Simulation {
         }
         if let Some(before) = previous_kinetic_energy_j {
             let now = self.kinetic_energy();
-            let wall_speed = self.pan.target_omega_rad_s.abs() * self.pan.radius_m;
+            let wall_speed = self.bed.pan.target_omega_rad_s.abs() * self.bed.pan.radius_m;
             let moving_bed = 0.5 * t.mass.iter().sum::<f64>() * wall_speed * wall_speed;
-            let factor = self.dem.guards.kinetic_energy_jump;
+            let factor = self.model.dem.guards.kinetic_energy_jump;
             let reference = before.max(moving_bed);
             if now > factor * reference {
                 return Err(Violation::EnergyJump {
@@ -93,13 +95,13 @@ impl Simulation {
     /// The error of a run stopped by `violation`, with the time, the stage
     /// and the time step against the Rayleigh time.
     pub fn blowup(&self, violation: Violation) -> DemError {
-        let rayleigh_s = self.time_scales.rayleigh_s;
+        let rayleigh_s = self.model.time_scales.rayleigh_s;
         DemError::Blowup {
-            time_s: self.time_s,
-            stage: self.stage.name(),
+            time_s: self.bed.time_s,
+            stage: self.drivers.stage.name(),
             violation,
-            dt_s: self.dt_s,
-            fraction: self.dt_s / rayleigh_s,
+            dt_s: self.model.dt_s,
+            fraction: self.model.dt_s / rayleigh_s,
             rayleigh_s,
         }
     }

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{effective_mass, effective_radius, hertz_contact_time, PairLaw};
-use crate::material::Material;
+use crate::law::contact::{effective_mass, effective_radius, hertz_contact_time, PairLaw};
+use crate::law::material::Material;
 
 /// Default largest time step as a fraction of the Rayleigh time. 30 %
 /// accepts the study's 1e-6 s at E = 5 GPa for its clumps (spheres of about

@@ -11,12 +11,14 @@
 //! [`ContactHistory`] per pair) is carried across rebuilds by merging the
 //! old and new lists in key order.
 
+pub mod order;
+
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::pan::Pan;
 use crate::state::Spheres;
+use crate::walls::pan::Pan;
 
 /// Tablets per work item of the neighbour search (a work item holds whole
 /// tablets, so that it can group its pairs by tablet pair).

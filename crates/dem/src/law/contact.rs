@@ -31,7 +31,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// Properties of a contact pair after mixing the two materials (see
-/// [`crate::material::mix`]).
+/// [`crate::law::material::mix`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairLaw {
     /// Effective Young's modulus `E*`, Pa: `1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2`.

@@ -12,7 +12,7 @@
 //! `dem.settle.max_time_s` per step).
 
 use crate::error::DemError;
-use crate::simulation::{skin_m, ContactLaws, Simulation, SimulationSetup, Stage};
+use crate::run::simulation::{skin_m, Simulation, SimulationSetup, Stage};
 
 /// The largest factor on the moduli in one step of the stiffness ramp.
 pub const STIFFNESS_STEP: f64 = 10.0;
@@ -36,49 +36,50 @@ impl Simulation {
     ) -> Result<(), DemError> {
         let time_scales = setup.validate()?;
         self.check_same_bed(setup)?;
-        let (from, to) = (self.dem.stiffness(), setup.dem.stiffness());
+        let (from, to) = (self.model.dem.stiffness(), setup.dem.stiffness());
         let mut stiffness = from;
-        self.pan.omega_rad_s = 0.0;
-        self.dem.settle = setup.dem.settle;
+        self.bed.pan.omega_rad_s = 0.0;
+        self.model.dem.settle = setup.dem.settle;
         while stiffness < to {
             stiffness = (stiffness * STIFFNESS_STEP).min(to);
-            self.laws = ContactLaws::of(setup, stiffness);
-            self.dt_s = setup.dem.time_step() * (to / stiffness).sqrt();
+            self.model.laws = setup.contact_laws(stiffness);
+            self.model.dt_s = setup.dem.time_step() * (to / stiffness).sqrt();
             self.relax(on_interval)?;
         }
-        self.laws = ContactLaws::of(setup, to);
-        self.dt_s = setup.dem.time_step();
-        self.dem = setup.dem;
+        self.model.laws = setup.contact_laws(to);
+        self.model.dt_s = setup.dem.time_step();
+        self.model.dem = setup.dem;
         self.adopt_skin();
-        self.time_scales = time_scales;
-        self.pan.target_omega_rad_s = setup.pan.omega_rad_s();
+        self.model.time_scales = time_scales;
+        self.bed.pan.target_omega_rad_s = setup.pan.omega_rad_s();
         if to < from {
             self.relax(on_interval)?;
         }
-        self.prepare();
+        self.refresh();
         Ok(())
     }
 
     /// Takes the skin of the current DEM settings (it may depend on the
     /// time step); the next step rebuilds the lists with it.
     fn adopt_skin(&mut self) {
-        let skin_m = skin_m(&self.dem, &self.shapes);
-        if skin_m != self.neighbours.skin_m {
-            self.neighbours.skin_m = skin_m;
-            self.neighbours.reference.clear();
+        let skin_m = skin_m(&self.model.dem, &self.model.shapes);
+        if skin_m != self.bed.neighbours.skin_m {
+            self.bed.neighbours.skin_m = skin_m;
+            self.bed.neighbours.reference.clear();
         }
     }
 
     /// Settles at the current laws and time step: at least
     /// [`RELAX_TIME_S`], then until the settling criterion holds or
     /// `dem.settle.max_time_s` has passed; the guards are checked after
-    /// every check interval ([`crate::guard`]).
+    /// every check interval ([`crate::run::guard`]).
     fn relax(&mut self, on_interval: &mut dyn FnMut(&Simulation)) -> Result<(), DemError> {
-        self.stage = Stage::Settle;
-        self.prepare();
-        let interval_steps = (RELAX_CHECK_INTERVAL_S / self.dt_s).ceil().max(1.0) as u64;
-        let min_steps = (RELAX_TIME_S / self.dt_s).ceil() as u64;
-        let max_steps = ((self.dem.settle.max_time_s / self.dt_s).ceil() as u64).max(min_steps);
+        self.drivers.stage = Stage::Settle;
+        self.refresh();
+        let interval_steps = (RELAX_CHECK_INTERVAL_S / self.model.dt_s).ceil().max(1.0) as u64;
+        let min_steps = (RELAX_TIME_S / self.model.dt_s).ceil() as u64;
+        let max_steps =
+            ((self.model.dem.settle.max_time_s / self.model.dt_s).ceil() as u64).max(min_steps);
         let mut steps = 0;
         while steps < max_steps {
             self.run_observed(interval_steps, on_interval);
@@ -93,19 +94,19 @@ impl Simulation {
 
     /// Refuses a set-up whose tablets or pan differ from this bed's.
     fn check_same_bed(&self, setup: &SimulationSetup) -> Result<(), DemError> {
-        if !self.pending.is_empty() {
+        if !self.drivers.pending.is_empty() {
             return Err(DemError::BedNotFilled {
-                pending: self.pending.len(),
+                pending: self.drivers.pending.len(),
             });
         }
-        if setup.tablet_shapes.len() != self.tablets.len() {
+        if setup.tablet_shapes.len() != self.bed.tablets.len() {
             return Err(DemError::BedCountDiffers {
-                bed: self.tablets.len(),
+                bed: self.bed.tablets.len(),
                 config: setup.tablet_shapes.len(),
             });
         }
-        let same_shapes = setup.shapes.len() == self.shapes.len()
-            && setup.shapes.iter().zip(&self.shapes).all(|(a, b)| {
+        let same_shapes = setup.shapes.len() == self.model.shapes.len()
+            && setup.shapes.iter().zip(&self.model.shapes).all(|(a, b)| {
                 a.sphere_radii == b.sphere_radii
                     && a.sphere_offsets == b.sphere_offsets
                     && a.mass_kg == b.mass_kg
@@ -115,13 +116,13 @@ impl Simulation {
             return Err(DemError::BedTabletsDiffer);
         }
         let pan = setup.pan_at_rest()?;
-        if pan.radius_m != self.pan.radius_m
-            || pan.length_m != self.pan.length_m
-            || pan.mesh != self.pan.mesh
+        if pan.radius_m != self.bed.pan.radius_m
+            || pan.length_m != self.bed.pan.length_m
+            || pan.mesh != self.bed.pan.mesh
         {
             return Err(DemError::BedPanDiffers {
-                bed_radius_mm: self.pan.radius_m * 1e3,
-                bed_length_mm: self.pan.length_m * 1e3,
+                bed_radius_mm: self.bed.pan.radius_m * 1e3,
+                bed_length_mm: self.bed.pan.length_m * 1e3,
                 radius_mm: setup.pan.radius_mm,
                 length_mm: setup.pan.length_mm,
             });

@@ -20,7 +20,7 @@ use glam::DVec3;
 use pancoat_geometry::triangle::closest_point_on_triangle;
 pub use pancoat_geometry::triangle::TriangleRegion;
 
-use crate::contact::ContactKinematics;
+use crate::law::contact::ContactKinematics;
 
 /// A triangle of a mesh wall, m.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,7 +2,7 @@
 //! rotating about +z. Its walls are the exact cylinder closed by flat end
 //! walls at `z = +-L/2` (each sphere keeps one tangential history per wall:
 //! cylinder, low end, high end), or a triangle mesh that turns with the pan
-//! ([`crate::mesh_wall`]; each sphere keeps a history per contact). The
+//! ([`crate::walls::mesh_wall`]; each sphere keeps a history per contact). The
 //! wall's velocity at a contact point `x` is `omega z x x` either way.
 
 use std::sync::{Arc, OnceLock};
@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{EndShape, PanConfig, WallModel};
 use crate::error::DemError;
-use crate::mesh_wall::{MeshWall, SharedMeshWall};
+use crate::walls::mesh_wall::{MeshWall, SharedMeshWall};
 
 /// The pan's geometry and current angular speed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
