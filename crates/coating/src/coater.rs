@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use crate::analysis;
 use crate::bed::bed_distance;
+use crate::cap_band::{CapBand, PerRay};
 use crate::clearance::{frame_clearance, FrameClearance, NozzleClearance};
 use crate::image::{
     count_zone_pixels, render_frame, render_frame_timed, PixelCounts, RenderTiming,
@@ -65,28 +66,29 @@ struct FrameTally {
     bed_distance_m: Option<f64>,
     clearance: FrameClearance,
     pixels_behind_nozzle_plane: u64,
-    /// [cylinder, cone] rays of the frame on [cap, band] of the main shape.
-    ray_hits: [[u64; 2]; 2],
+    /// The rays of each kind of the frame on the cap and band of the main
+    /// shape.
+    ray_hits: PerRay<CapBand<u64>>,
 }
 
-/// The ray hits of one set-up: per kind of ray and shape, the rays that
+/// The ray hits of one set-up: per shape and kind of ray, the rays that
 /// met a cap and a band triangle (the m_c and m_b of Eq. 6).
 #[derive(Debug, Clone)]
 struct RayHits {
-    /// Per shape, [cap, band], one list per [`RayKind`] in [`RayKind::ALL`] order.
-    per_kind: [Vec<[u64; 2]>; 2],
+    /// Per shape.
+    per_shape: Vec<PerRay<CapBand<u64>>>,
 }
 
 impl RayHits {
     fn new(shapes: usize) -> Self {
         RayHits {
-            per_kind: [vec![[0; 2]; shapes], vec![[0; 2]; shapes]],
+            per_shape: vec![PerRay::default(); shapes],
         }
     }
 
-    /// [cap, band] hits of `kind` on `shape`.
-    fn cap_band(&self, kind: RayKind, shape: usize) -> [u64; 2] {
-        self.per_kind[kind as usize][shape]
+    /// The cap and band hits of each kind of ray on `shape`.
+    fn of_shape(&self, shape: usize) -> PerRay<CapBand<u64>> {
+        self.per_shape[shape]
     }
 
     /// Counts every hit of `hits` (rays of `kind`) on its tablet's shape and
@@ -94,12 +96,8 @@ impl RayHits {
     fn tally(&mut self, scene: &Scene, kind: RayKind, hits: &[Option<TabletHit>]) {
         for hit in hits.iter().flatten() {
             let shape = scene.tablet_shapes[hit.tablet as usize] as usize;
-            let [cap, band] = &mut self.per_kind[kind as usize][shape];
-            if scene.shapes[shape].is_cap[hit.triangle as usize] {
-                *cap += 1;
-            } else {
-                *band += 1;
-            }
+            let is_cap = scene.shapes[shape].is_cap[hit.triangle as usize];
+            *self.per_shape[shape][kind].surface_mut(is_cap) += 1;
         }
     }
 }
@@ -114,10 +112,10 @@ struct ShapeRatios {
     thickness_ratio: f64,
     /// alpha (Eq. 4).
     projected_area_ratio: f64,
-    /// [cap, band] ray hits per [`RayKind`] in [`RayKind::ALL`] order.
-    hits: [[u64; 2]; 2],
+    /// Cap and band ray hits (m_c and m_b of Eq. 6) per kind of ray.
+    hits: PerRay<CapBand<u64>>,
     /// m_c / m_b (Eq. 6) per kind of ray.
-    sample_ratios: [f64; 2],
+    sample_ratios: PerRay<f64>,
     /// Eq. 9 of the average tablet.
     rsd_average_tablet: f64,
     /// Eq. 12.
@@ -466,7 +464,7 @@ impl SetupState {
         let mut sums = GunSums::default();
         let mut render = RenderTiming::default();
         let (mut counting_s, mut rays_s, mut other_s) = (0.0, 0.0, 0.0);
-        let hits_before = RayKind::ALL.map(|kind| self.hits.cap_band(kind, context.main));
+        let hits_before = self.hits.of_shape(context.main);
         let mut first_bed = None;
         let mut clearance: Option<FrameClearance> = None;
         for g in 0..self.guns.len() {
@@ -505,13 +503,7 @@ impl SetupState {
         sums.tablets_in_zone.sort_unstable();
         sums.tablets_in_zone.dedup();
         self.visits.record_frame(&sums.tablets_in_zone);
-        let ray_hits = RayKind::ALL.map(|kind| {
-            let (now, before) = (
-                self.hits.cap_band(kind, context.main),
-                hits_before[kind as usize],
-            );
-            [now[0] - before[0], now[1] - before[1]]
-        });
+        let ray_hits = self.hits.of_shape(context.main) - hits_before;
         let frame = FrameTally {
             cap_pixels: sums.cap_pixels,
             band_pixels: sums.band_pixels,
@@ -649,8 +641,8 @@ impl SetupState {
         s.time_s.push(context.time_s);
         s.thickness_ratio.push(ratios.thickness_ratio);
         s.projected_area_ratio.push(ratios.projected_area_ratio);
-        s.sample_ratio_cylinder.push(ratios.sample_ratios[0]);
-        s.sample_ratio_cone.push(ratios.sample_ratios[1]);
+        s.sample_ratio_cylinder.push(ratios.sample_ratios.cylinder);
+        s.sample_ratio_cone.push(ratios.sample_ratios.cone);
         s.rsd_average_tablet.push(ratios.rsd_average_tablet);
         s.rsd_cap_band.push(ratios.rsd_cap_band);
         s.inter_tablet_cov.push(ratios.inter_tablet_cov);
@@ -664,8 +656,9 @@ impl SetupState {
         s.frame_clearance.push(tally.clearance);
         s.frame_pixels_behind_nozzle_plane
             .push(tally.pixels_behind_nozzle_plane);
-        s.frame_cylinder_hits_cap_band.push(tally.ray_hits[0]);
-        s.frame_cone_hits_cap_band.push(tally.ray_hits[1]);
+        s.frame_cylinder_hits_cap_band
+            .push(tally.ray_hits.cylinder.into());
+        s.frame_cone_hits_cap_band.push(tally.ray_hits.cone.into());
     }
 
     /// The tablets of shape `shape`, as indices.
@@ -686,13 +679,13 @@ impl SetupState {
         let volumes: Vec<f64> = Self::tablets_of(scene, shape)
             .map(|t| self.tablet_volume_m3[t])
             .collect();
-        let hits = RayKind::ALL.map(|kind| self.hits.cap_band(kind, shape));
+        let hits = self.hits.of_shape(shape);
         ShapeRatios {
             beta,
             thickness_ratio: ratio,
             projected_area_ratio: alpha,
             hits,
-            sample_ratios: hits.map(|h| analysis::sample_ratio(h[0], h[1])),
+            sample_ratios: hits.map(|h| analysis::sample_ratio(h.cap, h.band)),
             rsd_average_tablet: analysis::relative_standard_deviation(
                 &average,
                 &model.triangle_areas_m2,
@@ -718,7 +711,7 @@ impl SetupState {
             .iter()
             .map(|&t| self.visits.frames_in_zone(t) as u64)
             .sum();
-        let [cylinder, cone] = r.sample_ratios;
+        let PerRay { cylinder, cone } = r.sample_ratios;
         ShapeSummary {
             shape: scene.shapes[shape].name.clone(),
             tablet_count: tablets,
@@ -729,8 +722,8 @@ impl SetupState {
             sample_ratio_cone: cone,
             normalised_sample_ratio_cylinder: analysis::normalised_sample_ratio(cylinder, r.beta),
             normalised_sample_ratio_cone: analysis::normalised_sample_ratio(cone, r.beta),
-            cylinder_hits_cap_band: r.hits[0],
-            cone_hits_cap_band: r.hits[1],
+            cylinder_hits_cap_band: r.hits.cylinder.into(),
+            cone_hits_cap_band: r.hits.cone.into(),
             rsd_average_tablet: r.rsd_average_tablet,
             rsd_cap_band: r.rsd_cap_band,
             inter_tablet_cov: r.inter_tablet_cov,

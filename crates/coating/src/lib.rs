@@ -30,6 +30,7 @@
 pub mod analysis;
 pub mod bed;
 pub mod bvh;
+pub mod cap_band;
 pub mod clearance;
 pub mod coater;
 pub mod colour;
@@ -50,6 +51,7 @@ pub mod tablet_maps;
 pub mod view;
 pub mod zone;
 
+pub use cap_band::{CapBand, PerRay};
 pub use clearance::NozzleClearance;
 pub use coater::{CoatTiming, Coater, CoatingOptions};
 pub use error::CoatingError;
