@@ -1,0 +1,282 @@
+//! Spraying one frame with one set-up: for each gun, its bed distance and
+//! place, the image method's pixels deposited by Eq. 18, the ray sampler's
+//! hits (Eqs. 5-7) and the nozzle's clearance; then the frame's entry of
+//! the time series.
+
+use std::time::Instant;
+
+use pancoat_geometry::Pose;
+
+use super::series::FrameTally;
+use super::{CoatTiming, CoatingOptions, SetupState, ShapeCounts};
+use crate::analysis;
+use crate::bed::bed_distance;
+use crate::clearance::{frame_clearance, FrameClearance};
+use crate::image::{count_zone_pixels, render_frame_timed, PixelCounts, RenderTiming};
+use crate::rays::{random_zone_points, trace_zone_rays, RayKind};
+use crate::rng::SplitMix64;
+use crate::scene::Scene;
+use crate::setup::SprayGeometry;
+use crate::view::View;
+
+/// What every set-up needs to spray one frame.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FrameContext<'a> {
+    pub(super) scene: &'a Scene,
+    pub(super) options: &'a CoatingOptions,
+    pub(super) shapes: &'a ShapeCounts,
+    /// Frame index (the ray sampler's stream).
+    pub(super) frame: usize,
+    pub(super) time_s: f64,
+    pub(super) poses: &'a [Pose],
+}
+
+/// One gun of a set-up: where it sprays from, and the bed distance it found
+/// last (the fallback of a frame whose spray axis meets nothing).
+#[derive(Debug)]
+pub(super) struct Gun {
+    geometry: SprayGeometry,
+    last_bed_distance_m: Option<f64>,
+}
+
+impl Gun {
+    /// A gun spraying from `geometry`, no bed distance found yet.
+    pub(super) fn at(geometry: SprayGeometry) -> Self {
+        Gun {
+            geometry,
+            last_bed_distance_m: None,
+        }
+    }
+}
+
+/// What the guns of a set-up put into their zones in one frame, summed
+/// over the guns.
+#[derive(Debug, Default)]
+struct GunSums {
+    cap_pixels: u64,
+    band_pixels: u64,
+    tablets_in_zone: Vec<usize>,
+    pixels_behind_nozzle_plane: u64,
+}
+
+impl SetupState {
+    /// The bed distance of `gun` for this frame: fixed, else its spray
+    /// axis's first tablet hit, else the pan wall, else the last frame's.
+    pub(super) fn frame_bed_distance(
+        &self,
+        gun: &Gun,
+        scene: &Scene,
+        options: &CoatingOptions,
+        poses: &[Pose],
+    ) -> Option<f64> {
+        let geometry = &gun.geometry;
+        geometry
+            .bed_distance_m
+            .or_else(|| bed_distance(geometry, scene, poses, options.pan.as_ref()))
+            .or(gun.last_bed_distance_m)
+    }
+
+    /// The image method's view from `geometry`, `bed_distance_m` from the
+    /// bed (`None` when the projection needs a bed distance it lacks).
+    pub(super) fn image_view(
+        &self,
+        geometry: &SprayGeometry,
+        bed_distance_m: Option<f64>,
+    ) -> Option<View> {
+        View::of(self.setup.image_projection, *geometry, bed_distance_m)
+    }
+
+    /// Where `gun` sprays from this frame, and its distance to the bed: at
+    /// its nozzle, or with `gun_to_bed_mm` moved along the spray axis to
+    /// stand that far before the bed found from its nozzle (`bed`), never
+    /// behind the nozzle.
+    pub(super) fn placed(&self, gun: &Gun, bed: Option<f64>) -> (SprayGeometry, Option<f64>) {
+        let (Some(wanted_mm), Some(found)) = (self.setup.gun_to_bed_mm, bed) else {
+            return (gun.geometry, bed);
+        };
+        let shift = (found - wanted_mm * 1e-3).max(0.0);
+        let geometry = SprayGeometry {
+            nozzle_m: gun.geometry.nozzle_m + gun.geometry.direction * shift,
+            ..gun.geometry
+        };
+        (geometry, Some(found - shift))
+    }
+
+    /// Sprays one frame with every gun of the set-up (their deposits add
+    /// up), then tallies the frame.
+    pub(super) fn spray(&mut self, context: &FrameContext) {
+        let (scene, poses) = (context.scene, context.poses);
+        let mut sums = GunSums::default();
+        let mut render = RenderTiming::default();
+        let (mut counting_s, mut rays_s, mut other_s) = (0.0, 0.0, 0.0);
+        let hits_before = self.sums.hits.of_shape(context.shapes.main);
+        let mut first_bed = None;
+        let mut clearance: Option<FrameClearance> = None;
+        for g in 0..self.guns.len() {
+            let begun = Instant::now();
+            let found = self.frame_bed_distance(&self.guns[g], scene, context.options, poses);
+            let gun = &mut self.guns[g];
+            gun.last_bed_distance_m = found.or(gun.last_bed_distance_m);
+            let (geometry, bed) = self.placed(&self.guns[g], found);
+            if g == 0 {
+                first_bed = bed;
+            }
+            let started = Instant::now();
+            let mut gun_render = RenderTiming::default();
+            let counts = self.gun_pixels(&geometry, bed, context, &mut gun_render);
+            let dt_s = context.options.frame_interval_s;
+            self.deposit(scene, &counts, dt_s, context.shapes.main, &mut sums);
+            let counted = Instant::now();
+            self.sample_rays(g, &geometry, context, bed);
+            let traced = Instant::now();
+            let gun_clearance = frame_clearance(
+                &geometry,
+                scene,
+                poses,
+                self.setup.nozzle_clearance_mm * 1e-3,
+            );
+            clearance = Some(match clearance {
+                Some(sum) => sum.with(gun_clearance),
+                None => gun_clearance,
+            });
+            let rendered_s = gun_render.culling_s + gun_render.transform_s + gun_render.raster_s;
+            render = render.plus(gun_render);
+            counting_s += ((counted - started).as_secs_f64() - rendered_s).max(0.0);
+            rays_s += (traced - counted).as_secs_f64();
+            other_s += (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64();
+        }
+        sums.tablets_in_zone.sort_unstable();
+        sums.tablets_in_zone.dedup();
+        self.sums.visits.record_frame(&sums.tablets_in_zone);
+        let ray_hits = self.sums.hits.of_shape(context.shapes.main) - hits_before;
+        let frame = FrameTally {
+            cap_pixels: sums.cap_pixels,
+            band_pixels: sums.band_pixels,
+            tablets_in_zone: sums.tablets_in_zone.len(),
+            bed_distance_m: first_bed,
+            clearance: clearance.unwrap_or_default(),
+            pixels_behind_nozzle_plane: sums.pixels_behind_nozzle_plane,
+            ray_hits,
+        };
+        let recording = Instant::now();
+        self.sums.record(context, frame);
+        let timing = CoatTiming {
+            render,
+            counting_s,
+            rays_s,
+            other_s: other_s + recording.elapsed().as_secs_f64(),
+        };
+        self.timing = self.timing.plus(timing);
+    }
+
+    /// The image method for a gun at `geometry` at this frame: the zone's
+    /// pixels per triangle (with the pattern's weights).
+    fn gun_pixels(
+        &mut self,
+        geometry: &SprayGeometry,
+        bed: Option<f64>,
+        context: &FrameContext,
+        render: &mut RenderTiming,
+    ) -> PixelCounts {
+        let (scene, poses) = (context.scene, context.poses);
+        match self.image_view(geometry, bed) {
+            Some(view) => {
+                render_frame_timed(&mut self.buffer, &self.grid, &view, scene, poses, render);
+                count_zone_pixels(
+                    &self.buffer,
+                    &self.grid,
+                    &mut self.scratch,
+                    self.pattern.as_deref(),
+                )
+            }
+            None => PixelCounts {
+                per_triangle: Vec::new(),
+                per_triangle_weight: Vec::new(),
+                missed: self.grid.pixels_in_zone,
+                missed_weight: self.grid.pixels_in_zone as f64,
+                behind_nozzle_plane: 0,
+            },
+        }
+    }
+
+    /// Eq. 18 for every triangle that holds pixels of one gun (their
+    /// pattern weight for a non-uniform spray), adding the main shape's cap
+    /// and band pixels, the tablets in the zone and the pixels behind the
+    /// nozzle plane to the frame's `sums`.
+    fn deposit(
+        &mut self,
+        scene: &Scene,
+        counts: &PixelCounts,
+        dt_s: f64,
+        main: usize,
+        sums: &mut GunSums,
+    ) {
+        let rate = self.setup.volume_rate_per_pixel_m3_s;
+        let pixel_volume_m3 = rate * dt_s;
+        for (&(id, pixels), &weight) in counts.per_triangle.iter().zip(&counts.per_triangle_weight)
+        {
+            let (tablet, triangle) = scene.locate(id);
+            let shape_index = scene.tablet_shapes[tablet] as usize;
+            let shape = &scene.shapes[shape_index];
+            let increment = analysis::thickness_increment(
+                weight,
+                rate,
+                dt_s,
+                shape.triangle_areas_m2[triangle],
+            );
+            self.sums.thickness_m.add(id as usize, increment);
+            self.sums.shape_sums_m[shape_index][triangle] += increment;
+            if let Some(quarters) = &mut self.sums.quarter_sums_m {
+                quarters[shape_index][scene.quarter_of(tablet)][triangle] += increment;
+            }
+            let volume = weight * pixel_volume_m3;
+            self.sums.tablet_volume_m3[tablet] += volume;
+            if shape.is_cap[triangle] {
+                self.sums.tablet_cap_volume_m3[tablet] += volume;
+            }
+            self.sums.deposited_m3 += volume;
+            if shape_index == main {
+                if shape.is_cap[triangle] {
+                    sums.cap_pixels += pixels as u64;
+                } else {
+                    sums.band_pixels += pixels as u64;
+                }
+            }
+            if sums.tablets_in_zone.last() != Some(&tablet) {
+                sums.tablets_in_zone.push(tablet);
+            }
+        }
+        self.sums.sprayed_m3 += self.grid.pixels_in_zone as f64 * pixel_volume_m3;
+        self.sums.missed_m3 += counts.missed_weight * pixel_volume_m3;
+        sums.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
+    }
+
+    /// Casts `rays_per_frame` rays of each kind through gun `g`'s zone
+    /// (seeded per set-up, gun and frame; uniformly over the zone whatever
+    /// the pattern: the rays sample what the zone shows).
+    fn sample_rays(
+        &mut self,
+        g: usize,
+        geometry: &SprayGeometry,
+        context: &FrameContext,
+        bed: Option<f64>,
+    ) {
+        let (scene, poses, frame) = (context.scene, context.poses, context.frame);
+        let count = self.setup.rays_per_frame as usize;
+        if count == 0 {
+            return;
+        }
+        let geometry = *geometry;
+        let (a, b) = (geometry.semi_major_m, geometry.semi_minor_m);
+        for (k, kind) in RayKind::ALL.into_iter().enumerate() {
+            let Some(view) = View::of(kind.projection(), geometry, bed) else {
+                continue;
+            };
+            let seed = self.setup.seed ^ ((g as u64) << 40);
+            let mut rng = SplitMix64::for_stream(seed, 2 * frame as u64 + k as u64);
+            let points = random_zone_points(&mut rng, count, a, b);
+            let hits = trace_zone_rays(&view, scene, poses, &points);
+            self.sums.hits.tally(scene, kind, &hits);
+        }
+    }
+}
