@@ -3,12 +3,11 @@
 //! hits (Eqs. 5-7) and the nozzle's clearance; then the frame's entry of
 //! the time series.
 
-use std::time::Instant;
-
 use pancoat_geometry::Pose;
 
 use super::series::FrameTally;
-use super::{CoatTiming, CoatingOptions, SetupState, ShapeCounts};
+use super::timing::{Stage, StageTimer};
+use super::{CoatingOptions, SetupState, ShapeCounts};
 use crate::analysis;
 use crate::bed::bed_distance;
 use crate::clearance::{frame_clearance, FrameClearance};
@@ -53,10 +52,18 @@ impl Gun {
 /// over the guns.
 #[derive(Debug, Default)]
 struct GunSums {
+    /// Zone pixels on caps of the main shape.
     cap_pixels: u64,
+    /// Zone pixels on bands of the main shape.
     band_pixels: u64,
+    /// The tablets that received pixels (repeats possible).
     tablets_in_zone: Vec<usize>,
+    /// Zone pixels where a tablet was clipped at the nozzle plane.
     pixels_behind_nozzle_plane: u64,
+    /// The first gun's bed distance, m.
+    first_bed_distance_m: Option<f64>,
+    /// The nozzle clearance over the guns so far.
+    clearance: Option<FrameClearance>,
 }
 
 impl SetupState {
@@ -103,70 +110,62 @@ impl SetupState {
     }
 
     /// Sprays one frame with every gun of the set-up (their deposits add
-    /// up), then tallies the frame.
+    /// up), then appends the frame to the series.
     pub(super) fn spray(&mut self, context: &FrameContext) {
-        let (scene, poses) = (context.scene, context.poses);
-        let mut sums = GunSums::default();
-        let mut render = RenderTiming::default();
-        let (mut counting_s, mut rays_s, mut other_s) = (0.0, 0.0, 0.0);
+        let mut timer = StageTimer::start();
         let hits_before = self.sums.hits.of_shape(context.shapes.main);
-        let mut first_bed = None;
-        let mut clearance: Option<FrameClearance> = None;
+        let mut sums = GunSums::default();
         for g in 0..self.guns.len() {
-            let begun = Instant::now();
-            let found = self.frame_bed_distance(&self.guns[g], scene, context.options, poses);
-            let gun = &mut self.guns[g];
-            gun.last_bed_distance_m = found.or(gun.last_bed_distance_m);
-            let (geometry, bed) = self.placed(&self.guns[g], found);
-            if g == 0 {
-                first_bed = bed;
-            }
-            let started = Instant::now();
-            let mut gun_render = RenderTiming::default();
-            let counts = self.gun_pixels(&geometry, bed, context, &mut gun_render);
-            let dt_s = context.options.frame_interval_s;
-            self.deposit(scene, &counts, dt_s, context.shapes.main, &mut sums);
-            let counted = Instant::now();
-            self.sample_rays(g, &geometry, context, bed);
-            let traced = Instant::now();
-            let gun_clearance = frame_clearance(
-                &geometry,
-                scene,
-                poses,
-                self.setup.nozzle_clearance_mm * 1e-3,
-            );
-            clearance = Some(match clearance {
-                Some(sum) => sum.with(gun_clearance),
-                None => gun_clearance,
-            });
-            let rendered_s = gun_render.culling_s + gun_render.transform_s + gun_render.raster_s;
-            render = render.plus(gun_render);
-            counting_s += ((counted - started).as_secs_f64() - rendered_s).max(0.0);
-            rays_s += (traced - counted).as_secs_f64();
-            other_s += (started - begun).as_secs_f64() + traced.elapsed().as_secs_f64();
+            self.spray_gun(g, context, &mut sums, &mut timer);
         }
         sums.tablets_in_zone.sort_unstable();
         sums.tablets_in_zone.dedup();
         self.sums.visits.record_frame(&sums.tablets_in_zone);
-        let ray_hits = self.sums.hits.of_shape(context.shapes.main) - hits_before;
-        let frame = FrameTally {
+        let tally = FrameTally {
             cap_pixels: sums.cap_pixels,
             band_pixels: sums.band_pixels,
             tablets_in_zone: sums.tablets_in_zone.len(),
-            bed_distance_m: first_bed,
-            clearance: clearance.unwrap_or_default(),
+            bed_distance_m: sums.first_bed_distance_m,
+            clearance: sums.clearance.unwrap_or_default(),
             pixels_behind_nozzle_plane: sums.pixels_behind_nozzle_plane,
-            ray_hits,
+            ray_hits: self.sums.hits.of_shape(context.shapes.main) - hits_before,
         };
-        let recording = Instant::now();
-        self.sums.record(context, frame);
-        let timing = CoatTiming {
-            render,
-            counting_s,
-            rays_s,
-            other_s: other_s + recording.elapsed().as_secs_f64(),
-        };
-        self.timing = self.timing.plus(timing);
+        self.sums.record(context, tally);
+        timer.lap(Stage::Other);
+        self.timing = self.timing.plus(timer.timing());
+    }
+
+    /// Sprays the frame with gun `g`: places it, deposits its pixels,
+    /// casts its rays and adds its zone and clearance to `sums`.
+    fn spray_gun(
+        &mut self,
+        g: usize,
+        context: &FrameContext,
+        sums: &mut GunSums,
+        timer: &mut StageTimer,
+    ) {
+        let (scene, poses) = (context.scene, context.poses);
+        let found = self.frame_bed_distance(&self.guns[g], scene, context.options, poses);
+        let gun = &mut self.guns[g];
+        gun.last_bed_distance_m = found.or(gun.last_bed_distance_m);
+        let (geometry, bed) = self.placed(&self.guns[g], found);
+        if g == 0 {
+            sums.first_bed_distance_m = bed;
+        }
+        timer.lap(Stage::Other);
+        let counts = self.gun_pixels(&geometry, bed, context, timer.render());
+        let dt_s = context.options.frame_interval_s;
+        self.deposit(scene, &counts, dt_s, context.shapes.main, sums);
+        timer.lap(Stage::Counting);
+        self.sample_rays(g, &geometry, context, bed);
+        timer.lap(Stage::Rays);
+        let clearance_m = self.setup.nozzle_clearance_mm * 1e-3;
+        let clearance = frame_clearance(&geometry, scene, poses, clearance_m);
+        sums.clearance = Some(match sums.clearance {
+            Some(sum) => sum.with(clearance),
+            None => clearance,
+        });
+        timer.lap(Stage::Other);
     }
 
     /// The image method for a gun at `geometry` at this frame: the zone's

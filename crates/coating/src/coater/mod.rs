@@ -5,11 +5,12 @@
 //! (guns, zone grid, ID buffer) and what it has summed so far
 //! ([`SetupSums`]). [`frame`] sprays one frame into the sums, [`series`]
 //! makes the frame's entry of the time series, and [`summary`] makes a
-//! set-up's results from its sums alone.
+//! set-up's results from its sums alone; [`timing`] times the stages.
 
 mod frame;
 mod series;
 mod summary;
+mod timing;
 
 use pancoat_geometry::Pose;
 use pancoat_trajectory::PanRecord;
@@ -17,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::analysis;
 use crate::cap_band::{CapBand, PerRay};
-use crate::image::{render_frame, RenderTiming};
+use crate::image::render_frame;
 use crate::raster::IdBuffer;
 use crate::rays::{RayKind, TabletHit};
 use crate::results::{CoatingResults, TimeSeries};
@@ -29,6 +30,7 @@ use crate::CoatingError;
 
 use frame::{FrameContext, Gun};
 use summary::Run;
+pub use timing::CoatTiming;
 
 /// What the coating of a trajectory needs besides the set-ups and shapes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,31 +44,6 @@ pub struct CoatingOptions {
     /// How each tablet's per-triangle thickness is kept (see
     /// [`crate::tablet_maps`]).
     pub tablet_maps: TabletMaps,
-}
-
-/// Seconds spent in each part of coating, summed over frames and set-ups
-/// (set-ups run side by side, so the sum may exceed the wall time).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct CoatTiming {
-    /// The image method's rendering: culling, transform, rasterisation.
-    pub render: RenderTiming,
-    /// Counting the zone's pixels per triangle and depositing (Eq. 18), s.
-    pub counting_s: f64,
-    /// The ray sampler, s.
-    pub rays_s: f64,
-    /// Bed distance, nozzle clearance and the time series, s.
-    pub other_s: f64,
-}
-
-impl CoatTiming {
-    fn plus(self, other: CoatTiming) -> CoatTiming {
-        CoatTiming {
-            render: self.render.plus(other.render),
-            counting_s: self.counting_s + other.counting_s,
-            rays_s: self.rays_s + other.rays_s,
-            other_s: self.other_s + other.other_s,
-        }
-    }
 }
 
 /// The tablets of each shape of a scene, and its main shape.
