@@ -57,8 +57,8 @@ pub use coater::{CoatTiming, Coater, CoatingOptions};
 pub use error::CoatingError;
 pub use model::ShapeModel;
 pub use results::{
-    AverageTablet, AverageTabletSpread, CoatingResults, SetupResult, ShapeSummary, TabletCoating,
-    TimeSeries, Uncertainty,
+    AverageTablet, AverageTabletSpread, CoatingResults, FrameRecord, SetupResult, ShapeSummary,
+    TabletCoating, TimeSeries, Uncertainty,
 };
 pub use scene::Scene;
 pub use setup::{

@@ -23,10 +23,11 @@
 //! standard error sd / sqrt(n), the within-replica one sqrt(sum s_i^2) / n,
 //! and every replica's value.
 
+use crate::cap_band::CapBand;
 use crate::clearance::{FrameClearance, NozzleClearance};
 use crate::results::{
-    AverageTablet, AverageTabletSpread, CoatingResults, SetupResult, ShapeSummary, TimeSeries,
-    Uncertainty,
+    AverageTablet, AverageTabletSpread, CoatingResults, FrameRecord, SetupResult, ShapeSummary,
+    TimeSeries, Uncertainty,
 };
 pub use crate::results::{ReplicaStat, ReplicaStats};
 use crate::CoatingError;
@@ -317,56 +318,44 @@ fn pooled_clearance(set: &[&SetupResult]) -> NozzleClearance {
 /// The replicas' series frame by frame (as many frames as the shortest):
 /// ratios, RSDs, CoVs and volumes averaged, counts summed.
 fn mean_series(set: &[&SetupResult]) -> TimeSeries {
-    let frames = set.iter().map(|r| r.series.time_s.len()).min().unwrap_or(0);
-    let mean = |f: fn(&TimeSeries) -> &Vec<f64>| -> Vec<f64> {
-        (0..frames)
-            .map(|i| mean_of(set.iter().map(|r| f(&r.series)[i])))
-            .collect()
+    let frames = set.iter().map(|r| r.series.len()).min().unwrap_or(0);
+    (0..frames)
+        .map(|i| {
+            let replicas: Vec<FrameRecord> = set.iter().map(|r| r.series.frame(i)).collect();
+            mean_frame(&replicas)
+        })
+        .collect()
+}
+
+/// One frame over the replicas (`frames`, one each, at least one): the time
+/// of the first, ratios, RSDs, CoVs and volumes averaged, counts summed,
+/// the clearances combined as those of guns.
+fn mean_frame(frames: &[FrameRecord]) -> FrameRecord {
+    let mean = |f: fn(&FrameRecord) -> f64| mean_of(frames.iter().map(f));
+    let sum = |f: fn(&FrameRecord) -> u64| frames.iter().map(f).sum::<u64>();
+    let hits = |f: fn(&FrameRecord) -> CapBand<u64>| {
+        frames.iter().map(f).fold(CapBand::default(), |a, h| a + h)
     };
-    let sum = |f: fn(&TimeSeries) -> &Vec<u64>| -> Vec<u64> {
-        (0..frames)
-            .map(|i| set.iter().map(|r| f(&r.series)[i]).sum())
-            .collect()
-    };
-    let pairs = |f: fn(&TimeSeries) -> &Vec<[u64; 2]>| -> Vec<[u64; 2]> {
-        (0..frames)
-            .map(|i| {
-                set.iter()
-                    .map(|r| f(&r.series)[i])
-                    .fold([0, 0], |a, h| [a[0] + h[0], a[1] + h[1]])
-            })
-            .collect()
-    };
-    let series = &set[0].series;
-    TimeSeries {
-        time_s: series.time_s[..frames].to_vec(),
-        thickness_ratio: mean(|s| &s.thickness_ratio),
-        projected_area_ratio: mean(|s| &s.projected_area_ratio),
-        sample_ratio_cylinder: mean(|s| &s.sample_ratio_cylinder),
-        sample_ratio_cone: mean(|s| &s.sample_ratio_cone),
-        rsd_average_tablet: mean(|s| &s.rsd_average_tablet),
-        rsd_cap_band: mean(|s| &s.rsd_cap_band),
-        inter_tablet_cov: mean(|s| &s.inter_tablet_cov),
-        deposited_volume_m3: mean(|s| &s.deposited_volume_m3),
-        sprayed_volume_m3: mean(|s| &s.sprayed_volume_m3),
-        missed_volume_m3: mean(|s| &s.missed_volume_m3),
-        frame_cap_pixels: sum(|s| &s.frame_cap_pixels),
-        frame_band_pixels: sum(|s| &s.frame_band_pixels),
-        frame_tablets_in_zone: (0..frames)
-            .map(|i| set.iter().map(|r| r.series.frame_tablets_in_zone[i]).sum())
-            .collect(),
-        bed_distance_m: (0..frames)
-            .map(|i| optional_mean(set.iter().map(|r| r.series.bed_distance_m[i])))
-            .collect(),
-        frame_clearance: (0..frames)
-            .map(|i| {
-                set.iter()
-                    .map(|r| r.series.frame_clearance[i])
-                    .fold(FrameClearance::default(), FrameClearance::with)
-            })
-            .collect(),
-        frame_pixels_behind_nozzle_plane: sum(|s| &s.frame_pixels_behind_nozzle_plane),
-        frame_cylinder_hits_cap_band: pairs(|s| &s.frame_cylinder_hits_cap_band),
-        frame_cone_hits_cap_band: pairs(|s| &s.frame_cone_hits_cap_band),
+    FrameRecord {
+        time_s: frames[0].time_s,
+        thickness_ratio: mean(|f| f.thickness_ratio),
+        projected_area_ratio: mean(|f| f.projected_area_ratio),
+        sample_ratio_cylinder: mean(|f| f.sample_ratio_cylinder),
+        sample_ratio_cone: mean(|f| f.sample_ratio_cone),
+        rsd_average_tablet: mean(|f| f.rsd_average_tablet),
+        rsd_cap_band: mean(|f| f.rsd_cap_band),
+        inter_tablet_cov: mean(|f| f.inter_tablet_cov),
+        deposited_volume_m3: mean(|f| f.deposited_volume_m3),
+        sprayed_volume_m3: mean(|f| f.sprayed_volume_m3),
+        missed_volume_m3: mean(|f| f.missed_volume_m3),
+        frame_cap_pixels: sum(|f| f.frame_cap_pixels),
+        frame_band_pixels: sum(|f| f.frame_band_pixels),
+        frame_tablets_in_zone: frames.iter().map(|f| f.frame_tablets_in_zone).sum(),
+        bed_distance_m: optional_mean(frames.iter().map(|f| f.bed_distance_m)),
+        frame_clearance: (frames.iter().map(|f| f.frame_clearance))
+            .fold(FrameClearance::default(), FrameClearance::with),
+        frame_pixels_behind_nozzle_plane: sum(|f| f.frame_pixels_behind_nozzle_plane),
+        frame_cylinder_hits_cap_band: hits(|f| f.frame_cylinder_hits_cap_band),
+        frame_cone_hits_cap_band: hits(|f| f.frame_cone_hits_cap_band),
     }
 }

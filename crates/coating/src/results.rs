@@ -1,7 +1,9 @@
-//! What a coating run reports, per spray set-up (serde, for `coating.json`).
+//! What a coating run reports, per spray set-up (serde, for `coating.json`),
+//! and the time series as `*_series.csv`.
 
 use serde::{Deserialize, Serialize};
 
+use crate::cap_band::CapBand;
 use crate::clearance::{FrameClearance, NozzleClearance};
 use crate::setup::SpraySetup;
 
@@ -48,48 +50,173 @@ pub struct ShapeSummary {
     pub mean_time_per_visit_s: f64,
 }
 
-/// Time series of one set-up (the main shape), one entry per frame.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct TimeSeries {
+/// Declares [`FrameRecord`] (one frame) and [`TimeSeries`] (one list per
+/// field, one entry per frame) from one list of fields, so the two cannot
+/// drift apart, with the moves of a frame between them.
+macro_rules! frame_fields {
+    ($($(#[doc = $doc:literal])* $field:ident: $ty:ty,)*) => {
+        /// One frame of the time series of a set-up (the main shape): an
+        /// entry of each list of [`TimeSeries`], a row of `*_series.csv`.
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct FrameRecord {
+            $($(#[doc = $doc])* pub $field: $ty,)*
+        }
+
+        /// Time series of one set-up (the main shape), one entry per frame
+        /// (the form of `coating.json` and `results.json`).
+        #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+        pub struct TimeSeries {
+            $($(#[doc = $doc])* pub $field: Vec<$ty>,)*
+        }
+
+        impl TimeSeries {
+            /// Appends `frame` to every list.
+            pub fn push(&mut self, frame: FrameRecord) {
+                $(self.$field.push(frame.$field);)*
+            }
+
+            /// Frame `index` (panics past the end of a list).
+            pub fn frame(&self, index: usize) -> FrameRecord {
+                FrameRecord {
+                    $($field: self.$field[index],)*
+                }
+            }
+        }
+    };
+}
+
+frame_fields! {
     /// Frame times, s.
-    pub time_s: Vec<f64>,
+    time_s: f64,
     /// mu_c / mu_b of the average tablet so far (Eqs. 19-21).
-    pub thickness_ratio: Vec<f64>,
+    thickness_ratio: f64,
     /// alpha so far (Eq. 4).
-    pub projected_area_ratio: Vec<f64>,
+    projected_area_ratio: f64,
     /// m_c / m_b of the cylinder rays so far (Eq. 6).
-    pub sample_ratio_cylinder: Vec<f64>,
+    sample_ratio_cylinder: f64,
     /// m_c / m_b of the cone rays so far (Eq. 6).
-    pub sample_ratio_cone: Vec<f64>,
+    sample_ratio_cone: f64,
     /// RSD of the average tablet so far (Eq. 9).
-    pub rsd_average_tablet: Vec<f64>,
+    rsd_average_tablet: f64,
     /// Cap-to-band RSD so far (Eq. 12).
-    pub rsd_cap_band: Vec<f64>,
+    rsd_cap_band: f64,
     /// Inter-tablet CoV of coating volume so far.
-    pub inter_tablet_cov: Vec<f64>,
+    inter_tablet_cov: f64,
     /// Volume deposited on tablets so far, m^3.
-    pub deposited_volume_m3: Vec<f64>,
+    deposited_volume_m3: f64,
     /// Volume sprayed so far (n_p V_p dt per frame), m^3.
-    pub sprayed_volume_m3: Vec<f64>,
+    sprayed_volume_m3: f64,
     /// Volume that hit no tablet so far, m^3.
-    pub missed_volume_m3: Vec<f64>,
+    missed_volume_m3: f64,
     /// Zone pixels on caps of the main shape in the frame.
-    pub frame_cap_pixels: Vec<u64>,
+    frame_cap_pixels: u64,
     /// Zone pixels on bands of the main shape in the frame.
-    pub frame_band_pixels: Vec<u64>,
+    frame_band_pixels: u64,
     /// Tablets that received pixels in the frame.
-    pub frame_tablets_in_zone: Vec<u32>,
+    frame_tablets_in_zone: u32,
     /// Bed distance used for the cone in the frame, m (`None` when unknown).
-    pub bed_distance_m: Vec<Option<f64>>,
+    bed_distance_m: Option<f64>,
     /// The nozzle's clearance in the frame ([`crate::clearance`]).
-    pub frame_clearance: Vec<FrameClearance>,
+    frame_clearance: FrameClearance,
     /// Zone pixels where the orthographic image clipped a tablet at the
     /// nozzle plane in the frame (0 for the perspective image).
-    pub frame_pixels_behind_nozzle_plane: Vec<u64>,
+    frame_pixels_behind_nozzle_plane: u64,
     /// Cylinder rays of the frame that hit a cap / a band of the main shape.
-    pub frame_cylinder_hits_cap_band: Vec<[u64; 2]>,
+    frame_cylinder_hits_cap_band: CapBand<u64>,
     /// Cone rays of the frame that hit a cap / a band of the main shape.
-    pub frame_cone_hits_cap_band: Vec<[u64; 2]>,
+    frame_cone_hits_cap_band: CapBand<u64>,
+}
+
+impl TimeSeries {
+    /// Frames in the series.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether the series has no frame.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// The frames in order.
+    pub fn frames(&self) -> impl Iterator<Item = FrameRecord> + '_ {
+        (0..self.len()).map(|index| self.frame(index))
+    }
+
+    /// The series as `*_series.csv`: a header of the columns' names, then
+    /// one row per frame ([`FrameRecord::csv_row`]).
+    pub fn to_csv(&self) -> String {
+        let mut text = SERIES_CSV_COLUMNS.map(|(name, _)| name).join(",");
+        text.push('\n');
+        for frame in self.frames() {
+            text.push_str(&frame.csv_row());
+            text.push('\n');
+        }
+        text
+    }
+}
+
+impl FromIterator<FrameRecord> for TimeSeries {
+    fn from_iter<I: IntoIterator<Item = FrameRecord>>(frames: I) -> Self {
+        let mut series = TimeSeries::default();
+        frames.into_iter().for_each(|frame| series.push(frame));
+        series
+    }
+}
+
+impl FrameRecord {
+    /// The frame's row of `*_series.csv`, without its line end.
+    pub fn csv_row(&self) -> String {
+        SERIES_CSV_COLUMNS.map(|(_, cell)| cell(self)).join(",")
+    }
+}
+
+/// The columns of `*_series.csv`: each one's name and how a frame writes
+/// it (volumes in `{:e}`, an unknown distance empty, the rest as Rust
+/// prints them).
+const SERIES_CSV_COLUMNS: [(&str, CsvCell); 18] = [
+    ("time_s", |f| f.time_s.to_string()),
+    ("thickness_ratio", |f| f.thickness_ratio.to_string()),
+    ("projected_area_ratio", |f| {
+        f.projected_area_ratio.to_string()
+    }),
+    ("sample_ratio_cylinder", |f| {
+        f.sample_ratio_cylinder.to_string()
+    }),
+    ("sample_ratio_cone", |f| f.sample_ratio_cone.to_string()),
+    ("rsd_average_tablet", |f| f.rsd_average_tablet.to_string()),
+    ("rsd_cap_band", |f| f.rsd_cap_band.to_string()),
+    ("inter_tablet_cov", |f| f.inter_tablet_cov.to_string()),
+    ("deposited_volume_m3", |f| {
+        format!("{:e}", f.deposited_volume_m3)
+    }),
+    ("sprayed_volume_m3", |f| {
+        format!("{:e}", f.sprayed_volume_m3)
+    }),
+    ("missed_volume_m3", |f| format!("{:e}", f.missed_volume_m3)),
+    ("frame_cap_pixels", |f| f.frame_cap_pixels.to_string()),
+    ("frame_band_pixels", |f| f.frame_band_pixels.to_string()),
+    ("frame_tablets_in_zone", |f| {
+        f.frame_tablets_in_zone.to_string()
+    }),
+    ("bed_distance_m", |f| optional_cell(f.bed_distance_m)),
+    ("frame_tablets_at_nozzle_plane", |f| {
+        f.frame_clearance.tablets_at_nozzle_plane.to_string()
+    }),
+    ("frame_pixels_behind_nozzle_plane", |f| {
+        f.frame_pixels_behind_nozzle_plane.to_string()
+    }),
+    ("frame_bed_clearance_m", |f| {
+        optional_cell(f.frame_clearance.bed_clearance_m)
+    }),
+];
+
+/// How a frame writes one cell of `*_series.csv`.
+type CsvCell = fn(&FrameRecord) -> String;
+
+/// A CSV cell of an optional value: empty when it is unknown.
+fn optional_cell(value: Option<f64>) -> String {
+    value.map_or(String::new(), |v| v.to_string())
 }
 
 /// Standard errors of the main shape's ratios by batch means over
@@ -276,4 +403,98 @@ pub struct ReplicaStats {
     pub inter_tablet_cov: ReplicaStat,
     /// Visits to the zone per tablet.
     pub mean_visits_per_tablet: ReplicaStat,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A frame whose every field differs, with a value of each way a cell
+    /// is written: plain, small, exponent, `NaN`, unknown.
+    fn frame() -> FrameRecord {
+        FrameRecord {
+            time_s: 0.05,
+            thickness_ratio: 1.25,
+            projected_area_ratio: 0.00001,
+            sample_ratio_cylinder: f64::NAN,
+            sample_ratio_cone: 2.0,
+            rsd_average_tablet: 0.5,
+            rsd_cap_band: 0.125,
+            inter_tablet_cov: 3.0,
+            deposited_volume_m3: 1.5e-9,
+            sprayed_volume_m3: 2e-9,
+            missed_volume_m3: 0.0,
+            frame_cap_pixels: 12,
+            frame_band_pixels: 5,
+            frame_tablets_in_zone: 3,
+            bed_distance_m: None,
+            frame_clearance: FrameClearance {
+                tablets_at_nozzle_plane: 1,
+                tablets_above_nozzle_plane: 0,
+                tablets_near_nozzle: 2,
+                bed_clearance_m: Some(-0.002),
+            },
+            frame_pixels_behind_nozzle_plane: 7,
+            frame_cylinder_hits_cap_band: CapBand { cap: 3, band: 4 },
+            frame_cone_hits_cap_band: CapBand { cap: 5, band: 6 },
+        }
+    }
+
+    #[test]
+    fn series_csv_has_the_header_and_one_row_per_frame() {
+        let mut series: TimeSeries = [frame()].into_iter().collect();
+        series.push(FrameRecord {
+            bed_distance_m: Some(0.1),
+            ..frame()
+        });
+        let expected = "time_s,thickness_ratio,projected_area_ratio,sample_ratio_cylinder,\
+            sample_ratio_cone,rsd_average_tablet,rsd_cap_band,inter_tablet_cov,\
+            deposited_volume_m3,sprayed_volume_m3,missed_volume_m3,frame_cap_pixels,\
+            frame_band_pixels,frame_tablets_in_zone,bed_distance_m,\
+            frame_tablets_at_nozzle_plane,frame_pixels_behind_nozzle_plane,\
+            frame_bed_clearance_m\n\
+            0.05,1.25,0.00001,NaN,2,0.5,0.125,3,1.5e-9,2e-9,0e0,12,5,3,,1,7,-0.002\n\
+            0.05,1.25,0.00001,NaN,2,0.5,0.125,3,1.5e-9,2e-9,0e0,12,5,3,0.1,1,7,-0.002\n";
+        assert_eq!(series.to_csv(), expected);
+        assert_eq!(
+            TimeSeries::default().to_csv(),
+            expected.lines().next().unwrap_or_default().to_owned() + "\n"
+        );
+    }
+
+    #[test]
+    fn a_frame_goes_into_the_series_and_back() {
+        let mut series = TimeSeries::default();
+        series.push(frame());
+        series.push(FrameRecord {
+            time_s: 0.1,
+            ..frame()
+        });
+        assert_eq!(series.len(), 2);
+        assert_eq!(series.frame(1).time_s, 0.1);
+        assert_eq!(
+            series.frame(0).frame_cone_hits_cap_band,
+            frame().frame_cone_hits_cap_band
+        );
+        assert_eq!(series.time_s, [0.05, 0.1]);
+    }
+
+    #[test]
+    fn the_series_keeps_its_json_form_of_one_list_per_field() {
+        // Without the NaN, which JSON writes as null and cannot read back.
+        let finite = FrameRecord {
+            sample_ratio_cylinder: 1.0,
+            ..frame()
+        };
+        let series: TimeSeries = [finite].into_iter().collect();
+        let json = serde_json::to_value(&series).expect("serialises");
+        assert_eq!(
+            json["frame_cylinder_hits_cap_band"],
+            serde_json::json!([[3, 4]])
+        );
+        assert_eq!(json["bed_distance_m"], serde_json::json!([null]));
+        assert_eq!(json["frame_cap_pixels"], serde_json::json!([12]));
+        let back: TimeSeries = serde_json::from_value(json).expect("reads back");
+        assert_eq!(back.frame(0), finite);
+    }
 }

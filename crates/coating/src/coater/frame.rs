@@ -130,7 +130,8 @@ impl SetupState {
             pixels_behind_nozzle_plane: sums.pixels_behind_nozzle_plane,
             ray_hits: self.sums.hits.of_shape(context.shapes.main) - hits_before,
         };
-        self.sums.record(context, tally);
+        let record = self.sums.frame_record(context, tally);
+        self.sums.series.push(record);
         timer.lap(Stage::Other);
         self.timing = self.timing.plus(timer.timing());
     }

@@ -5,6 +5,7 @@ use super::frame::FrameContext;
 use super::SetupSums;
 use crate::cap_band::{CapBand, PerRay};
 use crate::clearance::FrameClearance;
+use crate::results::FrameRecord;
 
 /// What one frame put into the zone, for the time series.
 #[derive(Debug, Clone, Copy)]
@@ -28,32 +29,32 @@ pub(super) struct FrameTally {
 }
 
 impl SetupSums {
-    /// Appends the frame of `context`, which left `tally`, to the series,
-    /// with the main shape's ratios from the sums so far.
-    pub(super) fn record(&mut self, context: &FrameContext, tally: FrameTally) {
+    /// The entry of the series of the frame of `context`, which left
+    /// `tally`: the main shape's ratios from the sums so far, the volumes so
+    /// far, and the frame's own counts.
+    pub(super) fn frame_record(&self, context: &FrameContext, tally: FrameTally) -> FrameRecord {
         let shapes = context.shapes;
         let ratios = self.ratios(context.scene, shapes.main, shapes.main_tablets());
-        let s = &mut self.series;
-        s.time_s.push(context.time_s);
-        s.thickness_ratio.push(ratios.thickness_ratio);
-        s.projected_area_ratio.push(ratios.projected_area_ratio);
-        s.sample_ratio_cylinder.push(ratios.sample_ratios.cylinder);
-        s.sample_ratio_cone.push(ratios.sample_ratios.cone);
-        s.rsd_average_tablet.push(ratios.rsd_average_tablet);
-        s.rsd_cap_band.push(ratios.rsd_cap_band);
-        s.inter_tablet_cov.push(ratios.inter_tablet_cov);
-        s.deposited_volume_m3.push(self.deposited_m3);
-        s.sprayed_volume_m3.push(self.sprayed_m3);
-        s.missed_volume_m3.push(self.missed_m3);
-        s.frame_cap_pixels.push(tally.cap_pixels);
-        s.frame_band_pixels.push(tally.band_pixels);
-        s.frame_tablets_in_zone.push(tally.tablets_in_zone as u32);
-        s.bed_distance_m.push(tally.bed_distance_m);
-        s.frame_clearance.push(tally.clearance);
-        s.frame_pixels_behind_nozzle_plane
-            .push(tally.pixels_behind_nozzle_plane);
-        s.frame_cylinder_hits_cap_band
-            .push(tally.ray_hits.cylinder.into());
-        s.frame_cone_hits_cap_band.push(tally.ray_hits.cone.into());
+        FrameRecord {
+            time_s: context.time_s,
+            thickness_ratio: ratios.thickness_ratio,
+            projected_area_ratio: ratios.projected_area_ratio,
+            sample_ratio_cylinder: ratios.sample_ratios.cylinder,
+            sample_ratio_cone: ratios.sample_ratios.cone,
+            rsd_average_tablet: ratios.rsd_average_tablet,
+            rsd_cap_band: ratios.rsd_cap_band,
+            inter_tablet_cov: ratios.inter_tablet_cov,
+            deposited_volume_m3: self.deposited_m3,
+            sprayed_volume_m3: self.sprayed_m3,
+            missed_volume_m3: self.missed_m3,
+            frame_cap_pixels: tally.cap_pixels,
+            frame_band_pixels: tally.band_pixels,
+            frame_tablets_in_zone: tally.tablets_in_zone as u32,
+            bed_distance_m: tally.bed_distance_m,
+            frame_clearance: tally.clearance,
+            frame_pixels_behind_nozzle_plane: tally.pixels_behind_nozzle_plane,
+            frame_cylinder_hits_cap_band: tally.ray_hits.cylinder,
+            frame_cone_hits_cap_band: tally.ray_hits.cone,
+        }
     }
 }

@@ -108,10 +108,10 @@ fn mean_bed_distance(series: &TimeSeries) -> Option<f64> {
 /// `main`) over the frames of `series`.
 fn uncertainty(series: &TimeSeries, main: &ShapeSummary) -> Uncertainty {
     let beta = main.cap_band_area_ratio;
-    let split = |hits: &[[u64; 2]]| -> (Vec<u64>, Vec<u64>) {
+    let split = |hits: &[CapBand<u64>]| -> (Vec<u64>, Vec<u64>) {
         (
-            hits.iter().map(|h| h[0]).collect(),
-            hits.iter().map(|h| h[1]).collect(),
+            hits.iter().map(|h| h.cap).collect(),
+            hits.iter().map(|h| h.band).collect(),
         )
     };
     let (cyl_cap, cyl_band) = split(&series.frame_cylinder_hits_cap_band);

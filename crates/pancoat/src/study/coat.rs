@@ -360,7 +360,7 @@ pub fn write_coating_files(
     let document = CoatingFile::of(trajectory, results);
     for (entry, result) in document.setups.iter().zip(&results.setups) {
         let files = [
-            (&entry.series_csv, series_csv(result)),
+            (&entry.series_csv, result.series.to_csv()),
             (&entry.average_tablet_csv, average_tablet_csv(result)),
             (&entry.tablets_csv, tablets_csv(result)),
         ];
@@ -379,65 +379,6 @@ pub fn sorted_json(value: &impl Serialize) -> anyhow::Result<String> {
     // serde_json's `Value` keeps object keys in a sorted map.
     let value = serde_json::to_value(value)?;
     Ok(serde_json::to_string_pretty(&value)?)
-}
-
-/// The columns of `*_series.csv`, one row per frame.
-const SERIES_COLUMNS: [&str; 18] = [
-    "time_s",
-    "thickness_ratio",
-    "projected_area_ratio",
-    "sample_ratio_cylinder",
-    "sample_ratio_cone",
-    "rsd_average_tablet",
-    "rsd_cap_band",
-    "inter_tablet_cov",
-    "deposited_volume_m3",
-    "sprayed_volume_m3",
-    "missed_volume_m3",
-    "frame_cap_pixels",
-    "frame_band_pixels",
-    "frame_tablets_in_zone",
-    "bed_distance_m",
-    "frame_tablets_at_nozzle_plane",
-    "frame_pixels_behind_nozzle_plane",
-    "frame_bed_clearance_m",
-];
-
-/// The values of frame `i` of the series, in the order of [`SERIES_COLUMNS`].
-fn series_row(result: &SetupResult, i: usize) -> [String; 18] {
-    let s = &result.series;
-    let optional = |value: Option<f64>| value.map_or(String::new(), |d| d.to_string());
-    let clearance = &s.frame_clearance[i];
-    [
-        s.time_s[i].to_string(),
-        s.thickness_ratio[i].to_string(),
-        s.projected_area_ratio[i].to_string(),
-        s.sample_ratio_cylinder[i].to_string(),
-        s.sample_ratio_cone[i].to_string(),
-        s.rsd_average_tablet[i].to_string(),
-        s.rsd_cap_band[i].to_string(),
-        s.inter_tablet_cov[i].to_string(),
-        format!("{:e}", s.deposited_volume_m3[i]),
-        format!("{:e}", s.sprayed_volume_m3[i]),
-        format!("{:e}", s.missed_volume_m3[i]),
-        s.frame_cap_pixels[i].to_string(),
-        s.frame_band_pixels[i].to_string(),
-        s.frame_tablets_in_zone[i].to_string(),
-        optional(s.bed_distance_m[i]),
-        clearance.tablets_at_nozzle_plane.to_string(),
-        s.frame_pixels_behind_nozzle_plane[i].to_string(),
-        optional(clearance.bed_clearance_m),
-    ]
-}
-
-fn series_csv(result: &SetupResult) -> String {
-    let mut text = SERIES_COLUMNS.join(",");
-    text.push('\n');
-    for i in 0..result.series.time_s.len() {
-        text.push_str(&series_row(result, i).join(","));
-        text.push('\n');
-    }
-    text
 }
 
 fn average_tablet_csv(result: &SetupResult) -> String {
