@@ -320,3 +320,140 @@ impl SetupSums {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use approx::assert_relative_eq;
+    use glam::DVec3;
+    use pancoat_geometry::{Surface, TabletMesh};
+
+    use super::*;
+    use crate::model::ShapeModel;
+    use crate::results::FrameRecord;
+    use crate::tablet_maps::TabletMaps;
+
+    /// A shape of two triangles: a cap of 2 mm^2 and a band of 1 mm^2
+    /// (beta = 2).
+    fn two_triangle_shape() -> ShapeModel {
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z) * 1e-3;
+        let mesh = TabletMesh {
+            vertices: vec![
+                v(0.0, 0.0, 0.0),
+                v(2.0, 0.0, 0.0),
+                v(0.0, 2.0, 0.0),
+                v(0.0, 0.0, 1.0),
+                v(2.0, 0.0, 1.0),
+                v(0.0, 1.0, 1.0),
+            ],
+            triangles: vec![[0, 1, 2], [3, 4, 5]],
+            tags: vec![Surface::Cap, Surface::Band],
+        };
+        ShapeModel::new("two", mesh).expect("a valid shape")
+    }
+
+    /// Two tablets of the shape: tablet 0 with 3 um on its cap and 1 um on
+    /// its band, tablet 1 with 1 um on both; rays, visits and bed distances
+    /// as the test below works them out.
+    fn hand_made_sums(scene: &Scene) -> SetupSums {
+        let mut sums = SetupSums::new(scene, TabletMaps::F64);
+        for (id, h) in [3e-6, 1e-6, 1e-6, 1e-6].into_iter().enumerate() {
+            sums.thickness_m.add(id, h);
+        }
+        sums.shape_sums_m = vec![vec![4e-6, 2e-6]];
+        sums.tablet_volume_m3 = vec![3e-12, 1e-12];
+        sums.tablet_cap_volume_m3 = vec![2e-12, 0.5e-12];
+        sums.hits.per_shape[0] = PerRay {
+            cylinder: CapBand { cap: 6, band: 3 },
+            cone: CapBand { cap: 1, band: 4 },
+        };
+        for coated in [&[0, 1][..], &[0], &[], &[0, 1]] {
+            sums.visits.record_frame(coated);
+        }
+        for bed_distance_m in [Some(0.1), None, Some(0.2), None] {
+            sums.series.push(FrameRecord {
+                bed_distance_m,
+                ..FrameRecord::default()
+            });
+        }
+        (sums.deposited_m3, sums.sprayed_m3, sums.missed_m3) = (4e-12, 5e-12, 1e-12);
+        sums
+    }
+
+    #[test]
+    fn hand_made_sums_give_the_hand_worked_summary() {
+        let scene = Scene::new(vec![two_triangle_shape()], vec![0, 0]).expect("a scene");
+        let shapes = ShapeCounts::of(&scene);
+        let run = Run {
+            scene: &scene,
+            shapes: &shapes,
+            dt_s: 0.1,
+        };
+        let setup = SpraySetup::at_angle(90.0);
+        let grid = ZoneGrid::new(0.02, 0.01, 40, 20);
+        let result = setup_result(&hand_made_sums(&scene), &setup, &grid, run);
+        let main = &result.main;
+        let close = |value: f64, expected: f64| {
+            assert_relative_eq!(value, expected, epsilon = 1e-12, max_relative = 1e-12)
+        };
+        // The average tablet is (2, 1) um on (cap, band): mu_c / mu_b = 2,
+        // beta = 2 mm^2 / 1 mm^2, alpha = 2 x 2 (Eq. 4).
+        close(main.thickness_ratio, 2.0);
+        close(main.cap_band_area_ratio, 2.0);
+        close(main.projected_area_ratio, 4.0);
+        // Eq. 12 with alpha 4, beta 2: mean 5/3, variance (2 (1/3)^2 +
+        // (2/3)^2) / 3 = 2/9, so sqrt(2)/3 / (5/3) = sqrt(2)/5; the same
+        // as Eq. 9 of the average tablet, uniform on each surface.
+        close(main.rsd_cap_band, 2f64.sqrt() / 5.0);
+        close(main.rsd_average_tablet, 2f64.sqrt() / 5.0);
+        // Tablet 0 (3, 1) um: mean 7/3, variance (2 (2/3)^2 + (4/3)^2) / 3
+        // = 8/9, RSD (2 sqrt(2)/3) / (7/3); tablet 1 is uniform.
+        close(result.tablets[0].intra_rsd, 2.0 * 2f64.sqrt() / 7.0);
+        close(result.tablets[1].intra_rsd, 0.0);
+        close(main.mean_intra_tablet_rsd, 2f64.sqrt() / 7.0);
+        // Volumes 3 and 1: mean 2, population deviation 1.
+        close(main.inter_tablet_cov, 0.5);
+        close(main.coating_volume_m3, 4e-12);
+        // Rays: 6 / 3 and 1 / 4, over beta = 2 (Eqs. 6, 7).
+        assert_eq!(
+            (main.cylinder_hits_cap_band, main.cone_hits_cap_band),
+            ([6, 3], [1, 4])
+        );
+        close(main.sample_ratio_cylinder, 2.0);
+        close(main.normalised_sample_ratio_cylinder, 1.0);
+        close(main.normalised_sample_ratio_cone, 0.125);
+        // Tablet 0 in frames 1, 2 and 4 (two visits), tablet 1 in 1 and 4
+        // (two visits): 2 visits each, 5 frames x 0.1 s over 4 visits.
+        close(main.mean_visits_per_tablet, 2.0);
+        close(main.mean_time_per_visit_s, 0.125);
+        close(result.tablets[0].time_in_zone_s, 0.3);
+        close(result.tablets[0].time_per_visit_s, 0.15);
+        close(result.tablets[1].cap_volume_m3, 0.5e-12);
+        close(
+            result.mean_bed_distance_m.expect("two frames knew it"),
+            0.15,
+        );
+        assert_eq!(result.average_tablet.thickness_m, [2e-6, 1e-6]);
+        assert_eq!(
+            (
+                result.deposited_volume_m3,
+                result.sprayed_volume_m3,
+                result.missed_volume_m3
+            ),
+            (4e-12, 5e-12, 1e-12)
+        );
+        assert_eq!(result.pixels_in_zone, grid.pixels_in_zone);
+        assert_eq!(result.series.len(), 4);
+    }
+
+    #[test]
+    fn the_main_shape_is_the_one_most_tablets_have() {
+        let shapes = vec![two_triangle_shape(), two_triangle_shape()];
+        let scene = Scene::new(shapes, vec![0, 1, 1]).expect("a scene");
+        let counts = ShapeCounts::of(&scene);
+        assert_eq!((counts.tablets.clone(), counts.main), (vec![1, 2], 1));
+        assert_eq!(counts.main_tablets(), 2);
+        let tie = Scene::new(vec![two_triangle_shape(), two_triangle_shape()], vec![1, 0])
+            .expect("a scene");
+        assert_eq!(ShapeCounts::of(&tie).main, 0);
+    }
+}
