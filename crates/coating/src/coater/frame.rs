@@ -114,35 +114,36 @@ impl SetupState {
     pub(super) fn spray(&mut self, context: &FrameContext) {
         let mut timer = StageTimer::start();
         let hits_before = self.sums.hits.of_shape(context.shapes.main);
-        let mut sums = GunSums::default();
+        let mut gun_sums = GunSums::default();
         for g in 0..self.guns.len() {
-            self.spray_gun(g, context, &mut sums, &mut timer);
+            self.spray_gun(g, context, &mut gun_sums, &mut timer);
         }
-        sums.tablets_in_zone.sort_unstable();
-        sums.tablets_in_zone.dedup();
-        self.sums.visits.record_frame(&sums.tablets_in_zone);
+        gun_sums.tablets_in_zone.sort_unstable();
+        gun_sums.tablets_in_zone.dedup();
+        self.sums.visits.record_frame(&gun_sums.tablets_in_zone);
         let tally = FrameTally {
-            cap_pixels: sums.cap_pixels,
-            band_pixels: sums.band_pixels,
-            tablets_in_zone: sums.tablets_in_zone.len(),
-            bed_distance_m: sums.first_bed_distance_m,
-            clearance: sums.clearance.unwrap_or_default(),
-            pixels_behind_nozzle_plane: sums.pixels_behind_nozzle_plane,
+            time_s: context.time_s,
+            cap_pixels: gun_sums.cap_pixels,
+            band_pixels: gun_sums.band_pixels,
+            tablets_in_zone: gun_sums.tablets_in_zone.len(),
+            bed_distance_m: gun_sums.first_bed_distance_m,
+            clearance: gun_sums.clearance.unwrap_or_default(),
+            pixels_behind_nozzle_plane: gun_sums.pixels_behind_nozzle_plane,
             ray_hits: self.sums.hits.of_shape(context.shapes.main) - hits_before,
         };
-        let record = self.sums.frame_record(context, tally);
+        let record = self.sums.frame_record(context.scene, context.shapes, tally);
         self.sums.series.push(record);
         timer.lap(Stage::Other);
         self.timing = self.timing.plus(timer.timing());
     }
 
     /// Sprays the frame with gun `g`: places it, deposits its pixels,
-    /// casts its rays and adds its zone and clearance to `sums`.
+    /// casts its rays and adds its zone and clearance to `gun_sums`.
     fn spray_gun(
         &mut self,
         g: usize,
         context: &FrameContext,
-        sums: &mut GunSums,
+        gun_sums: &mut GunSums,
         timer: &mut StageTimer,
     ) {
         let (scene, poses) = (context.scene, context.poses);
@@ -151,18 +152,18 @@ impl SetupState {
         gun.last_bed_distance_m = found.or(gun.last_bed_distance_m);
         let (geometry, bed) = self.placed(&self.guns[g], found);
         if g == 0 {
-            sums.first_bed_distance_m = bed;
+            gun_sums.first_bed_distance_m = bed;
         }
         timer.lap(Stage::Other);
         let counts = self.gun_pixels(&geometry, bed, context, timer.render());
         let dt_s = context.options.frame_interval_s;
-        self.deposit(scene, &counts, dt_s, context.shapes.main, sums);
+        self.deposit(scene, &counts, dt_s, context.shapes.main, gun_sums);
         timer.lap(Stage::Counting);
         self.sample_rays(g, &geometry, context, bed);
         timer.lap(Stage::Rays);
         let clearance_m = self.setup.nozzle_clearance_mm * 1e-3;
         let clearance = frame_clearance(&geometry, scene, poses, clearance_m);
-        sums.clearance = Some(match sums.clearance {
+        gun_sums.clearance = Some(match gun_sums.clearance {
             Some(sum) => sum.with(clearance),
             None => clearance,
         });
@@ -202,14 +203,14 @@ impl SetupState {
     /// Eq. 18 for every triangle that holds pixels of one gun (their
     /// pattern weight for a non-uniform spray), adding the main shape's cap
     /// and band pixels, the tablets in the zone and the pixels behind the
-    /// nozzle plane to the frame's `sums`.
+    /// nozzle plane to the frame's `gun_sums`.
     fn deposit(
         &mut self,
         scene: &Scene,
         counts: &PixelCounts,
         dt_s: f64,
         main: usize,
-        sums: &mut GunSums,
+        gun_sums: &mut GunSums,
     ) {
         let rate = self.setup.volume_rate_per_pixel_m3_s;
         let pixel_volume_m3 = rate * dt_s;
@@ -237,18 +238,18 @@ impl SetupState {
             self.sums.deposited_m3 += volume;
             if shape_index == main {
                 if shape.is_cap[triangle] {
-                    sums.cap_pixels += pixels as u64;
+                    gun_sums.cap_pixels += pixels as u64;
                 } else {
-                    sums.band_pixels += pixels as u64;
+                    gun_sums.band_pixels += pixels as u64;
                 }
             }
-            if sums.tablets_in_zone.last() != Some(&tablet) {
-                sums.tablets_in_zone.push(tablet);
+            if gun_sums.tablets_in_zone.last() != Some(&tablet) {
+                gun_sums.tablets_in_zone.push(tablet);
             }
         }
         self.sums.sprayed_m3 += self.grid.pixels_in_zone as f64 * pixel_volume_m3;
         self.sums.missed_m3 += counts.missed_weight * pixel_volume_m3;
-        sums.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
+        gun_sums.pixels_behind_nozzle_plane += counts.behind_nozzle_plane;
     }
 
     /// Casts `rays_per_frame` rays of each kind through gun `g`'s zone

@@ -1,15 +1,17 @@
 //! The time series of a set-up: after each frame, the main shape's ratios
 //! from the sums so far and what the frame itself put into the zone.
 
-use super::frame::FrameContext;
-use super::SetupSums;
+use super::{SetupSums, ShapeCounts};
 use crate::cap_band::{CapBand, PerRay};
 use crate::clearance::FrameClearance;
 use crate::results::FrameRecord;
+use crate::scene::Scene;
 
 /// What one frame put into the zone, for the time series.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct FrameTally {
+    /// The frame's time, s.
+    pub(super) time_s: f64,
     /// Zone pixels of the frame on caps of the main shape.
     pub(super) cap_pixels: u64,
     /// Zone pixels of the frame on bands of the main shape.
@@ -29,14 +31,18 @@ pub(super) struct FrameTally {
 }
 
 impl SetupSums {
-    /// The entry of the series of the frame of `context`, which left
-    /// `tally`: the main shape's ratios from the sums so far, the volumes so
-    /// far, and the frame's own counts.
-    pub(super) fn frame_record(&self, context: &FrameContext, tally: FrameTally) -> FrameRecord {
-        let shapes = context.shapes;
-        let ratios = self.ratios(context.scene, shapes.main, shapes.main_tablets());
+    /// The entry of the series of the frame that left `tally` (tablets of
+    /// `scene`, its `shapes`): the main shape's ratios from the sums so far,
+    /// the volumes so far, and the frame's own counts.
+    pub(super) fn frame_record(
+        &self,
+        scene: &Scene,
+        shapes: &ShapeCounts,
+        tally: FrameTally,
+    ) -> FrameRecord {
+        let ratios = self.ratios(scene, shapes.main, shapes.main_tablets());
         FrameRecord {
-            time_s: context.time_s,
+            time_s: tally.time_s,
             thickness_ratio: ratios.thickness_ratio,
             projected_area_ratio: ratios.projected_area_ratio,
             sample_ratio_cylinder: ratios.sample_ratios.cylinder,
