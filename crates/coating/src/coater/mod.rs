@@ -3,9 +3,10 @@
 //!
 //! A [`Coater`] holds one running state per set-up: what it sprays with
 //! (guns, zone grid, ID buffer) and what it has summed so far
-//! ([`SetupSums`]). [`frame`] sprays one frame into the sums, [`series`]
-//! makes the frame's entry of the time series, and [`summary`] makes a
-//! set-up's results from its sums alone; [`timing`] times the stages.
+//! (`SetupSums`). The private modules: `frame` sprays one frame into the
+//! sums, `series` makes the frame's entry of the time series, `summary`
+//! makes a set-up's results from its sums alone, and `timing` times the
+//! stages.
 
 mod frame;
 mod series;
