@@ -7,8 +7,8 @@
 use std::time::Instant;
 
 use glam::{DQuat, DVec3};
+use pancoat_coating::image::raster::IdBuffer;
 use pancoat_coating::image::{count_zone_pixels, render_frame};
-use pancoat_coating::raster::IdBuffer;
 use pancoat_coating::rays::{random_zone_points, trace_zone_rays};
 use pancoat_coating::rng::SplitMix64;
 use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup, View, ZoneGrid};

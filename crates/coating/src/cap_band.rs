@@ -6,7 +6,7 @@ use std::ops::{Add, Index, IndexMut, Sub};
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::setup::RayKind;
+use crate::spray::setup::RayKind;
 
 /// One value for the cap and one for the band of a tablet (e.g. the m_c
 /// and m_b ray hits of Eq. 6). Serialised as the array `[cap, band]`.

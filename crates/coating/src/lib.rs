@@ -25,46 +25,40 @@
 //! assert!(result.deposited_volume_m3 > 0.0);
 //! assert!((result.deposited_volume_m3 + result.missed_volume_m3 - result.sprayed_volume_m3).abs() < 1e-20);
 //! ```
+//!
+//! The folders follow the pipeline: [`spray`] (the set-up, its zone, pattern
+//! and view, the nozzle's clearance), [`scene`] (the tablets' shapes and
+//! their global triangle IDs), [`image`] (the depth-tested ID image and its
+//! rasteriser), [`rays`] (the ray sampler and the bed's distance), [`coater`]
+//! (spraying frame after frame, the time series and the summary), and
+//! [`analysis`] (the study's equations, the results, replicas taken
+//! together).
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod bed;
-pub mod bvh;
 pub mod cap_band;
-pub mod clearance;
 pub mod coater;
-pub mod colour;
 mod error;
-pub mod id_png;
 pub mod image;
-pub mod model;
-pub mod occlusion;
-pub mod pattern;
-pub mod raster;
 pub mod rays;
-pub mod replicas;
-pub mod results;
 pub mod rng;
 pub mod scene;
-pub mod setup;
-pub mod tablet_maps;
-pub mod view;
-pub mod zone;
+pub mod spray;
 
-pub use cap_band::{CapBand, PerRay};
-pub use clearance::NozzleClearance;
-pub use coater::{CoatTiming, Coater, CoatingOptions};
-pub use error::CoatingError;
-pub use model::ShapeModel;
-pub use results::{
+pub use analysis::results::{
     AverageTablet, AverageTabletSpread, CoatingResults, FrameRecord, SetupResult, ShapeSummary,
     TabletCoating, TimeSeries, Uncertainty,
 };
+pub use cap_band::{CapBand, PerRay};
+pub use coater::tablet_maps::TabletMaps;
+pub use coater::{CoatTiming, Coater, CoatingOptions};
+pub use error::CoatingError;
+pub use scene::model::ShapeModel;
 pub use scene::Scene;
-pub use setup::{
+pub use spray::clearance::NozzleClearance;
+pub use spray::setup::{
     Projection, RayKind, SprayGeometry, SprayPattern, SpraySetup, SpraySide, TurningWalls,
     ZoneAxis, STUDY_SPRAY_ANGLES_DEG,
 };
-pub use tablet_maps::TabletMaps;
-pub use view::View;
-pub use zone::ZoneGrid;
+pub use spray::view::View;
+pub use spray::zone::ZoneGrid;

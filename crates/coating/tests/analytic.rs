@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use glam::{DQuat, DVec3};
 use pancoat_coating::analysis::{relative_standard_deviation, rsd_cap_band};
-use pancoat_coating::colour::{colour_to_id, id_to_colour, MAX_COLOUR_ID};
+use pancoat_coating::image::colour::{colour_to_id, id_to_colour, MAX_COLOUR_ID};
 use pancoat_coating::rng::SplitMix64;
 use pancoat_coating::{Projection, SpraySetup};
 use pancoat_geometry::Pose;

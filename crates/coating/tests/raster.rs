@@ -4,11 +4,11 @@ mod common;
 
 use common::*;
 use glam::DVec3;
-use pancoat_coating::bvh::{ray_triangle, Bvh};
-use pancoat_coating::colour::colour_to_id;
-use pancoat_coating::id_png::{read_png_rgb, write_id_png};
-use pancoat_coating::raster::{IdBuffer, RasterVertex, NO_ID};
+use pancoat_coating::image::colour::colour_to_id;
+use pancoat_coating::image::id_png::{read_png_rgb, write_id_png};
+use pancoat_coating::image::raster::{IdBuffer, RasterVertex, NO_ID};
 use pancoat_coating::rng::SplitMix64;
+use pancoat_coating::scene::bvh::{ray_triangle, Bvh};
 use pancoat_coating::SpraySetup;
 
 fn vertex(x: i64, y: i64) -> RasterVertex {

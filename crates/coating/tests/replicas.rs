@@ -2,7 +2,7 @@
 //! forms and against synthetic replicas of a known spread.
 
 use glam::{DQuat, DVec3};
-use pancoat_coating::replicas::{combine, combine_results};
+use pancoat_coating::analysis::replicas::{combine, combine_results};
 use pancoat_coating::rng::SplitMix64;
 use pancoat_coating::{Coater, CoatingOptions, CoatingResults, Scene, ShapeModel, SpraySetup};
 use pancoat_geometry::{builtin_tablet, Pose};

@@ -48,7 +48,7 @@ pub struct CoatingConfig {
     /// Each tablet's per-triangle thickness: `auto` (f64 while it takes at
     /// most 1 GiB, else none), `f64`, `f32` or `off` (the per-tablet RSDs
     /// are then not computed and the bed pictures not drawn;
-    /// `pancoat_coating::tablet_maps`).
+    /// `pancoat_coating::coater::tablet_maps`).
     pub tablet_maps: pancoat_coating::TabletMaps,
 }
 

@@ -9,14 +9,14 @@ use super::series::FrameTally;
 use super::timing::{Stage, StageTimer};
 use super::{CoatingOptions, SetupState, ShapeCounts};
 use crate::analysis;
-use crate::bed::bed_distance;
-use crate::clearance::{frame_clearance, FrameClearance};
 use crate::image::{count_zone_pixels, render_frame_timed, PixelCounts, RenderTiming};
+use crate::rays::bed::bed_distance;
 use crate::rays::{random_zone_points, trace_zone_rays, RayKind};
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
-use crate::setup::SprayGeometry;
-use crate::view::View;
+use crate::spray::clearance::{frame_clearance, FrameClearance};
+use crate::spray::setup::SprayGeometry;
+use crate::spray::view::View;
 
 /// What every set-up needs to spray one frame.
 #[derive(Debug, Clone, Copy)]

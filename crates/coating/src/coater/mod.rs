@@ -11,6 +11,7 @@
 mod frame;
 mod series;
 mod summary;
+pub mod tablet_maps;
 mod timing;
 
 use pancoat_geometry::Pose;
@@ -18,15 +19,15 @@ use pancoat_trajectory::PanRecord;
 use rayon::prelude::*;
 
 use crate::analysis;
+use crate::analysis::results::{CoatingResults, TimeSeries};
 use crate::cap_band::{CapBand, PerRay};
+use crate::coater::tablet_maps::{TabletMaps, TabletThickness};
+use crate::image::raster::IdBuffer;
 use crate::image::render_frame;
-use crate::raster::IdBuffer;
 use crate::rays::{RayKind, TabletHit};
-use crate::results::{CoatingResults, TimeSeries};
 use crate::scene::Scene;
-use crate::setup::SpraySetup;
-use crate::tablet_maps::{TabletMaps, TabletThickness};
-use crate::zone::ZoneGrid;
+use crate::spray::setup::SpraySetup;
+use crate::spray::zone::ZoneGrid;
 use crate::CoatingError;
 
 use frame::{FrameContext, Gun};
@@ -43,7 +44,7 @@ pub struct CoatingOptions {
     /// distance falls back to its wall).
     pub pan: Option<PanRecord>,
     /// How each tablet's per-triangle thickness is kept (see
-    /// [`crate::tablet_maps`]).
+    /// [`crate::coater::tablet_maps`]).
     pub tablet_maps: TabletMaps,
 }
 
@@ -307,7 +308,7 @@ impl Coater {
     }
 
     /// Renders the ID image of set-up `setup` for `poses` without depositing
-    /// (for inspection, e.g. [`crate::id_png::write_id_png`]).
+    /// (for inspection, e.g. [`crate::image::id_png::write_id_png`]).
     pub fn id_image(
         &self,
         setup: usize,

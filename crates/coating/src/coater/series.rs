@@ -2,10 +2,10 @@
 //! from the sums so far and what the frame itself put into the zone.
 
 use super::{SetupSums, ShapeCounts};
+use crate::analysis::results::FrameRecord;
 use crate::cap_band::{CapBand, PerRay};
-use crate::clearance::FrameClearance;
-use crate::results::FrameRecord;
 use crate::scene::Scene;
+use crate::spray::clearance::FrameClearance;
 
 /// What one frame put into the zone, for the time series.
 #[derive(Debug, Clone, Copy)]

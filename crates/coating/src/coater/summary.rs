@@ -5,15 +5,15 @@
 
 use super::{SetupSums, ShapeCounts};
 use crate::analysis;
-use crate::cap_band::{CapBand, PerRay};
-use crate::clearance::NozzleClearance;
-use crate::results::{
+use crate::analysis::results::{
     AverageTablet, AverageTabletSpread, SetupResult, ShapeSummary, TabletCoating, TimeSeries,
     Uncertainty, BLOCKS,
 };
+use crate::cap_band::{CapBand, PerRay};
 use crate::scene::Scene;
-use crate::setup::{Projection, SpraySetup};
-use crate::zone::ZoneGrid;
+use crate::spray::clearance::NozzleClearance;
+use crate::spray::setup::{Projection, SpraySetup};
+use crate::spray::zone::ZoneGrid;
 
 /// What a set-up's results need besides its own sums: the run's scene, its
 /// shapes' tablets and the frame interval.
@@ -328,9 +328,9 @@ mod tests {
     use pancoat_geometry::{Surface, TabletMesh};
 
     use super::*;
-    use crate::model::ShapeModel;
-    use crate::results::FrameRecord;
-    use crate::tablet_maps::TabletMaps;
+    use crate::analysis::results::FrameRecord;
+    use crate::coater::tablet_maps::TabletMaps;
+    use crate::scene::model::ShapeModel;
 
     /// A shape of two triangles: a cap of 2 mm^2 and a band of 1 mm^2
     /// (beta = 2).

@@ -8,9 +8,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use pancoat_coating::id_png::write_id_png;
-use pancoat_coating::replicas::ReplicaStats;
-use pancoat_coating::results::{AverageTabletSpread, ShapeSummary, Uncertainty};
+use pancoat_coating::analysis::replicas::ReplicaStats;
+use pancoat_coating::analysis::results::{AverageTabletSpread, ShapeSummary, Uncertainty};
+use pancoat_coating::image::id_png::write_id_png;
 use pancoat_coating::TabletMaps;
 use pancoat_coating::{
     Coater, CoatingOptions, CoatingResults, NozzleClearance, Scene, SetupResult, ShapeModel,

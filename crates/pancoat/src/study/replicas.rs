@@ -2,7 +2,7 @@
 //! N beds filled from the seeds `seed`, `seed + 1`, ..., each settled,
 //! rotated and coated alike in `DIR/replica-K/` (a whole run of its own,
 //! with its report), one after another; then their coatings taken together
-//! ([`pancoat_coating::replicas`]) into `DIR/coating.json`,
+//! ([`pancoat_coating::analysis::replicas`]) into `DIR/coating.json`,
 //! `DIR/results.json` and `DIR/report.html`.
 //!
 //! Checkpoints: `DIR/checkpoint.json` says the job is N replicas; each
@@ -13,7 +13,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use pancoat_coating::replicas::combine_results;
+use pancoat_coating::analysis::replicas::combine_results;
 
 use super::checkpoint::{stage_of, Checkpoint, Checkpointer, Job, PipelineStage};
 use super::coat::write_coating_files;

@@ -116,7 +116,7 @@ fn sweep_shape(
         spray_angles_deg: SWEEP_ANGLES_DEG.to_vec(),
         pixels_across: 400,
         rays_per_frame: 6,
-        blocks: pancoat_coating::results::BLOCKS,
+        blocks: pancoat_coating::analysis::results::BLOCKS,
         template: study.spray_setups()[0].clone(),
     };
     let mut sweeps = Vec::with_capacity(trajectories.len());

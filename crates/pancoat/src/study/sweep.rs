@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Context;
+use pancoat_coating::analysis::replicas::combine;
 use pancoat_coating::analysis::{block_ratio_stderr, unit_crossings, RatioPoint};
-use pancoat_coating::replicas::combine;
 use pancoat_coating::{SetupResult, SpraySetup};
 use pancoat_geometry::io::write_atomically;
 
@@ -34,7 +34,7 @@ pub struct SweepOptions {
 
 /// Sweeps of independent replicas (the same angles) taken together: at
 /// every angle the mean ratio with its combined standard error
-/// ([`pancoat_coating::replicas::combine`]), the other quantities their
+/// ([`pancoat_coating::analysis::replicas::combine`]), the other quantities their
 /// means; the crossings are those of the mean ratio, and each replica's
 /// own are kept.
 pub fn combine_sweeps(sweeps: &[SweepResult]) -> anyhow::Result<SweepResult> {

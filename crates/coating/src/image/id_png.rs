@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use crate::colour::{id_to_colour, BACKGROUND};
-use crate::raster::{IdBuffer, NO_ID};
-use crate::zone::ZoneGrid;
+use crate::image::colour::{id_to_colour, BACKGROUND};
+use crate::image::raster::{IdBuffer, NO_ID};
+use crate::spray::zone::ZoneGrid;
 use crate::CoatingError;
 
 /// Writes the ID image as a PNG with the study's colour code (Eqs. 14-16,

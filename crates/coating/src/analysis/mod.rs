@@ -1,5 +1,9 @@
 //! The coating analysis of the study (Sections 2 and 3.2): pure functions,
-//! each citing the equation it implements.
+//! each citing the equation it implements; beside them what a coating run
+//! reports ([`results`]) and replicas taken together ([`replicas`]).
+
+pub mod replicas;
+pub mod results;
 
 /// Area-weighted mean thickness over a set of areas, Eq. 8:
 /// mu = (1/S) sum_i mu_i S_i with S = sum_i S_i. `NaN` for zero area.

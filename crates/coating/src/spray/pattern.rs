@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-use crate::zone::ZoneGrid;
+use crate::spray::zone::ZoneGrid;
 use crate::CoatingError;
 
 /// A measured pattern: `rows` x `columns` relative fluxes, row by row.

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::setup::{Projection, SprayGeometry};
+use crate::spray::setup::{Projection, SprayGeometry};
 
 /// Points closer than this to the nozzle plane are not projected in the
 /// perspective view, m.

@@ -3,10 +3,12 @@
 //! elliptic cone (from the nozzle through random points of the zone placed
 //! on the bed), each traced to the first triangle it meets.
 //!
-//! Each shape's triangles sit in one [`crate::bvh::Bvh`] in the tablet frame;
+//! Each shape's triangles sit in one [`crate::scene::bvh::Bvh`] in the tablet frame;
 //! a ray is moved into a tablet's frame by the inverse pose. A per-frame grid
 //! over the zone lists the tablets whose bounding-sphere image covers each
 //! cell, so a ray only visits its cell's tablets.
+
+pub mod bed;
 
 use glam::DVec3;
 use pancoat_geometry::Pose;
@@ -14,9 +16,9 @@ use rayon::prelude::*;
 
 use crate::rng::SplitMix64;
 use crate::scene::Scene;
-use crate::view::View;
+use crate::spray::view::View;
 
-pub use crate::setup::RayKind;
+pub use crate::spray::setup::RayKind;
 
 /// The first thing a ray met.
 #[derive(Debug, Clone, Copy, PartialEq)]

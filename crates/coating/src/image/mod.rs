@@ -2,16 +2,21 @@
 //! buffer seen along the spray, with a depth test, and count the pixels of
 //! the elliptic zone that each triangle holds (the n_ij of Eq. 18).
 
+pub mod colour;
+pub mod id_png;
+pub mod occlusion;
+pub mod raster;
+
 use std::time::Instant;
 
 use glam::DVec3;
 use pancoat_geometry::Pose;
 
-use crate::occlusion::{PixelRect, TileMap};
-use crate::raster::{IdBuffer, RasterVertex, NO_ID};
+use crate::image::occlusion::{PixelRect, TileMap};
+use crate::image::raster::{IdBuffer, RasterVertex, NO_ID};
 use crate::scene::Scene;
-use crate::view::View;
-use crate::zone::ZoneGrid;
+use crate::spray::view::View;
+use crate::spray::zone::ZoneGrid;
 
 /// The pixels of one frame's zone that fell on tablets.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -56,7 +61,7 @@ impl RenderTiming {
 /// Renders the tablets of one frame into `buffer` (cleared first). Tablets
 /// whose bounding sphere cannot reach the image are culled, the rest are
 /// drawn nearest first and skipped when everything they could cover is
-/// already nearer ([`crate::occlusion`]); within a tablet, back faces are
+/// already nearer ([`crate::image::occlusion`]); within a tablet, back faces are
 /// skipped (the mesh is closed, so they are hidden).
 pub fn render_frame(
     buffer: &mut IdBuffer,

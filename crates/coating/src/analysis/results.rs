@@ -4,8 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::cap_band::CapBand;
-use crate::clearance::{FrameClearance, NozzleClearance};
-use crate::setup::SpraySetup;
+use crate::spray::clearance::{FrameClearance, NozzleClearance};
+use crate::spray::setup::SpraySetup;
 
 /// The headline quantities of one shape under one spray set-up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -116,7 +116,7 @@ frame_fields! {
     frame_tablets_in_zone: u32,
     /// Bed distance used for the cone in the frame, m (`None` when unknown).
     bed_distance_m: Option<f64>,
-    /// The nozzle's clearance in the frame ([`crate::clearance`]).
+    /// The nozzle's clearance in the frame ([`crate::spray::clearance`]).
     frame_clearance: FrameClearance,
     /// Zone pixels where the orthographic image clipped a tablet at the
     /// nozzle plane in the frame (0 for the perspective image).
@@ -324,7 +324,7 @@ pub struct SetupResult {
     pub pixel_area_m2: f64,
     /// Mean bed distance used for the cone over the frames where it was known, m.
     pub mean_bed_distance_m: Option<f64>,
-    /// Whether the bed reached the nozzle ([`crate::clearance`]); its keys
+    /// Whether the bed reached the nozzle ([`crate::spray::clearance`]); its keys
     /// sit beside the ratios in `coating.json`.
     #[serde(flatten)]
     pub nozzle_clearance: NozzleClearance,
@@ -339,7 +339,7 @@ pub struct SetupResult {
     /// Per tablet.
     pub tablets: Vec<TabletCoating>,
     /// When the set-up is the mean of independent replicas: each quantity
-    /// over the replicas ([`crate::replicas`]); absent for one run.
+    /// over the replicas ([`crate::analysis::replicas`]); absent for one run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub replicas: Option<ReplicaStats>,
 }

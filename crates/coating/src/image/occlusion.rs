@@ -5,7 +5,7 @@
 //! tile it may cover cannot win a single depth test, so it is skipped. The
 //! result is the same image as drawing everything.
 
-use crate::raster::IdBuffer;
+use crate::image::raster::IdBuffer;
 
 /// Pixels per tile side.
 pub const TILE: u32 = 16;

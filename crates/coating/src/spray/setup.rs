@@ -67,7 +67,7 @@ pub enum SprayPattern {
     Gaussian,
     /// A measured pattern: the relative flux on a grid over the zone's
     /// bounding box, read from `pattern_file` (see
-    /// [`crate::pattern::read_pattern_csv`]), cut at the ellipse and scaled
+    /// [`crate::spray::pattern::read_pattern_csv`]), cut at the ellipse and scaled
     /// as the Gaussian.
     Measured,
 }
@@ -158,10 +158,10 @@ pub struct SpraySetup {
     pub image_projection: Projection,
     /// Distance from the nozzle to the bed along the spray axis, mm, where the
     /// cone's ellipse is placed. Default none: found per frame as the first
-    /// tablet hit by the spray axis (see [`crate::bed`]).
+    /// tablet hit by the spray axis (see [`crate::rays::bed`]).
     pub bed_distance_mm: Option<f64>,
     /// Tablets whose bounding sphere comes this close to the nozzle, mm, are
-    /// counted as burying it (see [`crate::clearance`]). Default 0: only
+    /// counted as burying it (see [`crate::spray::clearance`]). Default 0: only
     /// tablets that contain the nozzle.
     pub nozzle_clearance_mm: f64,
     /// The gun's distance from the bed, mm: each frame the gun stands this
@@ -328,8 +328,8 @@ impl SpraySetup {
     }
 
     /// The weight of every pixel of `grid` under the set-up's pattern
-    /// (`None` for a uniform one); see [`ZoneGrid::gaussian_weights`] and
-    /// [`crate::pattern`].
+    /// (`None` for a uniform one); see [`crate::spray::zone::ZoneGrid::gaussian_weights`] and
+    /// [`crate::spray::pattern`].
     pub fn pattern_weights(
         &self,
         grid: &crate::ZoneGrid,
@@ -349,7 +349,7 @@ impl SpraySetup {
                             .into(),
                     ));
                 };
-                let pattern = crate::pattern::read_pattern_csv(path)?;
+                let pattern = crate::spray::pattern::read_pattern_csv(path)?;
                 Ok(Some(pattern.weights(grid)))
             }
         }
@@ -477,7 +477,7 @@ impl SpraySetup {
                 ))
             }
             (SprayPattern::Measured, Some(path)) => {
-                crate::pattern::read_pattern_csv(path)?;
+                crate::spray::pattern::read_pattern_csv(path)?;
             }
             _ => {}
         }

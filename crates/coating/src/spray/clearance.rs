@@ -15,7 +15,7 @@ use pancoat_geometry::Pose;
 use serde::{Deserialize, Serialize};
 
 use crate::scene::Scene;
-use crate::setup::SprayGeometry;
+use crate::spray::setup::SprayGeometry;
 
 /// The nozzle's clearance in one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

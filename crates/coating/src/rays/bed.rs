@@ -14,7 +14,7 @@ use pancoat_trajectory::PanRecord;
 
 use crate::rays::{first_hit_any, Ray};
 use crate::scene::Scene;
-use crate::setup::{distance_to_pan_wall, SprayGeometry};
+use crate::spray::setup::{distance_to_pan_wall, SprayGeometry};
 
 /// The bed distance of one frame along the spray axis, m: the first tablet
 /// hit, else the pan wall; `None` when neither is found.

@@ -1,9 +1,12 @@
 //! The tablets of a trajectory: which shape each one has, and the global
 //! triangle IDs of Eq. 13.
 
+pub mod bvh;
+pub mod model;
+
 use pancoat_geometry::Pose;
 
-use crate::model::ShapeModel;
+use crate::scene::model::ShapeModel;
 use crate::CoatingError;
 
 /// Shapes and the shape of each tablet, with the ID offsets of Eq. 13.

@@ -8,7 +8,7 @@
 //! nearest triangle (the depth test); a `u32` ID per pixel is the exact
 //! equivalent of the study's colour code (Eqs. 14-17).
 
-use crate::zone::SUBPIXEL;
+use crate::spray::zone::SUBPIXEL;
 
 /// The ID of a pixel that no triangle covers.
 pub const NO_ID: u32 = u32::MAX;
@@ -51,7 +51,7 @@ pub fn is_top_left(a: [i64; 2], b: [i64; 2]) -> bool {
 /// One vertex ready for rasterising: fixed-point position and nearness key.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RasterVertex {
-    /// Fixed-point pixel coordinates (see [`crate::zone::ZoneGrid::to_fixed`]).
+    /// Fixed-point pixel coordinates (see [`crate::spray::zone::ZoneGrid::to_fixed`]).
     pub fixed: [i64; 2],
     /// Nearness key (larger is nearer), interpolated linearly on screen.
     pub nearness: f64,

@@ -23,13 +23,13 @@
 //! standard error sd / sqrt(n), the within-replica one sqrt(sum s_i^2) / n,
 //! and every replica's value.
 
-use crate::cap_band::CapBand;
-use crate::clearance::{FrameClearance, NozzleClearance};
-use crate::results::{
+use crate::analysis::results::{
     AverageTablet, AverageTabletSpread, CoatingResults, FrameRecord, SetupResult, ShapeSummary,
     TimeSeries, Uncertainty,
 };
-pub use crate::results::{ReplicaStat, ReplicaStats};
+pub use crate::analysis::results::{ReplicaStat, ReplicaStats};
+use crate::cap_band::CapBand;
+use crate::spray::clearance::{FrameClearance, NozzleClearance};
 use crate::CoatingError;
 
 /// Combines the replicas' `values` and their own standard errors `stderrs`

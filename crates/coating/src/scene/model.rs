@@ -4,7 +4,7 @@
 use glam::DVec3;
 use pancoat_geometry::{Surface, TabletMesh};
 
-use crate::bvh::Bvh;
+use crate::scene::bvh::Bvh;
 use crate::CoatingError;
 
 /// One shape, ready for rasterising and ray casting.
