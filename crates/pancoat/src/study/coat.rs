@@ -8,13 +8,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use pancoat_coating::analysis::replicas::ReplicaStats;
-use pancoat_coating::analysis::results::{AverageTabletSpread, ShapeSummary, Uncertainty};
 use pancoat_coating::image::id_png::write_id_png;
 use pancoat_coating::TabletMaps;
 use pancoat_coating::{
-    Coater, CoatingOptions, CoatingResults, NozzleClearance, Scene, SetupResult, ShapeModel,
-    SpraySetup,
+    Coater, CoatingOptions, CoatingResults, Scene, SetupResult, ShapeModel, SpraySetup,
 };
 use pancoat_geometry::io::write_atomically;
 use pancoat_trajectory::{
@@ -237,65 +234,64 @@ pub struct CoatingFile<'a> {
     pub setups: Vec<CoatingFileSetup<'a>>,
 }
 
-/// One set-up of `coating.json`: a [`SetupResult`] whose series, average
-/// tablet and tablets are in CSV files, named here.
-#[derive(Debug, Clone, Serialize)]
+/// One set-up of `coating.json`: its [`SetupResult`] as `results.json` has
+/// it, less the series, the average tablet and the tablets, which are in
+/// CSV files named here (`series_csv`, `average_tablet_csv`,
+/// `tablets_csv`); with replicas, the thickness ratio's errors and each
+/// replica's ratio beside `thickness_ratio` (their mean).
+#[derive(Debug, Clone, Copy)]
 pub struct CoatingFileSetup<'a> {
-    /// The set-up as configured.
-    pub setup: &'a SpraySetup,
-    /// Its spray angle theta, degrees.
-    pub spray_angle_deg: f64,
-    /// The main shape's summary, its keys beside these.
-    #[serde(flatten)]
-    pub main: &'a ShapeSummary,
-    /// Every shape's summary.
-    pub per_shape: &'a [ShapeSummary],
-    /// Volume deposited on all tablets, m^3.
-    pub deposited_volume_m3: f64,
-    /// Volume sprayed, m^3.
-    pub sprayed_volume_m3: f64,
-    /// Volume that hit no tablet, m^3.
-    pub missed_volume_m3: f64,
-    /// Pixels in the zone, n_p (Eq. 1).
-    pub pixels_in_zone: u64,
-    /// Area per pixel A_p, m^2 (Eq. 1).
-    pub pixel_area_m2: f64,
-    /// Mean bed distance used for the cone, m.
-    pub mean_bed_distance_m: Option<f64>,
-    /// Whether the bed reached the nozzle, its keys beside these.
-    #[serde(flatten)]
-    pub nozzle_clearance: &'a NozzleClearance,
-    /// Standard errors of the main shape's ratios.
-    pub uncertainty: &'a Uncertainty,
-    /// Eq. 9 taken apart.
-    pub average_tablet_spread: &'a AverageTabletSpread,
-    /// With replicas: the thickness ratio's errors and each replica's, its
-    /// keys beside these (absent for one run).
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub thickness_ratio_over_replicas: Option<RatioOverReplicas<'a>>,
-    /// With replicas: every quantity over them (absent for one run).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub replicas: Option<&'a ReplicaStats>,
-    /// The time series file.
-    pub series_csv: String,
-    /// The average tablet file.
-    pub average_tablet_csv: String,
-    /// The per-tablet file.
-    pub tablets_csv: String,
+    /// The set-up's results.
+    pub result: &'a SetupResult,
+    /// Its number, which names its CSV files ([`setup_stem`]).
+    pub index: usize,
 }
 
-/// The thickness ratio of a set-up over its replicas, as keys of
-/// `coating.json` beside `thickness_ratio` (their mean).
-#[derive(Debug, Clone, Serialize)]
-pub struct RatioOverReplicas<'a> {
-    /// The combined standard error of the mean ratio.
-    pub thickness_ratio_stderr: f64,
-    /// The replicas' standard deviation over sqrt(n).
-    pub thickness_ratio_between_replica_stderr: f64,
-    /// The error of the mean from the replicas' batch means alone.
-    pub thickness_ratio_within_replica_stderr: f64,
-    /// Each replica's ratio, in seed order.
-    pub thickness_ratio_replicas: &'a [f64],
+/// The keys of a [`SetupResult`] that `coating.json` leaves to CSV files.
+const KEYS_IN_CSV_FILES: [&str; 3] = ["series", "average_tablet", "tablets"];
+
+impl Serialize for CoatingFileSetup<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::Error as _;
+        use serde_json::{json, Value};
+        let mut value = serde_json::to_value(self.result).map_err(S::Error::custom)?;
+        let Value::Object(keys) = &mut value else {
+            return Err(S::Error::custom("a set-up's results are not a JSON object"));
+        };
+        for key in KEYS_IN_CSV_FILES {
+            keys.remove(key);
+        }
+        if let Some(replicas) = &self.result.replicas {
+            let ratio = &replicas.thickness_ratio;
+            keys.insert("thickness_ratio_stderr".into(), json!(ratio.stderr));
+            keys.insert(
+                "thickness_ratio_between_replica_stderr".into(),
+                json!(ratio.between_replica_stderr),
+            );
+            keys.insert(
+                "thickness_ratio_within_replica_stderr".into(),
+                json!(ratio.within_replica_stderr),
+            );
+            keys.insert("thickness_ratio_replicas".into(), json!(ratio.replicas));
+        }
+        for (key, file) in self.csv_files() {
+            keys.insert(key.into(), json!(file));
+        }
+        value.serialize(serializer)
+    }
+}
+
+impl CoatingFileSetup<'_> {
+    /// Its CSV files, the series, the average tablet and the tablets: the
+    /// key that names each in `coating.json`, and the file's name.
+    pub fn csv_files(&self) -> [(&'static str, String); 3] {
+        let stem = setup_stem(self.index, self.result.spray_angle_deg);
+        [
+            ("series_csv", format!("{stem}_series.csv")),
+            ("average_tablet_csv", format!("{stem}_average_tablet.csv")),
+            ("tablets_csv", format!("{stem}_tablets.csv")),
+        ]
+    }
 }
 
 impl<'a> CoatingFile<'a> {
@@ -305,7 +301,7 @@ impl<'a> CoatingFile<'a> {
             .setups
             .iter()
             .enumerate()
-            .map(|(index, result)| CoatingFileSetup::of(index, result))
+            .map(|(index, result)| CoatingFileSetup { result, index })
             .collect();
         CoatingFile {
             trajectory,
@@ -313,38 +309,6 @@ impl<'a> CoatingFile<'a> {
             frame_interval_s: results.frame_interval_s,
             tablets: results.tablets,
             setups,
-        }
-    }
-}
-
-impl<'a> CoatingFileSetup<'a> {
-    /// The entry of set-up number `index`, its CSV files named after it.
-    pub fn of(index: usize, result: &'a SetupResult) -> Self {
-        let stem = setup_stem(index, result.spray_angle_deg);
-        CoatingFileSetup {
-            setup: &result.setup,
-            spray_angle_deg: result.spray_angle_deg,
-            main: &result.main,
-            per_shape: &result.per_shape,
-            deposited_volume_m3: result.deposited_volume_m3,
-            sprayed_volume_m3: result.sprayed_volume_m3,
-            missed_volume_m3: result.missed_volume_m3,
-            pixels_in_zone: result.pixels_in_zone,
-            pixel_area_m2: result.pixel_area_m2,
-            mean_bed_distance_m: result.mean_bed_distance_m,
-            nozzle_clearance: &result.nozzle_clearance,
-            uncertainty: &result.uncertainty,
-            average_tablet_spread: &result.average_tablet_spread,
-            thickness_ratio_over_replicas: result.replicas.as_ref().map(|r| RatioOverReplicas {
-                thickness_ratio_stderr: r.thickness_ratio.stderr,
-                thickness_ratio_between_replica_stderr: r.thickness_ratio.between_replica_stderr,
-                thickness_ratio_within_replica_stderr: r.thickness_ratio.within_replica_stderr,
-                thickness_ratio_replicas: &r.thickness_ratio.replicas,
-            }),
-            replicas: result.replicas.as_ref(),
-            series_csv: format!("{stem}_series.csv"),
-            average_tablet_csv: format!("{stem}_average_tablet.csv"),
-            tablets_csv: format!("{stem}_tablets.csv"),
         }
     }
 }
@@ -358,13 +322,14 @@ pub fn write_coating_files(
     progress: &mut dyn Progress,
 ) -> anyhow::Result<()> {
     let document = CoatingFile::of(trajectory, results);
-    for (entry, result) in document.setups.iter().zip(&results.setups) {
-        let files = [
-            (&entry.series_csv, result.series.to_csv()),
-            (&entry.average_tablet_csv, average_tablet_csv(result)),
-            (&entry.tablets_csv, tablets_csv(result)),
+    for entry in &document.setups {
+        let result = entry.result;
+        let texts = [
+            result.series.to_csv(),
+            average_tablet_csv(result),
+            tablets_csv(result),
         ];
-        for (name, text) in files {
+        for ((_, name), text) in entry.csv_files().into_iter().zip(texts) {
             write_atomically(&out.join(name), text.as_bytes())?;
         }
     }
