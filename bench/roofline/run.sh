@@ -31,7 +31,7 @@ RAYON_NUM_THREADS=1 perf record -q -e cpu-clock -F 4000 -o "$work/perf.data" \
 python3 "$here/passes.py" "$work/perf.data" "$bench"
 RAYON_NUM_THREADS=1 valgrind -q --tool=callgrind --cache-sim=yes --branch-sim=yes \
   --callgrind-out-file="$work/callgrind.out" \
-  --toggle-collect='pancoat_dem::step::<impl pancoat_dem::simulation::Simulation>::run_steps' \
+  --toggle-collect='pancoat_dem::run::simulation::Simulation::run_steps' \
   "$bench" "${case_flags[@]}" --steps "$steps" > "$work/counted.txt" 2> "$work/counted.log"
 # bench_pan names the bed's sphere count on its standard error ("..., 7000 spheres, ...").
 spheres="$(grep -o '[0-9]* spheres' "$work/counted.log" | head -1 | cut -d' ' -f1)"
