@@ -11,7 +11,7 @@ use pancoat_coating::image::raster::IdBuffer;
 use pancoat_coating::image::{count_zone_pixels, render_frame};
 use pancoat_coating::rays::{random_zone_points, trace_zone_rays};
 use pancoat_coating::rng::SplitMix64;
-use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup, View, ZoneGrid};
+use pancoat_coating::{Coater, CoatingOptions, Scene, ShapeModel, SpraySetup, View};
 use pancoat_geometry::{builtin_tablet, Pose};
 use pancoat_trajectory::PanRecord;
 
@@ -80,12 +80,7 @@ fn main() {
     for theta in [30.0, 60.0] {
         let setup = SpraySetup::at_angle(theta);
         let geometry = setup.geometry();
-        let grid = ZoneGrid::new(
-            geometry.semi_major_m,
-            geometry.semi_minor_m,
-            setup.pixels_across,
-            setup.pixels_down(),
-        );
+        let grid = setup.zone_grid();
         let mut buffer = IdBuffer::new(grid.width, grid.height);
         let mut scratch = Vec::new();
         let view = View::Orthographic(geometry);

@@ -196,7 +196,7 @@ fn id_png_round_trips_through_the_colour_code() {
 #[test]
 fn occlusion_culling_leaves_the_image_unchanged() {
     use pancoat_coating::image::{render_frame, render_frame_without_occlusion};
-    use pancoat_coating::{Projection, View, ZoneGrid};
+    use pancoat_coating::{Projection, View};
     let scene =
         pancoat_coating::Scene::new(vec![model("biconvex")], vec![0; 6 * 6 * 5]).expect("scene");
     let mut rng = SplitMix64::new(12);
@@ -210,12 +210,7 @@ fn occlusion_culling_leaves_the_image_unchanged() {
             ..SpraySetup::at_angle(theta)
         };
         let g = setup.geometry();
-        let grid = ZoneGrid::new(
-            g.semi_major_m,
-            g.semi_minor_m,
-            setup.pixels_across,
-            setup.pixels_down(),
-        );
+        let grid = setup.zone_grid();
         let view = match projection {
             Projection::Orthographic => View::Orthographic(g),
             Projection::Perspective => View::Perspective(g, 0.02),

@@ -184,13 +184,7 @@ struct SetupState {
 
 impl SetupState {
     fn new(setup: SpraySetup, scene: &Scene, maps: TabletMaps) -> Result<Self, CoatingError> {
-        let geometry = setup.geometry();
-        let grid = ZoneGrid::new(
-            geometry.semi_major_m,
-            geometry.semi_minor_m,
-            setup.pixels_across,
-            setup.pixels_down(),
-        );
+        let grid = setup.zone_grid();
         let pattern = setup.pattern_weights(&grid)?;
         let guns = setup.gun_geometries().into_iter().map(Gun::at).collect();
         Ok(SetupState {

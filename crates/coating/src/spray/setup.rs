@@ -5,6 +5,7 @@ use glam::DVec3;
 use pancoat_trajectory::PanRecord;
 use serde::{Deserialize, Serialize};
 
+use crate::spray::zone::ZoneGrid;
 use crate::CoatingError;
 
 /// The study's two spray angles, degrees below the horizontal (Table 2, Section
@@ -328,7 +329,7 @@ impl SpraySetup {
     }
 
     /// The weight of every pixel of `grid` under the set-up's pattern
-    /// (`None` for a uniform one); see [`crate::spray::zone::ZoneGrid::gaussian_weights`] and
+    /// (`None` for a uniform one); see [`ZoneGrid::gaussian_weights`] and
     /// [`crate::spray::pattern`].
     pub fn pattern_weights(
         &self,
@@ -371,6 +372,18 @@ impl SpraySetup {
     pub fn pixels_down(&self) -> u32 {
         let ratio = self.zone_minor_mm / self.zone_major_mm;
         ((self.pixels_across as f64 * ratio).round() as u32).max(1)
+    }
+
+    /// The pixel grid of the zone (Eq. 1's n_p pixels of area A_p):
+    /// `pixels_across` by [`SpraySetup::pixels_down`] over the ellipse's axes.
+    pub fn zone_grid(&self) -> ZoneGrid {
+        let geometry = self.geometry();
+        ZoneGrid::new(
+            geometry.semi_major_m,
+            geometry.semi_minor_m,
+            self.pixels_across,
+            self.pixels_down(),
+        )
     }
 
     /// Checks every key, and with a pan that the nozzle is inside it and the
