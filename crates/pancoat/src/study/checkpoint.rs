@@ -147,19 +147,17 @@ impl Checkpoint {
                 dir.display()
             )
         })?;
-        let version: VersionOnly = serde_json::from_slice(&text)
+        let header: Header = serde_json::from_slice(&text)
             .with_context(|| format!("{} is not a pancoat checkpoint", path.display()))?;
         let ours = env!("CARGO_PKG_VERSION");
-        if version.pancoat_version != ours {
+        if header.pancoat_version != ours {
             bail!(
                 "{} was written by pancoat {}, this is pancoat {ours}: continue it with that version, or start the run again with --force",
                 path.display(),
-                version.pancoat_version
+                header.pancoat_version
             );
         }
-        let format: EngineFormatOnly = serde_json::from_slice(&text)
-            .with_context(|| format!("{} is not a whole pancoat checkpoint", path.display()))?;
-        if let Some(format) = format.dem {
+        if let Some(format) = header.dem {
             if format.engine_format != ENGINE_STATE_FORMAT {
                 bail!(
                     "{} holds the engine's state in layout {}, written by an earlier build of pancoat {ours}; this build reads layout {ENGINE_STATE_FORMAT}: continue it with that build, or start the run again with --force",
@@ -207,15 +205,12 @@ struct CheckpointRef<'a> {
     dem: Option<DemStateRef<'a>>,
 }
 
-/// The version field of a checkpoint, read before the rest.
+/// What a checkpoint is checked by before the rest is read: the version
+/// that wrote it and the layout of its engine state (the state itself is
+/// skipped).
 #[derive(Deserialize)]
-struct VersionOnly {
+struct Header {
     pancoat_version: String,
-}
-
-/// The engine state's layout of a checkpoint, read without the state.
-#[derive(Deserialize)]
-struct EngineFormatOnly {
     dem: Option<EngineFormat>,
 }
 
