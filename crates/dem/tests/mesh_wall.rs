@@ -5,11 +5,13 @@
 
 mod common;
 
+use std::f64::consts::FRAC_1_SQRT_2;
+
 use glam::DVec3;
 use pancoat_dem::law::contact::effective_radius;
 use pancoat_dem::law::material::mix;
-use pancoat_dem::walls::mesh_contact::sphere_mesh_contacts;
-use pancoat_dem::walls::mesh_wall::MeshWall;
+use pancoat_dem::walls::mesh_contact::{closest_point, sphere_mesh_contacts};
+use pancoat_dem::walls::mesh_wall::{MeshWall, NearbyTriangles};
 use pancoat_dem::{
     DemConfig, DemError, MaterialsConfig, PanConfig, Preset, ShapeTemplate, Simulation,
     SimulationSetup, WallModel,
@@ -63,6 +65,140 @@ fn the_grid_lists_every_triangle_a_sphere_touches() {
         touching += usize::from(!all.is_empty());
     }
     assert!(touching > 300, "only {touching} spheres touched a wall");
+}
+
+/// Spheres that wander near the walls of the baffled pan (steps of up to
+/// 6 % of the radius, drifting outwards), their contacts found from the
+/// triangles each keeps near it, listed again only when it has moved far
+/// enough: the same contacts, to the last bit, as from every triangle, at
+/// every step; spheres of several sizes up to the wall's largest share one
+/// list each as they would in a bed renumbered between steps.
+#[test]
+fn triangles_kept_near_a_moving_sphere_give_the_contacts_of_all_triangles() {
+    let mesh = baffled_mesh();
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M).expect("a closed pan makes a wall");
+    let triangles = wall.triangles().to_vec();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut found, mut kept) = (Vec::new(), Vec::new());
+    let (mut touching, mut steps) = (0, 0);
+    for walker in 0..200 {
+        let mut nearby = NearbyTriangles::default();
+        let mut centre = random_point_near_the_wall(&mut rng);
+        for step in 0..300 {
+            // A sphere of another size takes the list over now and then.
+            let radius_m = if (walker + step / 50) % 3 == 0 {
+                0.6 * SPHERE_RADIUS_M
+            } else {
+                SPHERE_RADIUS_M
+            };
+            let outward = DVec3::new(centre.x, centre.y, 0.0).normalize_or_zero();
+            let wander = DVec3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            );
+            centre += 0.06 * SPHERE_RADIUS_M * (wander + 0.3 * outward).normalize_or_zero();
+            let all = sphere_mesh_contacts(centre, radius_m, &triangles, 0..triangles.len());
+            wall.contacts_near_into(centre, radius_m, &mut nearby, &mut found, &mut kept);
+            assert_eq!(all, kept, "walker {walker} step {step} at {centre}");
+            touching += usize::from(!all.is_empty());
+            steps += 1;
+        }
+    }
+    assert!(
+        touching > steps / 10,
+        "only {touching} of {steps} positions touched a wall"
+    );
+}
+
+/// The wall candidates' test, `MeshWall::may_come_within`, against the
+/// distance to the nearest of all triangles: never "no" for a point that
+/// close, at distances within and beyond the grid's reach; and "no" for
+/// most points well inside the pan (a test that always said "yes" would
+/// list every sphere).
+#[test]
+fn the_mesh_is_never_closer_than_the_candidates_test_allows() {
+    let mesh = baffled_mesh();
+    let wall = MeshWall::new(mesh.clone(), SPHERE_RADIUS_M).expect("a closed pan makes a wall");
+    let triangles = wall.triangles();
+    let nearest_m = |p: DVec3| {
+        triangles
+            .iter()
+            .map(|t| (closest_point(t, p).0 - p).length())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut far, mut excluded) = (0, 0);
+    for _ in 0..3000 {
+        let angle = rng.gen_range(0.0..std::f64::consts::TAU);
+        let rho = rng.gen_range(0.0..0.040);
+        let z = rng.gen_range(-0.090..0.090);
+        let p = DVec3::new(rho * angle.cos(), rho * angle.sin(), z);
+        let nearest = nearest_m(p);
+        for distance_m in [0.5, 1.0, 1.2, 1.5, 3.0, 6.0].map(|f| f * SPHERE_RADIUS_M) {
+            let may = wall.may_come_within(p, distance_m);
+            assert!(
+                may || nearest >= distance_m,
+                "at {p}: a triangle {nearest:e} m away, but none within {distance_m:e} m"
+            );
+            if nearest > 2.0 * distance_m + 4.0 * wall.reach_m() {
+                far += 1;
+                excluded += usize::from(!may);
+            }
+        }
+    }
+    assert!(far > 1000, "only {far} far cases");
+    assert!(
+        excluded * 10 > far * 9,
+        "only {excluded} of {far} far points excluded"
+    );
+}
+
+/// A sphere at rest in the air, away from the walls, with no gravity: the
+/// bed alone never asks for a new list, but the pan's turn does, so the
+/// next baffle to come round meets the sphere and carries it along instead
+/// of passing through it.
+#[test]
+fn a_turning_baffle_meets_a_sphere_at_rest() {
+    let shape = ShapeTemplate::sphere(SPHERE_RADIUS_M, 1300.0).expect("sphere");
+    let mut setup = SimulationSetup::single_shape(
+        shape,
+        0,
+        baffled_pan(),
+        MaterialsConfig::default(),
+        DemConfig::default(),
+        1,
+    );
+    setup.gravity_m_s2 = DVec3::ZERO;
+    let mut sim = Simulation::new(&setup).expect("valid");
+    // 31 mm from the axis, inside the baffles' 8 mm (the wall at 35.8 mm),
+    // half way between two baffles (at 0 and -90 degrees, 20 degrees
+    // tilted): more than the skin from every wall.
+    let start = 0.031 * DVec3::new(FRAC_1_SQRT_2, -FRAC_1_SQRT_2, 0.0);
+    assert!(sim
+        .bed
+        .pan
+        .contains(start, SPHERE_RADIUS_M, 2.0 * SPHERE_RADIUS_M));
+    common::add(&mut sim, start, DVec3::ZERO, DVec3::ZERO);
+    sim.refresh();
+    sim.start_rotation();
+    let omega = sim.bed.pan.omega_rad_s;
+    // A quarter turn brings the next of the 4 baffles round.
+    let quarter_turn_steps = (0.5 * std::f64::consts::PI / omega / sim.model.dt_s).ceil() as u64;
+    let mut fastest = 0.0f64;
+    for _ in 0..quarter_turn_steps / 100 {
+        sim.run_steps(100);
+        fastest = fastest.max(sim.bed.tablets.velocity[0].length());
+    }
+    let baffle_speed = omega * 0.031;
+    assert!(
+        fastest > 0.5 * baffle_speed,
+        "the sphere reached {fastest:e} m/s, the baffle moves at {baffle_speed:e} m/s"
+    );
+    assert!(
+        sim.all_inside(0.0),
+        "the sphere went into a baffle or the wall"
+    );
 }
 
 #[test]

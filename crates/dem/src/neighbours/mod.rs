@@ -65,7 +65,29 @@ pub struct NeighbourList {
     /// tablet's spheres are contiguous, so its candidates are too).
     #[serde(default)]
     pub tablet_wall_start: Vec<u32>,
+    /// With a mesh wall, how far the pan may turn before the wall
+    /// candidates must be listed again (none: every sphere is listed, as a
+    /// list written before this was kept).
+    #[serde(default)]
+    pub wall_turn: Option<WallTurn>,
 }
+
+/// How far a mesh wall may turn from where the wall candidates were
+/// listed: a sphere's centre in the pan's frame then moves less than the
+/// skin between two builds (half from its own motion, which the skin test
+/// bounds, and under half from the turn).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallTurn {
+    /// The pan's angle at the build, rad.
+    pub reference_angle_rad: f64,
+    /// The turn after which the list is rebuilt, rad.
+    pub limit_rad: f64,
+}
+
+/// The fraction of the skin that the pan's turn may move a sphere's
+/// centre in the pan's frame between two builds (the rest of half the
+/// skin absorbs rounding).
+const WALL_TURN_SKIN_FRACTION: f64 = 0.45;
 
 /// A uniform grid of cells over a box.
 #[derive(Debug, Clone, Copy)]
@@ -264,22 +286,52 @@ impl NeighbourList {
         self.list_wall_spheres(spheres, tablet_count, pan);
     }
 
-    /// The spheres closer than the skin to a wall (with a mesh wall, which
-    /// moves past spheres at rest, every sphere: the kernel looks each up in
-    /// the mesh's grid at every step), and their CSR by tablet.
+    /// The spheres closer than the skin to a wall, and their CSR by tablet.
+    /// A mesh wall moves past spheres at rest: a sphere is listed when the
+    /// mesh [`crate::walls::mesh_wall::MeshWall::may_come_within`] its
+    /// radius plus the skin of its centre in the pan's frame, and the list
+    /// holds until the pan has turned by [`WallTurn::limit_rad`] (as
+    /// LIGGGHTS' `MultiNodeMesh::decideRebuild`, `src/multi_node_mesh_I.h`,
+    /// asks for a new list when a moving mesh's node has moved half the
+    /// skin, and `src/fix_neighlist_mesh.cpp` lists the particles within the
+    /// whole skin of a moving mesh).
     fn list_wall_spheres(&mut self, spheres: &Spheres, tablet_count: usize, pan: &Pan) {
         self.wall_spheres.clear();
         let mut start = vec![0u32; tablet_count + 1];
-        let every_sphere = pan.mesh.is_some();
+        let mesh = pan.mesh_wall();
+        let turn = pan.turn();
         for s in 0..spheres.len() {
-            if every_sphere || pan.wall_gap_m(spheres.position[s], spheres.radius[s]) < self.skin_m
-            {
+            let (centre, radius) = (spheres.position[s], spheres.radius[s]);
+            let near = match mesh {
+                Some(wall) => wall.may_come_within(turn.to_pan_frame(centre), radius + self.skin_m),
+                None => pan.wall_gap_m(centre, radius) < self.skin_m,
+            };
+            if near {
                 self.wall_spheres.push(s as u32);
                 start[spheres.owner[s] as usize + 1] += 1;
             }
         }
         running_sum(&mut start);
         self.tablet_wall_start = start;
+        self.wall_turn = mesh.map(|_| {
+            let farthest_m = spheres
+                .position
+                .iter()
+                .map(|p| p.truncate().length())
+                .fold(0.0, f64::max);
+            WallTurn {
+                reference_angle_rad: pan.angle_rad,
+                limit_rad: WALL_TURN_SKIN_FRACTION * self.skin_m
+                    / farthest_m.max(f64::MIN_POSITIVE),
+            }
+        });
+    }
+
+    /// Whether a mesh pan at `angle_rad` has turned too far for the wall
+    /// candidates of the last build (see [`WallTurn`]).
+    pub fn pan_turned_too_far(&self, angle_rad: f64) -> bool {
+        self.wall_turn
+            .is_some_and(|turn| (angle_rad - turn.reference_angle_rad).abs() >= turn.limit_rad)
     }
 
     /// The tablet pairs of the (sorted) sphere pairs and where each starts.

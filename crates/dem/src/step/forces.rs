@@ -13,6 +13,7 @@ use crate::law::contact::{
 use crate::neighbours::ContactHistory;
 use crate::state::{Spheres, Tablets};
 use crate::walls::mesh_contact::{carry_history_into, mesh_contact_kinematics, MeshContact};
+use crate::walls::mesh_wall::NearbyTriangles;
 use crate::walls::pan::{wall_overlap, Pan, Wall};
 
 /// Force and torques of one sphere pair.
@@ -182,14 +183,15 @@ pub struct MeshWallStep<'a> {
 }
 
 /// The mesh wall's force on sphere `s`, updating its history: the contacts
-/// are found in the pan's frame (the centre turned back by the pan's angle)
+/// are found in the pan's frame (the centre turned back by the pan's angle;
+/// among the sphere's `nearby` triangles, listed again when it has moved)
 /// and turned into the world frame, each takes over the shear of the last
 /// step's contact with the nearest normal, and each gets the contact law of
 /// the exact walls (the wall infinitely heavy and large, its material moving
 /// at `omega z x x`).
 pub fn mesh_wall_contact(
     s: usize,
-    history: &mut MeshHistory,
+    (history, nearby): (&mut MeshHistory, &mut NearbyTriangles),
     bodies: (&Spheres, &Tablets),
     wall: &MeshWallStep,
     scratch: &mut MeshScratch,
@@ -199,7 +201,7 @@ pub fn mesh_wall_contact(
     let centre = spheres.position[s];
     let radius = spheres.radius[s];
     let local = turn.to_pan_frame(centre);
-    mesh.contacts_into(local, radius, &mut scratch.found, &mut scratch.kept);
+    mesh.contacts_near_into(local, radius, nearby, &mut scratch.found, &mut scratch.kept);
     let contacts = &mut scratch.kept;
     if contacts.is_empty() {
         if history.count > 0 {

@@ -38,7 +38,7 @@ use crate::state::{Spheres, Tablets};
 use crate::step::bed::{BedState, Model};
 use crate::step::forces::{
     mesh_wall_contact, pair_touches, touching_pair_contact, wall_contact, MeshScratch,
-    MeshWallStep, PairOutput, WallHistory, WallOutput,
+    MeshWallStep, PairOutput, WallOutput,
 };
 use crate::step::scratch::{StepScratch, PAIRS_PER_CHUNK};
 
@@ -105,11 +105,10 @@ impl Stepper<'_> {
                 }
                 let moved = self.tablet_pass(loads);
                 self.bed.pan.angle_rad += self.bed.pan.omega_rad_s * self.model.dt_s;
+                let list = &self.bed.neighbours;
                 if moved
-                    || !self
-                        .bed
-                        .neighbours
-                        .is_current(&self.bed.spheres, self.bed.tablets.len())
+                    || !list.is_current(&self.bed.spheres, self.bed.tablets.len())
+                    || list.pan_turned_too_far(self.bed.pan.angle_rad)
                 {
                     self.rebuild_neighbours();
                 }
@@ -135,14 +134,9 @@ impl Stepper<'_> {
         );
         self.scratch
             .reset_pairs(&self.bed.neighbours, &self.bed.spheres);
-        let mut candidates = self.bed.neighbours.wall_spheres.iter().peekable();
-        for (s, history) in self.bed.wall_history.iter_mut().enumerate() {
-            if candidates.peek().is_some_and(|&&c| c as usize == s) {
-                candidates.next();
-            } else if *history != WallHistory::default() {
-                *history = WallHistory::default();
-            }
-        }
+        let candidates = &self.bed.neighbours.wall_spheres;
+        forget_unlisted(&mut self.bed.wall_history, candidates);
+        forget_unlisted(&mut self.bed.mesh_history, candidates);
     }
 
     /// The tablet pass (module doc, 1.); returns whether the pair list must
@@ -266,6 +260,7 @@ impl Stepper<'_> {
             tablet_pair_of,
             chunk_start,
             walls: wall_records,
+            nearby,
         } = &mut self.scratch;
         let (wall_history, mesh_history) = (&mut self.bed.wall_history, &mut self.bed.mesh_history);
         let bodies = Bodies { spheres, tablets };
@@ -288,9 +283,11 @@ impl Stepper<'_> {
             || {
                 let law = &laws.tablet_pan;
                 if let Some(mesh) = pan.mesh_wall() {
+                    nearby.prepare(mesh, mesh_history.len());
                     let walls = WallCandidates {
                         spheres: wall_spheres,
                         history: mesh_history,
+                        kept: &mut nearby.lists,
                         records: wall_records,
                     };
                     let wall = MeshWallStep {
@@ -305,12 +302,14 @@ impl Stepper<'_> {
                         mesh_wall_contact(s, history, bodies, &wall, scratch)
                     });
                 } else {
+                    let mut nothing_kept = vec![(); wall_history.len()];
                     let walls = WallCandidates {
                         spheres: wall_spheres,
                         history: wall_history,
+                        kept: &mut nothing_kept,
                         records: wall_records,
                     };
-                    wall_forces(walls, |s, history, _: &mut ()| {
+                    wall_forces(walls, |s, (history, ()), _: &mut ()| {
                         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
                         wall_contact(s, history, spheres, tablets, pan, law, dt_s)
                     });
@@ -731,43 +730,64 @@ fn add_to_record(records: &mut [PairOutput], tablet_pair: u32, first: usize, out
     record.torque[1] += out.torque[1];
 }
 
+/// Clears the wall histories of the spheres that are not wall
+/// `candidates` (ascending): they touch no wall until the next build.
+fn forget_unlisted<H: Default + PartialEq>(histories: &mut [H], candidates: &[u32]) {
+    let mut candidates = candidates.iter().peekable();
+    for (s, history) in histories.iter_mut().enumerate() {
+        if candidates.peek().is_some_and(|&&c| c as usize == s) {
+            candidates.next();
+        } else if *history != H::default() {
+            *history = H::default();
+        }
+    }
+}
+
 /// The wall candidates and where the wall kernel writes.
-struct WallCandidates<'a, H> {
+struct WallCandidates<'a, H, C> {
     /// Candidate spheres, ascending.
     spheres: &'a [u32],
     /// Wall histories of all spheres.
     history: &'a mut [H],
+    /// What the kernel keeps of each sphere between steps besides its
+    /// history (as many as the histories).
+    kept: &'a mut [C],
     /// One record per candidate.
     records: &'a mut Vec<WallOutput>,
 }
 
 /// The walls' force and torque on every candidate sphere by `kernel`
-/// (sphere, its history, scratch of the work item), updating its
-/// histories; the work is split by runs of spheres.
-fn wall_forces<H: Send, S: Default>(
-    walls: WallCandidates<H>,
-    kernel: impl Fn(usize, &mut H, &mut S) -> WallOutput + Sync,
+/// (sphere, its history and what else it keeps, scratch of the work item),
+/// updating its histories; the work is split by runs of spheres.
+fn wall_forces<H: Send, C: Send, S: Default>(
+    walls: WallCandidates<H, C>,
+    kernel: impl Fn(usize, (&mut H, &mut C), &mut S) -> WallOutput + Sync,
 ) {
     walls
         .records
         .resize(walls.spheres.len(), WallOutput::default());
     let mut work = Vec::with_capacity(walls.history.len().div_ceil(SPHERES_PER_CHUNK));
     let (mut candidates, mut records) = (walls.spheres, walls.records.as_mut_slice());
-    for (c, history) in walls.history.chunks_mut(SPHERES_PER_CHUNK).enumerate() {
+    let runs = walls
+        .history
+        .chunks_mut(SPHERES_PER_CHUNK)
+        .zip(walls.kept.chunks_mut(SPHERES_PER_CHUNK));
+    for (c, (history, kept)) in runs.enumerate() {
         let first = c * SPHERES_PER_CHUNK;
         let end = first + history.len();
         let count = candidates.partition_point(|&s| (s as usize) < end);
         let (mine, rest) = candidates.split_at(count);
         let (mine_out, rest_out) = std::mem::take(&mut records).split_at_mut(count);
-        work.push((first, history, mine, mine_out));
+        work.push((first, history, kept, mine, mine_out));
         (candidates, records) = (rest, rest_out);
     }
     work.into_par_iter()
-        .for_each(|(first, history, candidates, records)| {
+        .for_each(|(first, history, kept, candidates, records)| {
             let mut scratch = S::default();
             for (&s, record) in candidates.iter().zip(records) {
                 let s = s as usize;
-                *record = kernel(s, &mut history[s - first], &mut scratch);
+                let mine = (&mut history[s - first], &mut kept[s - first]);
+                *record = kernel(s, mine, &mut scratch);
             }
         });
 }

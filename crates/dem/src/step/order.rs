@@ -94,6 +94,7 @@ impl Stepper<'_> {
         if !self.bed.mesh_history.is_empty() {
             self.bed.mesh_history = permuted(&self.bed.mesh_history, &spheres);
         }
+        self.scratch.nearby.reorder(&spheres);
         spheres
     }
 

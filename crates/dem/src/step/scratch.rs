@@ -3,9 +3,11 @@
 
 use glam::DVec3;
 
+use crate::neighbours::order::permuted;
 use crate::neighbours::NeighbourList;
 use crate::state::Spheres;
 use crate::step::forces::{pair_reach_sq, PairOutput, WallOutput};
+use crate::walls::mesh_wall::{MeshWall, NearbyTriangles};
 
 /// Pairs per work item of the pair kernel.
 pub(crate) const PAIRS_PER_CHUNK: usize = 256;
@@ -28,6 +30,43 @@ pub(crate) struct StepScratch {
     pub(crate) chunk_start: Vec<u32>,
     /// The walls' force and torque on each wall candidate sphere.
     pub(crate) walls: Vec<WallOutput>,
+    /// Each sphere's triangles near it in a mesh wall.
+    pub(crate) nearby: NearbyLists,
+}
+
+/// The [`NearbyTriangles`] of every sphere (in the step's order) for one
+/// mesh wall: what the mesh-wall kernel keeps of a sphere between steps
+/// besides its history. Not part of the bed: the contacts do not depend on
+/// it, so it is made afresh when the spheres are renumbered or the wall
+/// changes.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct NearbyLists {
+    /// The wall they belong to ([`MeshWall::id`]).
+    wall_id: Option<u64>,
+    /// One per sphere.
+    pub(crate) lists: Vec<NearbyTriangles>,
+}
+
+impl NearbyLists {
+    /// Ready for `sphere_count` spheres against `wall`: the lists of
+    /// another wall are dropped, new spheres start with none.
+    pub(crate) fn prepare(&mut self, wall: &MeshWall, sphere_count: usize) {
+        if self.wall_id != Some(wall.id()) {
+            self.lists.clear();
+            self.wall_id = Some(wall.id());
+        }
+        self.lists.resize(sphere_count, NearbyTriangles::default());
+    }
+
+    /// The spheres renumbered (sphere `order[r]` to index `r`): the lists
+    /// follow them.
+    pub(crate) fn reorder(&mut self, order: &[u32]) {
+        if self.lists.len() == order.len() {
+            self.lists = permuted(&self.lists, order);
+        } else {
+            self.lists.clear();
+        }
+    }
 }
 
 impl StepScratch {

@@ -31,6 +31,7 @@
 //! grid's border has leaked out through a hole, and the pan is refused.
 
 use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use glam::DVec3;
@@ -49,6 +50,9 @@ pub const REACH_PER_RADIUS: f64 = 1.1;
 
 /// The grid's cell edge as a multiple of the reach.
 const CELL_PER_REACH: f64 = 1.0;
+
+/// The number of the next [`MeshWall`] made.
+static NEXT_WALL_ID: AtomicU64 = AtomicU64::new(0);
 
 /// Whether the space of a cell holds tablets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,6 +73,68 @@ struct TriangleBounds {
     offset: f64,
     centroid: DVec3,
     radius: f64,
+}
+
+/// Triangles a sphere keeps in its [`NearbyTriangles`] at most (the list
+/// is 80 bytes).
+pub const NEARBY_KEPT: usize = 13;
+
+/// The fraction of the reach beyond a sphere's radius that it may move, in
+/// the pan's frame, before its [`NearbyTriangles`] are listed again (the
+/// rest absorbs rounding).
+pub const NEARBY_RANGE_FRACTION: f64 = 0.9;
+
+/// The triangles near one sphere, listed from the grid at one pan-frame
+/// position of its centre (`reference`) and kept while the centre stays
+/// closer to it than [`NEARBY_RANGE_FRACTION`] of `reach - radius`
+/// (spheres against the wall mostly turn with it, so they stay for many
+/// steps). They are the triangles closer to `reference` than the grid's
+/// reach: every triangle it touches from a
+/// centre within that range is among them (its distance from `reference`
+/// is below `radius + 0.9 (reach - radius)`), so the contacts found from
+/// them equal those found from the grid's cell (the same tests, on a
+/// superset of the touching triangles, in an order of their own).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NearbyTriangles {
+    /// The pan-frame centre they were listed at, m.
+    reference: DVec3,
+    /// How many are listed, or [`NearbyTriangles::UNLISTED`] /
+    /// [`NearbyTriangles::TOO_MANY`].
+    count: u32,
+    /// The first `count` are the listed triangles.
+    triangles: [u32; NEARBY_KEPT],
+}
+
+impl Default for NearbyTriangles {
+    fn default() -> Self {
+        NearbyTriangles {
+            reference: DVec3::ZERO,
+            count: Self::UNLISTED,
+            triangles: [0; NEARBY_KEPT],
+        }
+    }
+}
+
+impl NearbyTriangles {
+    /// Nothing listed yet.
+    const UNLISTED: u32 = u32::MAX;
+    /// More than [`NEARBY_KEPT`] triangles near: the grid's cell is read
+    /// at every step until the sphere has moved out of range.
+    const TOO_MANY: u32 = u32::MAX - 1;
+
+    /// Whether the list holds for a sphere at `centre` that may move
+    /// `range_m` from its reference.
+    #[inline]
+    fn holds(&self, centre: DVec3, range_m: f64) -> bool {
+        self.count != Self::UNLISTED
+            && (centre - self.reference).length_squared() < range_m * range_m
+    }
+
+    /// The listed triangles (`None`: too many to keep).
+    #[inline]
+    fn listed(&self) -> Option<&[u32]> {
+        (self.count != Self::TOO_MANY).then(|| &self.triangles[..self.count as usize])
+    }
 }
 
 /// The pan's triangles in a uniform grid (see the module doc).
@@ -99,6 +165,12 @@ pub struct MeshWall {
     class: Vec<CellClass>,
     /// The winding number of each cell's centre.
     winding: Vec<i32>,
+    /// Each cell's Chebyshev distance in cells from the nearest surface
+    /// cell (0 for a surface cell; saturating).
+    cells_from_surface: Vec<u16>,
+    /// This wall's number among the walls made in this process (a clone
+    /// keeps it): the step's [`NearbyTriangles`] belong to one wall.
+    id: u64,
 }
 
 impl PartialEq for MeshWall {
@@ -159,6 +231,8 @@ impl MeshWall {
             cell_triangles: Vec::new(),
             class: Vec::new(),
             winding: Vec::new(),
+            cells_from_surface: Vec::new(),
+            id: NEXT_WALL_ID.fetch_add(1, Ordering::Relaxed),
         };
         wall.bin_triangles();
         match wall.mesh.tablet_side {
@@ -166,6 +240,12 @@ impl MeshWall {
             TabletSide::ReachableFrom(inside) => wall.flood_cells(inside)?,
         }
         Ok(wall)
+    }
+
+    /// This wall's number among the walls made in this process (see
+    /// [`NearbyTriangles`]).
+    pub fn id(&self) -> u64 {
+        self.id
     }
 
     /// The grid's reach, m.
@@ -320,6 +400,68 @@ impl MeshWall {
             })
             .collect();
         self.winding = winding;
+        self.cells_from_surface = self.count_cells_from_surface();
+    }
+
+    /// Each cell's Chebyshev distance in cells from the nearest surface
+    /// cell: a breadth-first walk over the 26 neighbours from every
+    /// surface cell at once.
+    fn count_cells_from_surface(&self) -> Vec<u16> {
+        let mut steps = vec![u16::MAX; self.cell_count()];
+        let mut queue: VecDeque<usize> = (0..self.cell_count())
+            .filter(|&cell| self.class[cell] == CellClass::Surface)
+            .collect();
+        for &cell in &queue {
+            steps[cell] = 0;
+        }
+        let dims = self.dims;
+        while let Some(cell) = queue.pop_front() {
+            let next_steps = steps[cell].saturating_add(1);
+            if next_steps == u16::MAX {
+                continue;
+            }
+            let [i, j, k] = self.cell_coordinates(cell);
+            let around = |x: usize, n: usize| x.saturating_sub(1)..=(x + 1).min(n - 1);
+            for c in around(k, dims[2]) {
+                for b in around(j, dims[1]) {
+                    for a in around(i, dims[0]) {
+                        let next = self.cell_index([a, b, c]);
+                        if steps[next] == u16::MAX {
+                            steps[next] = next_steps;
+                            queue.push_back(next);
+                        }
+                    }
+                }
+            }
+        }
+        steps
+    }
+
+    /// Whether the mesh may come closer than `distance_m` to pan-frame
+    /// point `p` (false only when it cannot). In a surface cell: whether a
+    /// triangle of its list is that close, or the distance exceeds the
+    /// reach (the list holds every triangle within the reach of the cell).
+    /// In a cell `k` cells from the nearest surface cell, the mesh is at
+    /// least `reach + (k - 1) cell` away: the way to a triangle leaves its
+    /// reach in a surface cell and crosses at least `k - 1` whole cells
+    /// from there. Outside the grid, at least the reach.
+    pub fn may_come_within(&self, p: DVec3, distance_m: f64) -> bool {
+        let Some(cell) = self.cell_of(p) else {
+            return distance_m > self.reach_m;
+        };
+        match self.cells_from_surface[cell] {
+            0 => {
+                distance_m > self.reach_m
+                    || self.cell_list(cell).iter().any(|&t| {
+                        let t = t as usize;
+                        self.may_touch(t, p, distance_m) && {
+                            let (q, _) = closest_point(&self.triangles[t], p);
+                            (q - p).length_squared() < distance_m * distance_m
+                        }
+                    })
+            }
+            k => distance_m > self.reach_m + f64::from(k - 1) * self.cell_m,
+        }
     }
 
     /// The cells reached from `inside` by steps that cross no triangle
@@ -561,19 +703,91 @@ impl MeshWall {
         found: &mut Vec<MeshContact>,
         kept: &mut Vec<MeshContact>,
     ) {
-        // Two cheap tests first: the sphere must cut the triangle's plane
-        // and its bounding sphere.
         let near = self
             .candidates(centre)
             .iter()
             .map(|&t| t as usize)
-            .filter(|&t| {
-                let b = &self.bounds[t];
-                let reach = radius_m + b.radius;
-                (b.normal.dot(centre) - b.offset).abs() < radius_m
-                    && (centre - b.centroid).length_squared() < reach * reach
-            });
+            .filter(|&t| self.may_touch(t, centre, radius_m));
         sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
+    }
+
+    /// Two cheap tests of whether a sphere (`centre`, `radius_m`) can touch
+    /// triangle `t`: it must cut the triangle's plane and its bounding
+    /// sphere (both hold for a sphere that touches it).
+    #[inline]
+    fn may_touch(&self, t: usize, centre: DVec3, radius_m: f64) -> bool {
+        let b = &self.bounds[t];
+        let reach = radius_m + b.radius;
+        (b.normal.dot(centre) - b.offset).abs() < radius_m
+            && (centre - b.centroid).length_squared() < reach * reach
+    }
+
+    /// [`MeshWall::contacts_into`] with the sphere's [`NearbyTriangles`]:
+    /// the triangles near where the sphere was when they were listed,
+    /// listed again from the grid only once it has moved (in the pan's
+    /// frame) too far from there. The contacts are the same as
+    /// [`MeshWall::contacts_into`]'s, to the last bit (see
+    /// [`NearbyTriangles`]).
+    pub fn contacts_near_into(
+        &self,
+        centre: DVec3,
+        radius_m: f64,
+        nearby: &mut NearbyTriangles,
+        found: &mut Vec<MeshContact>,
+        kept: &mut Vec<MeshContact>,
+    ) {
+        if !nearby.holds(centre, self.nearby_range_m(radius_m)) {
+            self.list_nearby(centre, radius_m, nearby);
+        }
+        let Some(listed) = nearby.listed() else {
+            return self.contacts_into(centre, radius_m, found, kept);
+        };
+        if listed.is_empty() {
+            // Most spheres, away from the walls.
+            kept.clear();
+            return;
+        }
+        let near = listed
+            .iter()
+            .map(|&t| t as usize)
+            .filter(|&t| self.may_touch(t, centre, radius_m));
+        sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
+    }
+
+    /// How far a sphere of `radius_m` may move from where its
+    /// [`NearbyTriangles`] were listed before they are listed again, m: a
+    /// fraction [`NEARBY_RANGE_FRACTION`] of the grid's reach beyond the
+    /// radius (none for a sphere wider than the reach).
+    fn nearby_range_m(&self, radius_m: f64) -> f64 {
+        NEARBY_RANGE_FRACTION * (self.reach_m - radius_m).max(0.0)
+    }
+
+    /// Lists in `nearby` the triangles that a sphere of `radius_m` at
+    /// `centre` would touch if it were as wide as the grid's reach, or
+    /// marks it as too many to keep.
+    fn list_nearby(&self, centre: DVec3, radius_m: f64, nearby: &mut NearbyTriangles) {
+        nearby.reference = centre;
+        nearby.count = 0;
+        if self.nearby_range_m(radius_m) <= 0.0 {
+            nearby.count = NearbyTriangles::TOO_MANY;
+            return;
+        }
+        let reach_sq = self.reach_m * self.reach_m;
+        for &t in self.candidates(centre) {
+            if !self.may_touch(t as usize, centre, self.reach_m) {
+                continue;
+            }
+            let (point, _) = closest_point(&self.triangles[t as usize], centre);
+            if (point - centre).length_squared() >= reach_sq {
+                continue;
+            }
+            if nearby.count as usize == NEARBY_KEPT {
+                nearby.count = NearbyTriangles::TOO_MANY;
+                return;
+            }
+            nearby.triangles[nearby.count as usize] = t;
+            nearby.count += 1;
+        }
     }
 
     /// Whether a sphere of radius `radius_m` at pan-frame `centre` lies in
