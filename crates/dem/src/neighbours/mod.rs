@@ -148,7 +148,7 @@ impl CellList {
         let mut start = vec![0u32; grid.count() + 1];
         let cells: Vec<usize> = spheres
             .position
-            .iter()
+            .par_iter()
             .map(|&p| grid.index(grid.coords(p)))
             .collect();
         for &c in &cells {
@@ -300,16 +300,19 @@ impl NeighbourList {
         let mut start = vec![0u32; tablet_count + 1];
         let mesh = pan.mesh_wall();
         let turn = pan.turn();
-        for s in 0..spheres.len() {
-            let (centre, radius) = (spheres.position[s], spheres.radius[s]);
-            let near = match mesh {
-                Some(wall) => wall.may_come_within(turn.to_pan_frame(centre), radius + self.skin_m),
-                None => pan.wall_gap_m(centre, radius) < self.skin_m,
-            };
-            if near {
-                self.wall_spheres.push(s as u32);
-                start[spheres.owner[s] as usize + 1] += 1;
-            }
+        let skin_m = self.skin_m;
+        let near: Vec<bool> = spheres
+            .position
+            .par_iter()
+            .zip(&spheres.radius)
+            .map(|(&centre, &radius)| match mesh {
+                Some(wall) => wall.may_come_within(turn.to_pan_frame(centre), radius + skin_m),
+                None => pan.wall_gap_m(centre, radius) < skin_m,
+            })
+            .collect();
+        for (s, _) in near.iter().enumerate().filter(|(_, &near)| near) {
+            self.wall_spheres.push(s as u32);
+            start[spheres.owner[s] as usize + 1] += 1;
         }
         running_sum(&mut start);
         self.tablet_wall_start = start;
@@ -422,20 +425,45 @@ fn carry_history(
         }
     };
     let old_value = |k: usize| if old_sorted { old_history[k] } else { old[k].1 };
-    let mut history = Vec::with_capacity(new_pairs.len());
-    let mut k = 0;
-    for &pair in new_pairs {
-        let wanted = key(pair);
-        while k < old_pairs.len() && old_key(k) < wanted {
-            k += 1;
-        }
-        if k < old_pairs.len() && old_key(k) == wanted {
-            history.push(old_value(k));
+    let old_count = old_pairs.len();
+    // Runs of the new list merged side by side, each from the first old
+    // pair not below its first key (both lists are in key order).
+    new_pairs
+        .par_chunks(PAIRS_PER_MERGE)
+        .flat_map_iter(|run| {
+            let first = key(run[0]);
+            let mut k = partition_point_by(old_count, |k| old_key(k) < first);
+            run.iter().map(move |&pair| {
+                let wanted = key(pair);
+                while k < old_count && old_key(k) < wanted {
+                    k += 1;
+                }
+                if k < old_count && old_key(k) == wanted {
+                    old_value(k)
+                } else {
+                    ContactHistory::default()
+                }
+            })
+        })
+        .collect()
+}
+
+/// Pairs of the new list per work item of the history merge.
+const PAIRS_PER_MERGE: usize = 4096;
+
+/// The first index in `0..count` for which `below` is false (`below` is
+/// true, then false, along the range), by bisection.
+fn partition_point_by(count: usize, below: impl Fn(usize) -> bool) -> usize {
+    let (mut low, mut high) = (0, count);
+    while low < high {
+        let middle = low + (high - low) / 2;
+        if below(middle) {
+            low = middle + 1;
         } else {
-            history.push(ContactHistory::default());
+            high = middle;
         }
     }
-    history
+    low
 }
 
 #[cfg(test)]
@@ -457,6 +485,46 @@ mod tests {
             carried,
             vec![shear(0.0), shear(2.0), shear(3.0), shear(0.0)]
         );
+    }
+
+    #[test]
+    fn history_of_a_long_list_is_carried_across_the_merge_s_work_items() {
+        // 3000 tablets of 4 spheres; pairs between neighbouring tablets.
+        let owner: Vec<u32> = (0..12_000).map(|s| s / 4).collect();
+        let pairs_between =
+            |a: u32, b: u32| (0..4).flat_map(move |i| (0..4).map(move |j| [4 * a + i, 4 * b + j]));
+        let sorted = |mut pairs: Vec<[u32; 2]>| {
+            pairs.sort_by_key(|&p| pair_key(p, &owner));
+            pairs
+        };
+        // Old: tablets t and t + 1; new: t and t + 1 for even t, t and
+        // t + 2 for all t (some pairs kept, some new), over several
+        // work items of the merge.
+        let old = sorted((0..2999).flat_map(|t| pairs_between(t, t + 1)).collect());
+        let new = sorted(
+            (0..2999)
+                .filter(|t| t % 2 == 0)
+                .flat_map(|t| pairs_between(t, t + 1))
+                .chain((0..2998).flat_map(|t| pairs_between(t, t + 2)))
+                .collect(),
+        );
+        assert!(new.len() > 3 * PAIRS_PER_MERGE);
+        let shear_of = |[i, j]: [u32; 2]| ContactHistory {
+            shear_m: DVec3::new(f64::from(i), f64::from(j), 1.0),
+        };
+        let history: Vec<_> = old.iter().map(|&p| shear_of(p)).collect();
+        let kept: std::collections::HashSet<[u32; 2]> = old.iter().copied().collect();
+        let expected: Vec<_> = new
+            .iter()
+            .map(|&p| {
+                if kept.contains(&p) {
+                    shear_of(p)
+                } else {
+                    ContactHistory::default()
+                }
+            })
+            .collect();
+        assert_eq!(carry_history(&old, &history, &new, &owner), expected);
     }
 
     #[test]

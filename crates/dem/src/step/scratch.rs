@@ -2,6 +2,7 @@
 //! [`crate::step`], kept with the simulation between steps.
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::neighbours::order::permuted;
 use crate::neighbours::NeighbourList;
@@ -80,9 +81,10 @@ impl StepScratch {
         self.touching.clear();
         self.touching
             .extend(list.history.iter().map(|h| h.shear_m != DVec3::ZERO));
-        self.reach_sq.clear();
-        self.reach_sq
-            .extend(list.pairs.iter().map(|&p| pair_reach_sq(p, spheres)));
+        list.pairs
+            .par_iter()
+            .map(|&p| pair_reach_sq(p, spheres))
+            .collect_into_vec(&mut self.reach_sq);
         self.tablet_pair_of.clear();
         self.chunk_start.clear();
         self.chunk_start.push(0);

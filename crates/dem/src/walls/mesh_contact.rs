@@ -204,16 +204,22 @@ pub fn carry_history_into(
     contacts: &[MeshContact],
     carried: &mut [DVec3],
 ) {
+    let previous = &previous[..previous.len().min(64)];
     let mut used = 0u64;
     for (contact, out) in contacts.iter().zip(carried.iter_mut()) {
-        let best = previous
-            .iter()
-            .enumerate()
-            .take(64)
-            .filter(|(k, _)| used & (1 << k) == 0)
-            .map(|(k, (normal, _))| (k, normal.dot(contact.normal)))
-            .filter(|(_, cos)| *cos >= HISTORY_MATCH_COS)
-            .max_by(|a, b| a.1.total_cmp(&b.1));
+        // The unused previous contact of the largest cosine at least
+        // HISTORY_MATCH_COS (the last of equals, as `Iterator::max_by`).
+        let mut best: Option<(usize, f64)> = None;
+        for (k, (normal, _)) in previous.iter().enumerate() {
+            let cos = normal.dot(contact.normal);
+            let free = used & (1 << k) == 0;
+            if free
+                && cos >= HISTORY_MATCH_COS
+                && best.is_none_or(|(_, top)| cos.total_cmp(&top).is_ge())
+            {
+                best = Some((k, cos));
+            }
+        }
         *out = DVec3::ZERO;
         let Some((k, _)) = best else {
             continue;
