@@ -432,7 +432,11 @@ fn carry_history(
         .par_chunks(PAIRS_PER_MERGE)
         .flat_map_iter(|run| {
             let first = key(run[0]);
-            let mut k = partition_point_by(old_count, |k| old_key(k) < first);
+            let mut k = if old_sorted {
+                old_pairs.partition_point(|&p| key(p) < first)
+            } else {
+                old.partition_point(|&(k, _)| k < first)
+            };
             run.iter().map(move |&pair| {
                 let wanted = key(pair);
                 while k < old_count && old_key(k) < wanted {
@@ -450,21 +454,6 @@ fn carry_history(
 
 /// Pairs of the new list per work item of the history merge.
 const PAIRS_PER_MERGE: usize = 4096;
-
-/// The first index in `0..count` for which `below` is false (`below` is
-/// true, then false, along the range), by bisection.
-fn partition_point_by(count: usize, below: impl Fn(usize) -> bool) -> usize {
-    let (mut low, mut high) = (0, count);
-    while low < high {
-        let middle = low + (high - low) / 2;
-        if below(middle) {
-            low = middle + 1;
-        } else {
-            high = middle;
-        }
-    }
-    low
-}
 
 #[cfg(test)]
 mod tests {

@@ -452,13 +452,10 @@ impl MeshWall {
         match self.cells_from_surface[cell] {
             0 => {
                 distance_m > self.reach_m
-                    || self.cell_list(cell).iter().any(|&t| {
-                        let t = t as usize;
-                        self.may_touch(t, p, distance_m) && {
-                            let (q, _) = closest_point(&self.triangles[t], p);
-                            (q - p).length_squared() < distance_m * distance_m
-                        }
-                    })
+                    || self
+                        .cell_list(cell)
+                        .iter()
+                        .any(|&t| self.is_within(t as usize, p, distance_m))
             }
             k => distance_m > self.reach_m + f64::from(k - 1) * self.cell_m,
         }
@@ -722,6 +719,16 @@ impl MeshWall {
             && (centre - b.centroid).length_squared() < reach * reach
     }
 
+    /// Whether triangle `t` comes closer than `distance_m` to `p`: the cheap
+    /// tests of [`MeshWall::may_touch`] first, then its closest point.
+    #[inline]
+    fn is_within(&self, t: usize, p: DVec3, distance_m: f64) -> bool {
+        self.may_touch(t, p, distance_m) && {
+            let (q, _) = closest_point(&self.triangles[t], p);
+            (q - p).length_squared() < distance_m * distance_m
+        }
+    }
+
     /// [`MeshWall::contacts_into`] with the sphere's [`NearbyTriangles`]:
     /// the triangles near where the sphere was when they were listed,
     /// listed again from the grid only once it has moved (in the pan's
@@ -772,13 +779,8 @@ impl MeshWall {
             nearby.count = NearbyTriangles::TOO_MANY;
             return;
         }
-        let reach_sq = self.reach_m * self.reach_m;
         for &t in self.candidates(centre) {
-            if !self.may_touch(t as usize, centre, self.reach_m) {
-                continue;
-            }
-            let (point, _) = closest_point(&self.triangles[t as usize], centre);
-            if (point - centre).length_squared() >= reach_sq {
+            if !self.is_within(t as usize, centre, self.reach_m) {
                 continue;
             }
             if nearby.count as usize == NEARBY_KEPT {
