@@ -7,7 +7,7 @@
 //!
 //! ```text
 //! cargo run --release -p pancoat-dem --example bench_pan -- \
-//!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--spheres] \
+//!     [--steps N] [--repeats N] [--dt S] [--stiffness X] [--skin F] [--inner-share F] [--spheres] \
 //!     [--tablets N] [--state FILE] [--threads 1,2] [--walls exact|mesh] \
 //!     [--baffles N] [--segments N]
 //! ```
@@ -20,6 +20,8 @@
 //! of the flat tablet with the anchor template. `--tablets N` runs N bodies in a pan scaled by `(N / 1000)^(1/3)` (the
 //! same fill); `--state FILE` keeps the carried-over bed in FILE and reads
 //! it back on the next run; `--threads 1,2` lists the thread counts.
+//! `--inner-share` sets `dem.inner_skin_share` of the timed steps (0: every
+//! listed pair tested at every step).
 //! `--stiffness` (default: the quick preset's 1e-3) is the factor on the
 //! Young's moduli of the timed rotation; 1 is the study's E 5 GPa / 210 GPa,
 //! reached from the settled bed by `Simulation::carry_over` (stiffness
@@ -53,6 +55,7 @@ struct Options {
     dt_s: Option<f64>,
     stiffness: Option<f64>,
     skin: Option<f64>,
+    inner_share: Option<f64>,
     spheres: bool,
     state: Option<std::path::PathBuf>,
     threads: Vec<usize>,
@@ -70,6 +73,7 @@ fn options() -> Result<Options, String> {
         dt_s: None,
         stiffness: None,
         skin: None,
+        inner_share: None,
         spheres: false,
         state: None,
         threads: vec![1, 2],
@@ -96,6 +100,7 @@ fn options() -> Result<Options, String> {
             "--dt" => options.dt_s = Some(number(&value)?),
             "--stiffness" => options.stiffness = Some(number(&value)?),
             "--skin" => options.skin = Some(number(&value)?),
+            "--inner-share" => options.inner_share = Some(number(&value)?),
             "--state" => options.state = Some(value.into()),
             "--tablets" => options.scale = Some(number(&value)? as usize),
             "--shape" => options.shape = Some(value),
@@ -270,6 +275,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let max_radius = sim.bed.spheres.radius.iter().copied().fold(0.0, f64::max);
         sim.model.dem.skin_fraction = Some(skin);
         sim.bed.neighbours.skin_m = skin * max_radius;
+    }
+    if options.inner_share.is_some() {
+        sim.model.dem.inner_skin_share = options.inner_share;
     }
     sim.start_rotation();
     let builds_before = sim.bed.neighbours.builds;

@@ -355,6 +355,8 @@ pub const SMALL_STEP_SKIN_FRACTION: f64 = 0.2;
 pub const LARGE_STEP_SKIN_FRACTION: f64 = 0.4;
 /// The longest time step given the thin default skin, s.
 pub const SMALL_STEP_LIMIT_S: f64 = 5e-6;
+/// The default inner skin, as a share of the Verlet skin.
+pub const DEFAULT_INNER_SKIN_SHARE: f64 = 0.2;
 
 /// The default kinetic energy jump factor between two output intervals.
 pub const DEFAULT_KINETIC_ENERGY_JUMP: f64 = 100.0;
@@ -408,6 +410,15 @@ pub struct DemConfig {
     /// sphere radius; default from the time step (see
     /// [`DemConfig::skin`]). Changes the speed only, never the trajectory.
     pub skin_fraction: Option<f64>,
+    /// The inner skin of the overlap test, as a share of the Verlet skin:
+    /// each step tests only the listed pairs within it, a list made again
+    /// when a sphere may have moved half of it; 0: every listed pair. Default
+    /// [`DEFAULT_INNER_SKIN_SHARE`]. Changes the speed only, never the
+    /// trajectory. Left out of a written config when not set, so that the
+    /// hash of a config that does not set it is what it was before it
+    /// existed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inner_skin_share: Option<f64>,
     /// Which part of the tangential force the Coulomb limit caps:
     /// `spring` (default, LIGGGHTS 3.x as in the study) or `total` (LAMMPS
     /// `gran/hertz/history`); see [`crate::law::contact`].
@@ -431,6 +442,7 @@ impl Default for DemConfig {
             output_interval_s: 0.05,
             max_rayleigh_fraction: crate::law::timestep::DEFAULT_RAYLEIGH_FRACTION,
             skin_fraction: None,
+            inner_skin_share: None,
             tangential_cap: TangentialCap::default(),
             settle: SettleConfig::default(),
             guards: GuardConfig::default(),
@@ -461,6 +473,11 @@ impl DemConfig {
             } else {
                 LARGE_STEP_SKIN_FRACTION
             })
+    }
+    /// The inner skin's share of the Verlet skin in force
+    /// (`inner_skin_share`, else [`DEFAULT_INNER_SKIN_SHARE`]).
+    pub fn inner_skin_share(&self) -> f64 {
+        self.inner_skin_share.unwrap_or(DEFAULT_INNER_SKIN_SHARE)
     }
     /// The stiffness factor in force.
     pub fn stiffness(&self) -> f64 {

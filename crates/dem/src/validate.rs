@@ -182,6 +182,13 @@ fn check_dem(dem: &DemConfig) -> Result<(), DemError> {
         2.0,
         "0.01 <= skin <= 2",
     )?;
+    in_range(
+        "dem.inner_skin_share",
+        dem.inner_skin_share(),
+        0.0,
+        1.0,
+        "0 <= share <= 1 (of the Verlet skin; 0: no inner list)",
+    )?;
     positive("dem.settle.speed_m_s", dem.settle.speed_m_s)?;
     in_range(
         "dem.settle.max_time_s",

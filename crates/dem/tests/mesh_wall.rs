@@ -160,15 +160,28 @@ fn the_mesh_is_never_closer_than_the_candidates_test_allows() {
 /// of passing through it.
 #[test]
 fn a_turning_baffle_meets_a_sphere_at_rest() {
+    let sim = sphere_met_by_a_baffle(DemConfig::default());
+    // Without the inner list, and with a thin one, it is met alike: the
+    // list is made again as the mesh turns, not only as the sphere moves.
+    for share in [0.0, 0.05] {
+        let dem = DemConfig {
+            inner_skin_share: Some(share),
+            ..DemConfig::default()
+        };
+        let other = sphere_met_by_a_baffle(dem);
+        assert!(
+            other.bed.tablets == sim.bed.tablets,
+            "share {share}: the sphere differs"
+        );
+    }
+}
+
+/// A sphere at rest in the air, without gravity, in the baffled pan that
+/// turns a quarter turn: the next baffle meets it and carries it along.
+fn sphere_met_by_a_baffle(dem: DemConfig) -> Simulation {
     let shape = ShapeTemplate::sphere(SPHERE_RADIUS_M, 1300.0).expect("sphere");
-    let mut setup = SimulationSetup::single_shape(
-        shape,
-        0,
-        baffled_pan(),
-        MaterialsConfig::default(),
-        DemConfig::default(),
-        1,
-    );
+    let mut setup =
+        SimulationSetup::single_shape(shape, 0, baffled_pan(), MaterialsConfig::default(), dem, 1);
     setup.gravity_m_s2 = DVec3::ZERO;
     let mut sim = Simulation::new(&setup).expect("valid");
     // 31 mm from the axis, inside the baffles' 8 mm (the wall at 35.8 mm),
@@ -199,6 +212,7 @@ fn a_turning_baffle_meets_a_sphere_at_rest() {
         sim.all_inside(0.0),
         "the sphere went into a baffle or the wall"
     );
+    sim
 }
 
 #[test]
@@ -332,7 +346,10 @@ fn flat_tablet() -> ShapeTemplate {
 }
 
 fn bed(pan: PanConfig, count: usize, rotate_steps: u64) -> Simulation {
-    let mut dem = DemConfig::default();
+    bed_with(pan, count, rotate_steps, DemConfig::default())
+}
+
+fn bed_with(pan: PanConfig, count: usize, rotate_steps: u64, mut dem: DemConfig) -> Simulation {
     dem.settle.max_time_s = 0.3;
     let setup = SimulationSetup::single_shape(
         flat_tablet(),
@@ -385,6 +402,37 @@ fn a_baffled_bed_is_the_same_for_one_and_two_threads_and_after_a_reload() {
         one.bed.tablets == resumed.bed.tablets,
         "the reloaded state went its own way"
     );
+}
+
+/// The inner list leaves out of each step's wall contacts the candidates
+/// beyond its skin of the turning mesh: a baffled bed without it, with a
+/// thin one (made again every few steps) and with the default is the same
+/// to the bit.
+#[test]
+fn a_baffled_bed_does_not_depend_on_the_inner_skin() {
+    let run_with = |share| {
+        let dem = DemConfig {
+            inner_skin_share: Some(share),
+            ..DemConfig::default()
+        };
+        bed_with(baffled_pan(), 100, 1500, dem)
+    };
+    let without = run_with(0.0);
+    assert!(
+        without.bed.mesh_history.iter().any(|h| h.count > 0),
+        "no wall contact"
+    );
+    for share in [0.05, DemConfig::default().inner_skin_share()] {
+        let with = run_with(share);
+        assert!(
+            with.bed.tablets == without.bed.tablets,
+            "share {share}: tablets differ"
+        );
+        assert!(
+            with.bed.mesh_history == without.bed.mesh_history,
+            "share {share}: wall histories differ"
+        );
+    }
 }
 
 /// The turning baffles carry the bed: the pan's angle advances with its

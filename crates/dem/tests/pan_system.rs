@@ -674,6 +674,43 @@ fn the_trajectory_does_not_depend_on_the_skin() {
     assert!(thin.bed.tablets == thick.bed.tablets, "the tablets differ");
 }
 
+/// The inner list only narrows the overlap test to pairs that may touch:
+/// runs without it, with a thin inner skin (made again every few steps)
+/// and with the default give bit-identical tablets, in a bed that settles
+/// and rotates (contacts made and broken, histories kept and emptied).
+#[test]
+fn the_trajectory_does_not_depend_on_the_inner_skin() {
+    let run_with = |share| {
+        let dem = DemConfig {
+            inner_skin_share: Some(share),
+            ..DemConfig::default()
+        };
+        let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
+        sim.fill(&mut |_| {}).expect("fills");
+        sim.run_steps(8000);
+        sim.start_rotation();
+        sim.run_steps(4000);
+        sim
+    };
+    let without = run_with(0.0);
+    assert!(
+        without.diagnostics().contacts > 100,
+        "{:?}",
+        without.diagnostics()
+    );
+    for share in [0.05, DemConfig::default().inner_skin_share()] {
+        let with = run_with(share);
+        assert!(
+            with.bed.tablets == without.bed.tablets,
+            "share {share}: the tablets differ"
+        );
+        assert!(
+            with.bed.neighbours == without.bed.neighbours,
+            "share {share}: the histories differ"
+        );
+    }
+}
+
 /// The steps keep the tablets renumbered along a space-filling curve
 /// (`pancoat_dem::neighbours::order`); between calls they are back in the public
 /// order. Tablets of two shapes taken in turns: after runs that renumber,

@@ -86,8 +86,14 @@ pub fn pair_reach_sq(pair: [u32; 2], spheres: &Spheres) -> f64 {
 /// Whether the two spheres of `pair` overlap, given its
 /// [`pair_reach_sq`] and the sphere centres.
 pub fn pair_touches(pair: [u32; 2], reach_sq: f64, position: &[DVec3]) -> bool {
+    pair_distance_sq(pair, position) < reach_sq
+}
+
+/// The squared distance of the centres of the spheres of `pair`, m^2.
+#[inline(always)]
+pub fn pair_distance_sq(pair: [u32; 2], position: &[DVec3]) -> f64 {
     let (i, j) = (pair[0] as usize, pair[1] as usize);
-    (position[i] - position[j]).length_squared() < reach_sq
+    (position[i] - position[j]).length_squared()
 }
 
 /// The contact of a pair that [`pair_touches`], updating its history.

@@ -24,6 +24,7 @@
 
 pub mod bed;
 pub mod forces;
+mod inner;
 mod order;
 pub(crate) mod scratch;
 
@@ -37,9 +38,10 @@ use crate::neighbours::NeighbourList;
 use crate::state::{Spheres, Tablets};
 use crate::step::bed::{BedState, Model};
 use crate::step::forces::{
-    mesh_wall_contact, pair_touches, touching_pair_contact, wall_contact, MeshScratch,
-    MeshWallStep, PairOutput, WallOutput,
+    mesh_wall_contact, pair_distance_sq, pair_touches, touching_pair_contact, wall_contact,
+    MeshScratch, MeshWallStep, PairOutput, WallOutput,
 };
+use crate::step::inner::{within_inner_skin, InnerBed, InnerStep, Pose};
 use crate::step::scratch::{StepScratch, PAIRS_PER_CHUNK};
 
 /// Tablets per work item of the tablet pass.
@@ -134,6 +136,7 @@ impl Stepper<'_> {
         );
         self.scratch
             .reset_pairs(&self.bed.neighbours, &self.bed.spheres);
+        self.scratch.inner.mark_stale();
         let candidates = &self.bed.neighbours.wall_spheres;
         forget_unlisted(&mut self.bed.wall_history, candidates);
         forget_unlisted(&mut self.bed.mesh_history, candidates);
@@ -176,6 +179,10 @@ impl Stepper<'_> {
             offsets: body_offset,
             reference: (reference.len() == sphere_position.len()).then_some(reference.as_slice()),
             rebuild_limit_sq: self.bed.neighbours.rebuild_limit_sq(),
+            poses: self
+                .scratch
+                .inner
+                .poses(first_sphere.len().saturating_sub(1)),
         };
         let state = TabletState {
             position,
@@ -187,10 +194,12 @@ impl Stepper<'_> {
             torque,
         };
         let chunks = TabletChunk::split(state, first_sphere, sphere_position);
-        chunks
+        let (moved, inner_moved_m) = chunks
             .into_par_iter()
             .map(|chunk| chunk.advance(&pass))
-            .reduce(|| false, |a, b| a | b)
+            .reduce(|| (false, 0.0), |a, b| (a.0 | b.0, a.1.max(b.1)));
+        self.scratch.inner.note_motion(inner_moved_m);
+        moved
     }
 
     /// Brings the sphere centres, neighbour lists and forces up to date
@@ -243,7 +252,29 @@ impl Stepper<'_> {
             // A state read back: its records are not serialised.
             self.scratch
                 .reset_pairs(&self.bed.neighbours, &self.bed.spheres);
+            self.scratch.inner.mark_stale();
         }
+        let inner = &mut self.scratch.inner;
+        inner.set_skin(self.model.dem.inner_skin_share() * self.bed.neighbours.skin_m);
+        let mesh = self.bed.pan.mesh_wall().is_some();
+        let histories = if mesh {
+            self.bed.mesh_history.len()
+        } else {
+            self.bed.wall_history.len()
+        };
+        let inner_step = inner.step(InnerBed {
+            tablets: &self.bed.tablets,
+            spheres: &self.bed.spheres,
+            pan: &self.bed.pan,
+            pairs: (
+                self.bed.neighbours.pairs.len(),
+                self.scratch.chunk_start.len().saturating_sub(1),
+            ),
+            walls: (
+                self.bed.neighbours.wall_spheres.len(),
+                histories.div_ceil(SPHERES_PER_CHUNK),
+            ),
+        });
         let (spheres, tablets, pan) = (&self.bed.spheres, &self.bed.tablets, &self.bed.pan);
         let (laws, dt_s) = (&self.model.laws, self.model.dt_s);
         let NeighbourList {
@@ -261,6 +292,7 @@ impl Stepper<'_> {
             chunk_start,
             walls: wall_records,
             nearby,
+            inner,
         } = &mut self.scratch;
         let (wall_history, mesh_history) = (&mut self.bed.wall_history, &mut self.bed.mesh_history);
         let bodies = Bodies { spheres, tablets };
@@ -277,11 +309,17 @@ impl Stepper<'_> {
                     history,
                     touching,
                     records,
+                    inner: (inner_step, &mut inner.pairs, &mut inner.counts),
                 };
                 pair_forces(list, out, bodies, &laws.tablet_tablet, dt_s);
             },
             || {
                 let law = &laws.tablet_pan;
+                let inner_skin_m = match inner_step {
+                    InnerStep::Make { skin_m } => skin_m,
+                    _ => 0.0,
+                };
+                let (position, radius) = (&spheres.position, &spheres.radius);
                 if let Some(mesh) = pan.mesh_wall() {
                     nearby.prepare(mesh, mesh_history.len());
                     let walls = WallCandidates {
@@ -297,7 +335,16 @@ impl Stepper<'_> {
                         law,
                         dt_s,
                     };
-                    wall_forces(walls, |s, history, scratch: &mut MeshScratch| {
+                    let inner = InnerWalls {
+                        step: inner_step,
+                        slots: &mut inner.walls,
+                        counts: &mut inner.wall_counts,
+                        near: |s: usize| {
+                            let local = wall.turn.to_pan_frame(position[s]);
+                            mesh.may_come_within(local, radius[s] + inner_skin_m)
+                        },
+                    };
+                    wall_forces(walls, inner, |s, history, scratch: &mut MeshScratch| {
                         let bodies = (bodies.spheres, bodies.tablets);
                         mesh_wall_contact(s, history, bodies, &wall, scratch)
                     });
@@ -309,7 +356,13 @@ impl Stepper<'_> {
                         kept: &mut nothing_kept,
                         records: wall_records,
                     };
-                    wall_forces(walls, |s, (history, ()), _: &mut ()| {
+                    let inner = InnerWalls {
+                        step: inner_step,
+                        slots: &mut inner.walls,
+                        counts: &mut inner.wall_counts,
+                        near: |s: usize| pan.wall_gap_m(position[s], radius[s]) < inner_skin_m,
+                    };
+                    wall_forces(walls, inner, |s, (history, ()), _: &mut ()| {
                         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
                         wall_contact(s, history, spheres, tablets, pan, law, dt_s)
                     });
@@ -377,6 +430,9 @@ struct TabletPass<'a> {
     /// changed since, so that a rebuild is due anyway).
     reference: Option<&'a [DVec3]>,
     rebuild_limit_sq: f64,
+    /// The tablets' poses when the inner list was made (`None`: not
+    /// made).
+    poses: Option<&'a [Pose]>,
 }
 
 /// A run of consecutive tablets and their spheres: the state the tablet
@@ -449,10 +505,13 @@ impl<'a> TabletChunk<'a> {
     }
 
     /// The tablet pass over this chunk; whether a sphere has moved more
-    /// than half the skin. The free rotor runs for [`ROTOR_LANES`] tablets
-    /// side by side (see [`rigid::free_rotor_steps`]).
-    fn advance(mut self, pass: &TabletPass) -> bool {
+    /// than half the skin, and the largest bound on a sphere's motion
+    /// since the inner list was made ([`Pose::moved_m`]). The free rotor
+    /// runs for [`ROTOR_LANES`] tablets side by side (see
+    /// [`rigid::free_rotor_steps`]).
+    fn advance(mut self, pass: &TabletPass) -> (bool, f64) {
         let mut moved = pass.reference.is_none();
+        let mut inner_moved_m: f64 = 0.0;
         let count = self.state.position.len();
         for start in (0..count).step_by(ROTOR_LANES) {
             let lanes = (count - start).min(ROTOR_LANES);
@@ -474,9 +533,25 @@ impl<'a> TabletChunk<'a> {
                 self.state.orientation[i] = orientation[lane];
                 self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
                 moved |= self.place_spheres(i, pass);
+                inner_moved_m = inner_moved_m.max(self.inner_moved_m(i, pass));
             }
         }
-        moved
+        (moved, inner_moved_m)
+    }
+
+    /// The bound on how far a sphere of tablet `i` of the chunk has moved
+    /// since the inner list was made (infinite when not known), m.
+    fn inner_moved_m(&self, i: usize, pass: &TabletPass) -> f64 {
+        let Some(poses) = pass.poses else {
+            return f64::INFINITY;
+        };
+        let k = self.first_tablet + i;
+        let moved_m = poses[k].moved_m(self.state.position[i], self.state.orientation[i]);
+        if moved_m.is_nan() {
+            f64::INFINITY
+        } else {
+            moved_m
+        }
     }
 
     /// Tablet `i` of the chunk: the sum of its loads and the previous
@@ -576,6 +651,9 @@ struct PairRecords<'a> {
     history: &'a mut [ContactHistory],
     touching: &'a mut [bool],
     records: &'a mut [PairOutput],
+    /// What to do with the inner list ([`inner`]), its slots (one per
+    /// listed pair) and its counts (one per work item).
+    inner: (InnerStep, &'a mut [u32], &'a mut [u32]),
 }
 
 /// Every listed pair's force and torques, summed per tablet pair, updating
@@ -586,6 +664,7 @@ fn pair_forces(list: PairList, out: PairRecords, bodies: Bodies, law: &PairLaw, 
         mut history,
         mut touching,
         mut records,
+        inner: (inner_step, mut inner_pairs, mut inner_counts),
     } = out;
     for run in list.chunk_start.windows(2) {
         let (first_group, end_group) = (run[0] as usize, run[1] as usize);
@@ -595,6 +674,18 @@ fn pair_forces(list: PairList, out: PairRecords, bodies: Bodies, law: &PairLaw, 
         let (t, rest_t) = std::mem::take(&mut touching).split_at_mut(pair_count);
         let groups = end_group - first_group;
         let (r, rest_r) = std::mem::take(&mut records).split_at_mut(groups);
+        let inner = if inner_step == InnerStep::Off {
+            None
+        } else {
+            let (p, rest_p) = std::mem::take(&mut inner_pairs).split_at_mut(pair_count);
+            let (c, rest_c) = std::mem::take(&mut inner_counts).split_at_mut(1);
+            (inner_pairs, inner_counts) = (rest_p, rest_c);
+            Some(InnerRun {
+                step: inner_step,
+                pairs: p,
+                count: &mut c[0],
+            })
+        };
         work.push(PairChunk {
             pairs: &list.pairs[first..first + pair_count],
             reach_sq: &list.reach_sq[first..first + pair_count],
@@ -603,6 +694,7 @@ fn pair_forces(list: PairList, out: PairRecords, bodies: Bodies, law: &PairLaw, 
             history: h,
             touching: t,
             records: r,
+            inner,
         });
         (history, touching, records) = (rest_h, rest_t, rest_r);
     }
@@ -621,6 +713,18 @@ struct PairChunk<'a> {
     history: &'a mut [ContactHistory],
     touching: &'a mut [bool],
     records: &'a mut [PairOutput],
+    /// The run's inner list (`None`: every pair is tested).
+    inner: Option<InnerRun<'a>>,
+}
+
+/// A run's part of the inner list.
+struct InnerRun<'a> {
+    /// Make it, or use it as made.
+    step: InnerStep,
+    /// Its pairs, as indices into the run's pairs, ascending, at the front.
+    pairs: &'a mut [u32],
+    /// How many.
+    count: &'a mut u32,
 }
 
 impl PairChunk<'_> {
@@ -638,16 +742,28 @@ impl PairChunk<'_> {
             on_heap.resize(self.pairs.len(), 0);
             &mut on_heap[..]
         };
-        let count = mark_touching(
-            OverlapTest {
-                pairs: self.pairs,
-                reach_sq: self.reach_sq,
-                touching: self.touching,
-                history: self.history,
-            },
-            &bodies.spheres.position,
-            hits,
-        );
+        let run = OverlapTest {
+            pairs: self.pairs,
+            reach_sq: self.reach_sq,
+            touching: self.touching,
+            history: self.history,
+        };
+        let position = &bodies.spheres.position;
+        let count = match self.inner {
+            None => mark_touching(run, position, hits),
+            Some(InnerRun {
+                step: InnerStep::Make { skin_m },
+                pairs,
+                count,
+            }) => {
+                let (touching, inner) = mark_touching_listing(run, position, skin_m, hits, pairs);
+                *count = inner as u32;
+                touching
+            }
+            Some(InnerRun { pairs, count, .. }) => {
+                mark_touching_of(run, &pairs[..*count as usize], position, hits)
+            }
+        };
         self.records.fill(PairOutput::default());
         let (pairs, history) = (self.pairs, &mut *self.history);
         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
@@ -721,6 +837,72 @@ fn mark_touching(run: OverlapTest, position: &[DVec3], hits: &mut [u32]) -> usiz
     count
 }
 
+/// [`mark_touching`], and the inner list ([`inner`]) of skin `skin_m` made
+/// at the same time, at the front of `inner` (as long as the run): a pair
+/// left out is apart, so the overlap test has already emptied its history
+/// if it touched before. Returns how many touch and how many are inner.
+#[inline(never)]
+fn mark_touching_listing(
+    run: OverlapTest,
+    position: &[DVec3],
+    skin_m: f64,
+    hits: &mut [u32],
+    inner: &mut [u32],
+) -> (usize, usize) {
+    let n = run.pairs.len();
+    let (reach_sq, touching, history) = (
+        &run.reach_sq[..n],
+        &mut run.touching[..n],
+        &mut run.history[..n],
+    );
+    let (mut count, mut inner_count) = (0, 0);
+    for k in 0..n {
+        let distance_sq = pair_distance_sq(run.pairs[k], position);
+        let touches = distance_sq < reach_sq[k];
+        hits[count] = k as u32;
+        count += usize::from(touches);
+        inner[inner_count] = k as u32;
+        inner_count += usize::from(within_inner_skin(distance_sq, reach_sq[k], skin_m));
+        let stopped = u8::from(touching[k]) > u8::from(touches);
+        if stopped {
+            history[k] = ContactHistory::default();
+        }
+        touching[k] = touches;
+    }
+    (count, inner_count)
+}
+
+/// [`mark_touching`] for the pairs `inner` of the run (ascending) only:
+/// the others are apart, with empty histories.
+#[inline(never)]
+fn mark_touching_of(
+    run: OverlapTest,
+    inner: &[u32],
+    position: &[DVec3],
+    hits: &mut [u32],
+) -> usize {
+    let n = run.pairs.len();
+    let (pairs, reach_sq, touching, history) = (
+        &run.pairs[..n],
+        &run.reach_sq[..n],
+        &mut run.touching[..n],
+        &mut run.history[..n],
+    );
+    let mut count = 0;
+    for &k in inner {
+        let k = k as usize;
+        let touches = pair_touches(pairs[k], reach_sq[k], position);
+        hits[count] = k as u32;
+        count += usize::from(touches);
+        let stopped = u8::from(touching[k]) > u8::from(touches);
+        if stopped {
+            history[k] = ContactHistory::default();
+        }
+        touching[k] = touches;
+    }
+    count
+}
+
 /// Adds a contact to the record of its tablet pair `tablet_pair`, in a run
 /// of records that starts at tablet pair `first`.
 fn add_to_record(records: &mut [PairOutput], tablet_pair: u32, first: usize, out: &PairOutput) {
@@ -756,11 +938,24 @@ struct WallCandidates<'a, H, C> {
     records: &'a mut Vec<WallOutput>,
 }
 
+/// The inner wall candidates ([`inner`]): what to do with them, their
+/// slots (one per candidate) and counts (one per work item), and whether a
+/// sphere is within the inner skin of a wall.
+struct InnerWalls<'a, N> {
+    step: InnerStep,
+    slots: &'a mut [u32],
+    counts: &'a mut [u32],
+    near: N,
+}
+
 /// The walls' force and torque on every candidate sphere by `kernel`
 /// (sphere, its history and what else it keeps, scratch of the work item),
-/// updating its histories; the work is split by runs of spheres.
+/// updating its histories; the work is split by runs of spheres. With an
+/// inner list, only its candidates between makings (the others' records
+/// stay the zero of the making).
 fn wall_forces<H: Send, C: Send, S: Default>(
     walls: WallCandidates<H, C>,
+    inner: InnerWalls<impl Fn(usize) -> bool + Sync>,
     kernel: impl Fn(usize, (&mut H, &mut C), &mut S) -> WallOutput + Sync,
 ) {
     walls
@@ -768,6 +963,12 @@ fn wall_forces<H: Send, C: Send, S: Default>(
         .resize(walls.spheres.len(), WallOutput::default());
     let mut work = Vec::with_capacity(walls.history.len().div_ceil(SPHERES_PER_CHUNK));
     let (mut candidates, mut records) = (walls.spheres, walls.records.as_mut_slice());
+    let InnerWalls {
+        step,
+        mut slots,
+        mut counts,
+        near,
+    } = inner;
     let runs = walls
         .history
         .chunks_mut(SPHERES_PER_CHUNK)
@@ -778,16 +979,43 @@ fn wall_forces<H: Send, C: Send, S: Default>(
         let count = candidates.partition_point(|&s| (s as usize) < end);
         let (mine, rest) = candidates.split_at(count);
         let (mine_out, rest_out) = std::mem::take(&mut records).split_at_mut(count);
-        work.push((first, history, kept, mine, mine_out));
+        let inner = (step != InnerStep::Off).then(|| {
+            let (my_slots, other_slots) = std::mem::take(&mut slots).split_at_mut(count);
+            let (my_count, other_counts) = std::mem::take(&mut counts).split_at_mut(1);
+            (slots, counts) = (other_slots, other_counts);
+            (my_slots, &mut my_count[0])
+        });
+        work.push((first, history, kept, mine, mine_out, inner));
         (candidates, records) = (rest, rest_out);
     }
     work.into_par_iter()
-        .for_each(|(first, history, kept, candidates, records)| {
+        .for_each(|(first, history, kept, candidates, records, inner)| {
             let mut scratch = S::default();
-            for (&s, record) in candidates.iter().zip(records) {
-                let s = s as usize;
+            let mut contact = |k: usize, record: &mut WallOutput| {
+                let s = candidates[k] as usize;
                 let mine = (&mut history[s - first], &mut kept[s - first]);
                 *record = kernel(s, mine, &mut scratch);
+            };
+            match (step, inner) {
+                (InnerStep::Make { .. }, Some((slots, count))) => {
+                    let mut kept_count = 0;
+                    for (k, record) in records.iter_mut().enumerate() {
+                        contact(k, record);
+                        slots[kept_count] = k as u32;
+                        kept_count += usize::from(near(candidates[k] as usize));
+                    }
+                    *count = kept_count as u32;
+                }
+                (InnerStep::Use, Some((slots, count))) => {
+                    for &k in &slots[..*count as usize] {
+                        contact(k as usize, &mut records[k as usize]);
+                    }
+                }
+                _ => {
+                    for (k, record) in records.iter_mut().enumerate() {
+                        contact(k, record);
+                    }
+                }
             }
         });
 }

@@ -95,6 +95,7 @@ impl Stepper<'_> {
             self.bed.mesh_history = permuted(&self.bed.mesh_history, &spheres);
         }
         self.scratch.nearby.reorder(&spheres);
+        self.scratch.inner.reorder(order);
         spheres
     }
 

@@ -8,6 +8,7 @@ use crate::neighbours::order::permuted;
 use crate::neighbours::NeighbourList;
 use crate::state::Spheres;
 use crate::step::forces::{pair_reach_sq, PairOutput, WallOutput};
+use crate::step::inner::InnerList;
 use crate::walls::mesh_wall::{MeshWall, NearbyTriangles};
 
 /// Pairs per work item of the pair kernel.
@@ -33,6 +34,8 @@ pub(crate) struct StepScratch {
     pub(crate) walls: Vec<WallOutput>,
     /// Each sphere's triangles near it in a mesh wall.
     pub(crate) nearby: NearbyLists,
+    /// The listed pairs within the inner skin.
+    pub(crate) inner: InnerList,
 }
 
 /// The [`NearbyTriangles`] of every sphere (in the step's order) for one
