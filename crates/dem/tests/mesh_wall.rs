@@ -161,17 +161,20 @@ fn the_mesh_is_never_closer_than_the_candidates_test_allows() {
 #[test]
 fn a_turning_baffle_meets_a_sphere_at_rest() {
     let sim = sphere_met_by_a_baffle(DemConfig::default());
-    // Without the inner list, and with a thin one, it is met alike: the
-    // list is made again as the mesh turns, not only as the sphere moves.
-    for share in [0.0, 0.05] {
+    // Without the inner list, and with a thin one inside a thick skin (the
+    // lists built again only after the baffle has come 0.9 radii closer),
+    // it is met alike: the sphere's candidates are sorted by its motion in
+    // the pan's frame, where the baffle stands still and the sphere moves.
+    for (skin, share) in [(None, 0.0), (None, 0.05), (Some(2.0), 0.05)] {
         let dem = DemConfig {
+            skin_fraction: skin,
             inner_skin_share: Some(share),
             ..DemConfig::default()
         };
         let other = sphere_met_by_a_baffle(dem);
         assert!(
             other.bed.tablets == sim.bed.tablets,
-            "share {share}: the sphere differs"
+            "skin {skin:?}, share {share}: the sphere differs"
         );
     }
 }

@@ -21,32 +21,29 @@
 //! whole list: the forces are the same to the last bit with or without it
 //! (test `the_trajectory_does_not_depend_on_the_inner_skin`).
 //!
-//! The wall candidates are narrowed alike: at the making every candidate
-//! gets its wall contacts as before, and those within the inner skin of a
-//! wall (the exact walls' gap, or the mesh's
-//! [`crate::walls::mesh_wall::MeshWall::may_come_within`] in the pan's
-//! frame) are kept; the others had no contact (zero record, empty history)
-//! and get none until the next making. The exact walls do not move; a mesh
-//! turns with the pan, so with a mesh the list is also made again when the
-//! pan has turned by `0.45 s / (rho_max + s)`, `rho_max` bounding every
-//! sphere centre's distance from the axis at the making: a centre then
-//! moves in the pan's frame by under `s / 2` of its own and under
-//! `0.45 s` from the turn.
+//! The wall candidates are narrowed tablet by tablet, in the pan's frame
+//! (where a mesh stands still, and the exact walls are the same at any
+//! angle): a tablet's candidates are sorted when its spheres may have moved
+//! `s / 2` in the pan's frame since their last sorting (the same bound,
+//! with the centre of mass turned into the pan's frame; the turn of the
+//! tablet is the same in any frame), and all of them after a build of the
+//! lists. At a sorting every candidate of the tablet gets its wall
+//! contacts as before, and those within `s` of a wall (the exact walls'
+//! gap, or the mesh's [`crate::walls::mesh_wall::MeshWall::may_come_within`]
+//! in the pan's frame) stay in; the others had no contact (zero record,
+//! empty history) and get none until their next sorting. Tablets that turn
+//! with the pan are sorted rarely, the cascade's often.
 
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
 use crate::neighbours::order::permuted;
 use crate::state::{Spheres, Tablets};
-use crate::walls::pan::Pan;
+use crate::walls::pan::{Pan, Turn};
 
 /// The share of `s / 2` that the bound on a sphere's motion may reach
 /// before the inner list is made again (the rest absorbs rounding).
 const LIMIT_SHARE: f64 = 1.0 - 1e-6;
-
-/// The share of the inner skin that a mesh's turn may move a sphere
-/// centre in the pan's frame before the inner list is made again.
-const TURN_SHARE: f64 = 0.45;
 
 /// A tablet's pose when the inner list was made.
 #[derive(Debug, Clone, Copy)]
@@ -59,12 +56,63 @@ pub(crate) struct Pose {
 }
 
 impl Pose {
+    /// How far the tablet has moved since this pose, now that it is at
+    /// `position`, turned by `orientation`.
+    #[inline(always)]
+    pub(crate) fn motion(&self, position: DVec3, orientation: DQuat) -> Motion {
+        let turn = orientation * self.orientation.conjugate();
+        let turn_m = 2.0 * self.extent_m;
+        let not_nan = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
+        Motion {
+            shift_sq_m2: not_nan((position - self.position).length_squared()),
+            turn_sq_m2: not_nan(turn.xyz().length_squared() * turn_m * turn_m),
+        }
+    }
+
+    /// The tablet is now at `position`, turned by `orientation`.
+    #[inline(always)]
+    pub(crate) fn reset(&mut self, position: DVec3, orientation: DQuat) {
+        (self.position, self.orientation) = (position, orientation);
+    }
+
     /// A bound on how far any sphere of the tablet has moved since this
     /// pose, now that it is at `position`, turned by `orientation`, m.
+    #[cfg(test)]
+    fn moved_m(&self, position: DVec3, orientation: DQuat) -> f64 {
+        self.motion(position, orientation).bound_m()
+    }
+}
+
+/// How far one or more tablets have moved since their poses: the largest
+/// squared shift of a centre of mass and the largest squared turn of a
+/// sphere about it (`(2 |vec(q q_0^*)| max |o|)^2`), each `inf` when not
+/// known (squares, so that the tablet pass takes no square root).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Motion {
+    shift_sq_m2: f64,
+    turn_sq_m2: f64,
+}
+
+impl Motion {
+    /// Tablets whose poses are not known.
+    pub(crate) const UNKNOWN: Motion = Motion {
+        shift_sq_m2: f64::INFINITY,
+        turn_sq_m2: f64::INFINITY,
+    };
+
+    /// The largest shift and the largest turn of both: bounds the motion
+    /// of the tablets of both (`max (a + b) <= max a + max b`).
     #[inline(always)]
-    pub(crate) fn moved_m(&self, position: DVec3, orientation: DQuat) -> f64 {
-        let turn = orientation * self.orientation.conjugate();
-        (position - self.position).length() + 2.0 * turn.xyz().length() * self.extent_m
+    pub(crate) fn max(self, other: Motion) -> Motion {
+        Motion {
+            shift_sq_m2: self.shift_sq_m2.max(other.shift_sq_m2),
+            turn_sq_m2: self.turn_sq_m2.max(other.turn_sq_m2),
+        }
+    }
+
+    /// A bound on how far a sphere of these tablets has moved, m.
+    pub(crate) fn bound_m(self) -> f64 {
+        self.shift_sq_m2.sqrt() + self.turn_sq_m2.sqrt()
     }
 }
 
@@ -84,15 +132,35 @@ pub(crate) struct InnerList {
     pub(crate) pairs: Vec<u32>,
     /// Per work item of the pair kernel, how many inner pairs it keeps.
     pub(crate) counts: Vec<u32>,
-    /// Per wall candidate slot: the wall kernel's work item keeps its inner
-    /// candidates (indices into its own candidates, ascending) from its
-    /// first candidate's slot on.
-    pub(crate) walls: Vec<u32>,
-    /// Per work item of the wall kernel, how many inner candidates it keeps.
-    pub(crate) wall_counts: Vec<u32>,
-    /// With a mesh wall, the pan's angle at the making and the turn after
-    /// which the list is made again, rad.
-    wall_turn: Option<(f64, f64)>,
+    /// Each tablet's pose at the last sorting of its wall candidates, its
+    /// centre of mass in the pan's frame (empty: not sorted).
+    wall_poses: Vec<Pose>,
+    /// Whether each tablet's wall candidates are sorted at this step
+    /// (written by the tablet pass).
+    pub(crate) wall_sort: Vec<bool>,
+    /// Per wall candidate, whether it was within the inner skin of a wall
+    /// at its tablet's last sorting.
+    pub(crate) wall_inner: Vec<bool>,
+    /// Whether every tablet's candidates are sorted at the next force pass.
+    walls_stale: bool,
+}
+
+/// How the wall kernel treats the candidates at a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum WallSort {
+    /// No inner list: every candidate.
+    Off,
+    /// Every candidate, sorted within `skin_m` of a wall or not.
+    All {
+        /// The inner skin, m.
+        skin_m: f64,
+    },
+    /// The candidates of the tablets marked in [`InnerList::wall_sort`],
+    /// sorted within `skin_m`, and the inner ones of the others.
+    ByTablet {
+        /// The inner skin, m.
+        skin_m: f64,
+    },
 }
 
 /// The bed and its lists as the making of the inner list sees them.
@@ -102,8 +170,8 @@ pub(crate) struct InnerBed<'a> {
     pub(crate) pan: &'a Pan,
     /// Listed sphere pairs, and the pair kernel's work items.
     pub(crate) pairs: (usize, usize),
-    /// Wall candidates, and the wall kernel's work items.
-    pub(crate) walls: (usize, usize),
+    /// Wall candidates.
+    pub(crate) walls: usize,
 }
 
 /// What the pair kernel does with the inner list at a step.
@@ -126,24 +194,21 @@ impl InnerList {
         if skin_m != self.skin_m {
             self.skin_m = skin_m;
             self.stale = true;
+            self.walls_stale = true;
         }
     }
 
-    /// The pair list was built again: the inner list must be made anew.
+    /// The pair list was built again: the inner list must be made anew,
+    /// and every tablet's wall candidates sorted.
     pub(crate) fn mark_stale(&mut self) {
         self.stale = true;
+        self.walls_stale = true;
     }
 
-    /// The poses, if the list was made for `tablet_count` tablets.
-    pub(crate) fn poses(&self, tablet_count: usize) -> Option<&[Pose]> {
-        (self.poses.len() == tablet_count).then_some(self.poses.as_slice())
-    }
-
-    /// The largest bound on a sphere's motion since the making is
-    /// `moved_m` (infinite when not known): stale once it may exceed
-    /// half the inner skin.
-    pub(crate) fn note_motion(&mut self, moved_m: f64) {
-        if moved_m.is_nan() || moved_m >= 0.5 * self.skin_m * LIMIT_SHARE {
+    /// The tablets have moved by `motion` since the making: stale once a
+    /// sphere may have moved half the inner skin.
+    pub(crate) fn note_motion(&mut self, motion: Motion) {
+        if self.due(motion) {
             self.stale = true;
         }
     }
@@ -155,47 +220,71 @@ impl InnerList {
             return InnerStep::Off;
         }
         let (tablets, spheres) = (bed.tablets, bed.spheres);
-        let turned_too_far = self
-            .wall_turn
-            .is_some_and(|(angle, limit)| (bed.pan.angle_rad - angle).abs() >= limit);
         if !self.stale
-            && !turned_too_far
             && (self.pairs.len(), self.counts.len()) == bed.pairs
-            && (self.walls.len(), self.wall_counts.len()) == bed.walls
             && self.poses.len() == tablets.len()
-            && self.wall_turn.is_some() == bed.pan.mesh_wall().is_some()
         {
             return InnerStep::Use;
         }
-        self.poses = (0..tablets.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|t| Pose {
-                position: tablets.position[t],
-                orientation: tablets.orientation[t],
-                extent_m: spheres.body_offset[tablets.sphere_range(t)]
-                    .iter()
-                    .map(|o| o.length())
-                    .fold(0.0, f64::max),
-            })
-            .collect();
+        self.poses = poses_of(tablets, spheres, None);
         self.pairs.resize(bed.pairs.0, 0);
         self.counts.resize(bed.pairs.1, 0);
-        self.walls.resize(bed.walls.0, 0);
-        self.wall_counts.resize(bed.walls.1, 0);
-        self.wall_turn = bed.pan.mesh_wall().map(|_| {
-            let farthest_m = self
-                .poses
-                .iter()
-                .map(|pose| pose.position.truncate().length() + pose.extent_m)
-                .fold(0.0, f64::max);
-            let limit = TURN_SHARE * self.skin_m / (farthest_m + self.skin_m);
-            (bed.pan.angle_rad, limit)
-        });
         self.stale = false;
         InnerStep::Make {
             skin_m: self.skin_m,
         }
+    }
+
+    /// How the wall kernel treats the candidates at this step; when every
+    /// tablet's are sorted, the tablets' poses in the pan's frame are kept
+    /// now.
+    pub(crate) fn wall_sort(&mut self, bed: InnerBed) -> WallSort {
+        if self.skin_m <= 0.0 {
+            return WallSort::Off;
+        }
+        let skin_m = self.skin_m;
+        let tablet_count = bed.tablets.len();
+        if !self.walls_stale
+            && self.wall_poses.len() == tablet_count
+            && self.wall_sort.len() == tablet_count
+            && self.wall_inner.len() == bed.walls
+        {
+            return WallSort::ByTablet { skin_m };
+        }
+        self.wall_poses = poses_of(bed.tablets, bed.spheres, Some(bed.pan.turn()));
+        self.wall_sort.clear();
+        self.wall_sort.resize(tablet_count, true);
+        self.wall_inner.clear();
+        self.wall_inner.resize(bed.walls, true);
+        self.walls_stale = false;
+        WallSort::All { skin_m }
+    }
+
+    /// What the tablet pass over `tablet_count` tablets reads and writes:
+    /// the poses of the inner list's making (if made for these tablets),
+    /// and, when every tablet's candidates were sorted and none is due
+    /// for a sorting of all, the poses at their last sorting, where it
+    /// writes which tablets' candidates it sorts, and the limit of
+    /// [`InnerList::due`].
+    pub(crate) fn tablet_pass_view(&mut self, tablet_count: usize) -> TabletPassView<'_> {
+        let walls_known = !self.walls_stale
+            && self.skin_m > 0.0
+            && self.wall_poses.len() == tablet_count
+            && self.wall_sort.len() == tablet_count;
+        TabletPassView {
+            poses: (self.poses.len() == tablet_count).then_some(self.poses.as_slice()),
+            walls: walls_known.then_some(WallPoses {
+                poses: &mut self.wall_poses,
+                sort: &mut self.wall_sort,
+                limit_m: half_skin_limit_m(self.skin_m),
+            }),
+        }
+    }
+
+    /// Whether a sphere moved by `motion` since the making may have moved
+    /// half the inner skin.
+    fn due(&self, motion: Motion) -> bool {
+        reached(motion, half_skin_limit_m(self.skin_m))
     }
 
     /// The tablets renumbered (tablet `order[r]` to index `r`): the poses
@@ -207,7 +296,66 @@ impl InnerList {
             self.poses.clear();
             self.stale = true;
         }
+        if self.wall_poses.len() == order.len() {
+            self.wall_poses = permuted(&self.wall_poses, order);
+        } else {
+            self.wall_poses.clear();
+            self.walls_stale = true;
+        }
     }
+}
+
+/// What [`InnerList::tablet_pass_view`] lends the tablet pass.
+pub(crate) struct TabletPassView<'a> {
+    pub(crate) poses: Option<&'a [Pose]>,
+    pub(crate) walls: Option<WallPoses<'a>>,
+}
+
+/// The tablets' poses at the last sorting of their wall candidates, and
+/// whether each is sorted at this step.
+pub(crate) struct WallPoses<'a> {
+    pub(crate) poses: &'a mut [Pose],
+    pub(crate) sort: &'a mut [bool],
+    /// A tablet is sorted once a sphere may have moved this far, m.
+    pub(crate) limit_m: f64,
+}
+
+/// The motion after which a sphere may have moved half of `skin_m`, m.
+fn half_skin_limit_m(skin_m: f64) -> f64 {
+    0.5 * skin_m * LIMIT_SHARE
+}
+
+/// Whether tablets moved by `motion` have reached `limit_m` (or may have).
+fn reached(motion: Motion, limit_m: f64) -> bool {
+    let moved_m = motion.bound_m();
+    moved_m.is_nan() || moved_m >= limit_m
+}
+
+/// [`reached`] without a square root, a little early: `(a + b)^2 <= 2 (a^2
+/// + b^2)` for the shift `a` and the turn `b`.
+#[inline(always)]
+pub(crate) fn may_have_reached(motion: Motion, limit_m: f64) -> bool {
+    let twice_squares = 2.0 * (motion.shift_sq_m2 + motion.turn_sq_m2);
+    twice_squares.is_nan() || twice_squares >= limit_m * limit_m
+}
+
+/// Each tablet's pose now, its centre of mass turned into the pan's frame
+/// by `turn` when given.
+fn poses_of(tablets: &Tablets, spheres: &Spheres, turn: Option<Turn>) -> Vec<Pose> {
+    (0..tablets.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|t| Pose {
+            position: turn.map_or(tablets.position[t], |turn| {
+                turn.to_pan_frame(tablets.position[t])
+            }),
+            orientation: tablets.orientation[t],
+            extent_m: spheres.body_offset[tablets.sphere_range(t)]
+                .iter()
+                .map(|o| o.length())
+                .fold(0.0, f64::max),
+        })
+        .collect()
 }
 
 /// Whether a pair at squared distance `distance_sq` with squared reach
@@ -282,16 +430,29 @@ mod tests {
         let mut list = InnerList::default();
         list.set_skin(1e-4);
         list.stale = false;
-        list.note_motion(0.49e-4);
+        let moved = |shift_m: f64, turn_m: f64| Motion {
+            shift_sq_m2: shift_m * shift_m,
+            turn_sq_m2: turn_m * turn_m,
+        };
+        list.note_motion(moved(0.3e-4, 0.19e-4));
         assert!(!list.stale);
-        list.note_motion(0.5e-4);
+        list.note_motion(moved(0.3e-4, 0.2e-4));
         assert!(list.stale, "at half the skin");
         list.stale = false;
-        list.note_motion(f64::INFINITY);
+        list.note_motion(Motion::UNKNOWN);
         assert!(list.stale, "not known");
         list.stale = false;
-        list.note_motion(f64::NAN);
+        let pose = Pose {
+            position: DVec3::ZERO,
+            orientation: DQuat::IDENTITY,
+            extent_m: 1e-3,
+        };
+        list.note_motion(pose.motion(DVec3::splat(f64::NAN), DQuat::IDENTITY));
         assert!(list.stale, "not a number");
+        list.stale = false;
+        let spinning = moved(0.0, 0.0).max(moved(0.0, 0.3e-4));
+        list.note_motion(moved(0.3e-4, 0.0).max(spinning));
+        assert!(list.stale, "one tablet shifted, another turned");
     }
 
     #[test]

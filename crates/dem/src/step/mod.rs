@@ -41,8 +41,11 @@ use crate::step::forces::{
     mesh_wall_contact, pair_distance_sq, pair_touches, touching_pair_contact, wall_contact,
     MeshScratch, MeshWallStep, PairOutput, WallOutput,
 };
-use crate::step::inner::{within_inner_skin, InnerBed, InnerStep, Pose};
+use crate::step::inner::{
+    may_have_reached, within_inner_skin, InnerBed, InnerStep, Motion, Pose, WallPoses, WallSort,
+};
 use crate::step::scratch::{StepScratch, PAIRS_PER_CHUNK};
+use crate::walls::pan::Turn;
 
 /// Tablets per work item of the tablet pass.
 const TABLETS_PER_CHUNK: usize = 32;
@@ -145,11 +148,23 @@ impl Stepper<'_> {
     /// The tablet pass (module doc, 1.); returns whether the pair list must
     /// be rebuilt.
     fn tablet_pass(&mut self, loads: Loads) -> bool {
+        let tablet_count = self.bed.tablets.len();
+        let StepScratch {
+            tablet_pairs,
+            walls,
+            inner,
+            ..
+        } = &mut *self.scratch;
+        let view = inner.tablet_pass_view(tablet_count);
         let sums = (loads == Loads::Fresh).then_some(LoadSums {
-            scratch: self.scratch,
+            tablet_pairs,
+            walls,
             list: &self.bed.neighbours,
             gravity: self.model.gravity_m_s2,
         });
+        // The pan's turn at this step's force pass.
+        let pan = &self.bed.pan;
+        let wall_turn = Turn::at(pan.angle_rad + pan.omega_rad_s * self.model.dt_s);
         let Spheres {
             position: sphere_position,
             body_offset,
@@ -179,10 +194,8 @@ impl Stepper<'_> {
             offsets: body_offset,
             reference: (reference.len() == sphere_position.len()).then_some(reference.as_slice()),
             rebuild_limit_sq: self.bed.neighbours.rebuild_limit_sq(),
-            poses: self
-                .scratch
-                .inner
-                .poses(first_sphere.len().saturating_sub(1)),
+            poses: view.poses,
+            wall_turn,
         };
         let state = TabletState {
             position,
@@ -193,12 +206,15 @@ impl Stepper<'_> {
             force,
             torque,
         };
-        let chunks = TabletChunk::split(state, first_sphere, sphere_position);
-        let (moved, inner_moved_m) = chunks
+        let chunks = TabletChunk::split(state, first_sphere, sphere_position, view.walls);
+        let (moved, motion) = chunks
             .into_par_iter()
             .map(|chunk| chunk.advance(&pass))
-            .reduce(|| (false, 0.0), |a, b| (a.0 | b.0, a.1.max(b.1)));
-        self.scratch.inner.note_motion(inner_moved_m);
+            .reduce(
+                || (false, Motion::default()),
+                |a, b| (a.0 | b.0, a.1.max(b.1)),
+            );
+        self.scratch.inner.note_motion(motion);
         moved
     }
 
@@ -256,13 +272,7 @@ impl Stepper<'_> {
         }
         let inner = &mut self.scratch.inner;
         inner.set_skin(self.model.dem.inner_skin_share() * self.bed.neighbours.skin_m);
-        let mesh = self.bed.pan.mesh_wall().is_some();
-        let histories = if mesh {
-            self.bed.mesh_history.len()
-        } else {
-            self.bed.wall_history.len()
-        };
-        let inner_step = inner.step(InnerBed {
+        let inner_bed = || InnerBed {
             tablets: &self.bed.tablets,
             spheres: &self.bed.spheres,
             pan: &self.bed.pan,
@@ -270,11 +280,9 @@ impl Stepper<'_> {
                 self.bed.neighbours.pairs.len(),
                 self.scratch.chunk_start.len().saturating_sub(1),
             ),
-            walls: (
-                self.bed.neighbours.wall_spheres.len(),
-                histories.div_ceil(SPHERES_PER_CHUNK),
-            ),
-        });
+            walls: self.bed.neighbours.wall_spheres.len(),
+        };
+        let (inner_step, wall_sort) = (inner.step(inner_bed()), inner.wall_sort(inner_bed()));
         let (spheres, tablets, pan) = (&self.bed.spheres, &self.bed.tablets, &self.bed.pan);
         let (laws, dt_s) = (&self.model.laws, self.model.dt_s);
         let NeighbourList {
@@ -315,11 +323,9 @@ impl Stepper<'_> {
             },
             || {
                 let law = &laws.tablet_pan;
-                let inner_skin_m = match inner_step {
-                    InnerStep::Make { skin_m } => skin_m,
-                    _ => 0.0,
-                };
                 let (position, radius) = (&spheres.position, &spheres.radius);
+                let (tablet_sorted, flags) = (&inner.wall_sort, &mut inner.wall_inner);
+                let owner = &spheres.owner;
                 if let Some(mesh) = pan.mesh_wall() {
                     nearby.prepare(mesh, mesh_history.len());
                     let walls = WallCandidates {
@@ -335,16 +341,18 @@ impl Stepper<'_> {
                         law,
                         dt_s,
                     };
-                    let inner = InnerWalls {
-                        step: inner_step,
-                        slots: &mut inner.walls,
-                        counts: &mut inner.wall_counts,
-                        near: |s: usize| {
-                            let local = wall.turn.to_pan_frame(position[s]);
-                            mesh.may_come_within(local, radius[s] + inner_skin_m)
-                        },
+                    let near = |s: usize, skin_m: f64| {
+                        let local = wall.turn.to_pan_frame(position[s]);
+                        mesh.may_come_within(local, radius[s] + skin_m)
                     };
-                    wall_forces(walls, inner, |s, history, scratch: &mut MeshScratch| {
+                    let sorting = WallSorting {
+                        sort: wall_sort,
+                        tablet_sorted,
+                        inner: flags,
+                        owner,
+                        near,
+                    };
+                    wall_forces(walls, sorting, |s, history, scratch: &mut MeshScratch| {
                         let bodies = (bodies.spheres, bodies.tablets);
                         mesh_wall_contact(s, history, bodies, &wall, scratch)
                     });
@@ -356,13 +364,16 @@ impl Stepper<'_> {
                         kept: &mut nothing_kept,
                         records: wall_records,
                     };
-                    let inner = InnerWalls {
-                        step: inner_step,
-                        slots: &mut inner.walls,
-                        counts: &mut inner.wall_counts,
-                        near: |s: usize| pan.wall_gap_m(position[s], radius[s]) < inner_skin_m,
+                    let near =
+                        |s: usize, skin_m: f64| pan.wall_gap_m(position[s], radius[s]) < skin_m;
+                    let sorting = WallSorting {
+                        sort: wall_sort,
+                        tablet_sorted,
+                        inner: flags,
+                        owner,
+                        near,
                     };
-                    wall_forces(walls, inner, |s, (history, ()), _: &mut ()| {
+                    wall_forces(walls, sorting, |s, (history, ()), _: &mut ()| {
                         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
                         wall_contact(s, history, spheres, tablets, pan, law, dt_s)
                     });
@@ -377,7 +388,8 @@ impl Stepper<'_> {
     pub(crate) fn sum_loads_and_kick(&mut self, kick: Option<f64>) {
         let t = &mut self.bed.tablets;
         let sums = LoadSums {
-            scratch: self.scratch,
+            tablet_pairs: &self.scratch.tablet_pairs,
+            walls: &self.scratch.walls,
             list: &self.bed.neighbours,
             gravity: self.model.gravity_m_s2,
         };
@@ -433,6 +445,8 @@ struct TabletPass<'a> {
     /// The tablets' poses when the inner list was made (`None`: not
     /// made).
     poses: Option<&'a [Pose]>,
+    /// The pan's turn at this step's force pass.
+    wall_turn: Turn,
 }
 
 /// A run of consecutive tablets and their spheres: the state the tablet
@@ -442,6 +456,9 @@ struct TabletChunk<'a> {
     first_sphere: usize,
     state: TabletState<'a>,
     spheres: &'a mut [DVec3],
+    /// The chunk's part of the poses at the last sorting of the wall
+    /// candidates ([`inner`]), when they are sorted tablet by tablet.
+    walls: Option<WallPoses<'a>>,
 }
 
 /// The tablet state the tablet pass changes, of all tablets or of a run.
@@ -462,6 +479,7 @@ impl<'a> TabletChunk<'a> {
         state: TabletState<'a>,
         first_sphere: &[u32],
         mut spheres: &'a mut [DVec3],
+        mut walls: Option<WallPoses<'a>>,
     ) -> Vec<Self> {
         let size = TABLETS_PER_CHUNK;
         let mut chunks = Vec::with_capacity(state.position.len().div_ceil(size));
@@ -483,6 +501,16 @@ impl<'a> TabletChunk<'a> {
             let first_tablet = c * size;
             let end = first_sphere[first_tablet + x.len()] as usize;
             let (mine, rest) = std::mem::take(&mut spheres).split_at_mut(end - taken);
+            let my_walls = walls.as_mut().map(|walls| {
+                let (poses, other_poses) = std::mem::take(&mut walls.poses).split_at_mut(x.len());
+                let (sort, other_sort) = std::mem::take(&mut walls.sort).split_at_mut(x.len());
+                (walls.poses, walls.sort) = (other_poses, other_sort);
+                WallPoses {
+                    poses,
+                    sort,
+                    limit_m: walls.limit_m,
+                }
+            });
             let state = TabletState {
                 position: x,
                 velocity: v,
@@ -497,6 +525,7 @@ impl<'a> TabletChunk<'a> {
                 first_sphere: taken,
                 state,
                 spheres: mine,
+                walls: my_walls,
             });
             spheres = rest;
             taken = end;
@@ -505,13 +534,13 @@ impl<'a> TabletChunk<'a> {
     }
 
     /// The tablet pass over this chunk; whether a sphere has moved more
-    /// than half the skin, and the largest bound on a sphere's motion
-    /// since the inner list was made ([`Pose::moved_m`]). The free rotor
+    /// than half the skin, and how far the tablets have moved since the
+    /// inner list was made ([`Pose::motion`]). The free rotor
     /// runs for [`ROTOR_LANES`] tablets side by side (see
     /// [`rigid::free_rotor_steps`]).
-    fn advance(mut self, pass: &TabletPass) -> (bool, f64) {
+    fn advance(mut self, pass: &TabletPass) -> (bool, Motion) {
         let mut moved = pass.reference.is_none();
-        let mut inner_moved_m: f64 = 0.0;
+        let mut motion = Motion::default();
         let count = self.state.position.len();
         for start in (0..count).step_by(ROTOR_LANES) {
             let lanes = (count - start).min(ROTOR_LANES);
@@ -533,25 +562,37 @@ impl<'a> TabletChunk<'a> {
                 self.state.orientation[i] = orientation[lane];
                 self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
                 moved |= self.place_spheres(i, pass);
-                inner_moved_m = inner_moved_m.max(self.inner_moved_m(i, pass));
+                motion = motion.max(self.motion(i, pass));
+                self.mark_wall_sort(i, pass);
             }
         }
-        (moved, inner_moved_m)
+        (moved, motion)
     }
 
-    /// The bound on how far a sphere of tablet `i` of the chunk has moved
-    /// since the inner list was made (infinite when not known), m.
-    fn inner_moved_m(&self, i: usize, pass: &TabletPass) -> f64 {
+    /// Whether tablet `i` of the chunk has its wall candidates sorted at
+    /// this step: when its spheres may have moved half the inner skin in
+    /// the pan's frame since the last sorting (its pose is then reset).
+    fn mark_wall_sort(&mut self, i: usize, pass: &TabletPass) {
+        let Some(walls) = &mut self.walls else {
+            return;
+        };
+        let (x, q) = (self.state.position[i], self.state.orientation[i]);
+        let x_pan = pass.wall_turn.to_pan_frame(x);
+        let due = may_have_reached(walls.poses[i].motion(x_pan, q), walls.limit_m);
+        walls.sort[i] = due;
+        if due {
+            walls.poses[i].reset(x_pan, q);
+        }
+    }
+
+    /// How far tablet `i` of the chunk has moved since the inner list was
+    /// made.
+    fn motion(&self, i: usize, pass: &TabletPass) -> Motion {
         let Some(poses) = pass.poses else {
-            return f64::INFINITY;
+            return Motion::UNKNOWN;
         };
         let k = self.first_tablet + i;
-        let moved_m = poses[k].moved_m(self.state.position[i], self.state.orientation[i]);
-        if moved_m.is_nan() {
-            f64::INFINITY
-        } else {
-            moved_m
-        }
+        poses[k].motion(self.state.position[i], self.state.orientation[i])
     }
 
     /// Tablet `i` of the chunk: the sum of its loads and the previous
@@ -594,7 +635,8 @@ impl<'a> TabletChunk<'a> {
 
 /// What the per-tablet sum of loads reads.
 struct LoadSums<'a> {
-    scratch: &'a StepScratch,
+    tablet_pairs: &'a [PairOutput],
+    walls: &'a [WallOutput],
     list: &'a NeighbourList,
     gravity: DVec3,
 }
@@ -609,14 +651,14 @@ impl LoadSums<'_> {
         let list = self.list;
         let entries = list.tablet_start[k] as usize..list.tablet_start[k + 1] as usize;
         for &entry in &list.tablet_entries[entries] {
-            let out = &self.scratch.tablet_pairs[(entry >> 1) as usize];
+            let out = &self.tablet_pairs[(entry >> 1) as usize];
             let side = (entry & 1) as usize;
             // `+ (-1 * f)` is `- f` exactly: no branch on the side.
             force += out.force * SIDE_SIGN[side];
             torque += out.torque[side];
         }
         let walls = list.tablet_wall_start[k] as usize..list.tablet_wall_start[k + 1] as usize;
-        for wall in &self.scratch.walls[walls] {
+        for wall in &self.walls[walls] {
             force += wall.force;
             torque += wall.torque;
         }
@@ -938,24 +980,27 @@ struct WallCandidates<'a, H, C> {
     records: &'a mut Vec<WallOutput>,
 }
 
-/// The inner wall candidates ([`inner`]): what to do with them, their
-/// slots (one per candidate) and counts (one per work item), and whether a
-/// sphere is within the inner skin of a wall.
-struct InnerWalls<'a, N> {
-    step: InnerStep,
-    slots: &'a mut [u32],
-    counts: &'a mut [u32],
+/// How the wall kernel sorts the candidates at a step ([`inner`]): the
+/// step's [`WallSort`], the tablets sorted at this step, each candidate's
+/// flag (within the inner skin at its tablet's last sorting), the spheres'
+/// tablets, and whether a sphere is within a distance (m) of a wall.
+struct WallSorting<'a, N> {
+    sort: WallSort,
+    tablet_sorted: &'a [bool],
+    inner: &'a mut [bool],
+    owner: &'a [u32],
     near: N,
 }
 
-/// The walls' force and torque on every candidate sphere by `kernel`
+/// The walls' force and torque on the candidate spheres by `kernel`
 /// (sphere, its history and what else it keeps, scratch of the work item),
-/// updating its histories; the work is split by runs of spheres. With an
-/// inner list, only its candidates between makings (the others' records
-/// stay the zero of the making).
+/// updating their histories; the work is split by runs of spheres. A
+/// candidate is computed when its tablet is sorted at this step (and is
+/// then flagged inner or not) or when it is flagged inner; the others'
+/// records stay the zero of their sorting.
 fn wall_forces<H: Send, C: Send, S: Default>(
     walls: WallCandidates<H, C>,
-    inner: InnerWalls<impl Fn(usize) -> bool + Sync>,
+    sorting: WallSorting<impl Fn(usize, f64) -> bool + Sync>,
     kernel: impl Fn(usize, (&mut H, &mut C), &mut S) -> WallOutput + Sync,
 ) {
     walls
@@ -963,12 +1008,14 @@ fn wall_forces<H: Send, C: Send, S: Default>(
         .resize(walls.spheres.len(), WallOutput::default());
     let mut work = Vec::with_capacity(walls.history.len().div_ceil(SPHERES_PER_CHUNK));
     let (mut candidates, mut records) = (walls.spheres, walls.records.as_mut_slice());
-    let InnerWalls {
-        step,
-        mut slots,
-        mut counts,
+    let WallSorting {
+        sort,
+        tablet_sorted,
+        inner: mut flags,
+        owner,
         near,
-    } = inner;
+    } = sorting;
+    let sorted = sort != WallSort::Off;
     let runs = walls
         .history
         .chunks_mut(SPHERES_PER_CHUNK)
@@ -979,41 +1026,45 @@ fn wall_forces<H: Send, C: Send, S: Default>(
         let count = candidates.partition_point(|&s| (s as usize) < end);
         let (mine, rest) = candidates.split_at(count);
         let (mine_out, rest_out) = std::mem::take(&mut records).split_at_mut(count);
-        let inner = (step != InnerStep::Off).then(|| {
-            let (my_slots, other_slots) = std::mem::take(&mut slots).split_at_mut(count);
-            let (my_count, other_counts) = std::mem::take(&mut counts).split_at_mut(1);
-            (slots, counts) = (other_slots, other_counts);
-            (my_slots, &mut my_count[0])
-        });
-        work.push((first, history, kept, mine, mine_out, inner));
+        let mine_flags = if sorted {
+            let (mine_flags, other_flags) = std::mem::take(&mut flags).split_at_mut(count);
+            flags = other_flags;
+            mine_flags
+        } else {
+            &mut []
+        };
+        work.push((first, history, kept, mine, mine_out, mine_flags));
         (candidates, records) = (rest, rest_out);
     }
     work.into_par_iter()
-        .for_each(|(first, history, kept, candidates, records, inner)| {
+        .for_each(|(first, history, kept, candidates, records, flags)| {
             let mut scratch = S::default();
             let mut contact = |k: usize, record: &mut WallOutput| {
                 let s = candidates[k] as usize;
                 let mine = (&mut history[s - first], &mut kept[s - first]);
                 *record = kernel(s, mine, &mut scratch);
             };
-            match (step, inner) {
-                (InnerStep::Make { .. }, Some((slots, count))) => {
-                    let mut kept_count = 0;
+            match sort {
+                WallSort::Off => {
                     for (k, record) in records.iter_mut().enumerate() {
                         contact(k, record);
-                        slots[kept_count] = k as u32;
-                        kept_count += usize::from(near(candidates[k] as usize));
-                    }
-                    *count = kept_count as u32;
-                }
-                (InnerStep::Use, Some((slots, count))) => {
-                    for &k in &slots[..*count as usize] {
-                        contact(k as usize, &mut records[k as usize]);
                     }
                 }
-                _ => {
+                WallSort::All { skin_m } => {
                     for (k, record) in records.iter_mut().enumerate() {
                         contact(k, record);
+                        flags[k] = near(candidates[k] as usize, skin_m);
+                    }
+                }
+                WallSort::ByTablet { skin_m } => {
+                    for (k, record) in records.iter_mut().enumerate() {
+                        let s = candidates[k] as usize;
+                        if tablet_sorted[owner[s] as usize] {
+                            contact(k, record);
+                            flags[k] = near(s, skin_m);
+                        } else if flags[k] {
+                            contact(k, record);
+                        }
                     }
                 }
             }

@@ -74,8 +74,7 @@ impl Pan {
 
     /// The pan's turn now.
     pub fn turn(&self) -> Turn {
-        let (sin, cos) = self.angle_rad.sin_cos();
-        Turn { sin, cos }
+        Turn::at(self.angle_rad)
     }
 
     /// Velocity of the wall material at point `x`, m/s.
@@ -121,6 +120,12 @@ pub struct Turn {
 }
 
 impl Turn {
+    /// The turn by `angle_rad` about +z.
+    pub fn at(angle_rad: f64) -> Turn {
+        let (sin, cos) = angle_rad.sin_cos();
+        Turn { sin, cos }
+    }
+
     /// World point or vector `x` in the pan's frame.
     pub fn to_pan_frame(self, x: DVec3) -> DVec3 {
         DVec3::new(
