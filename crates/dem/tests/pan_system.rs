@@ -646,22 +646,26 @@ fn deepest_overlap(sim: &mut Simulation, overlap: impl Fn(&Simulation) -> f64) -
     deepest
 }
 
+/// 120 tablets filled, settled and rotated for 4000 steps with `dem`.
+fn settled_and_rotated(dem: DemConfig) -> Simulation {
+    let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
+    sim.fill(&mut |_| {}).expect("fills");
+    sim.run_steps(8000);
+    sim.start_rotation();
+    sim.run_steps(4000);
+    sim
+}
+
 /// The skin decides only which pairs are listed, never a force: runs with
 /// skins of 0.1 and 0.5 sphere radii (rebuilt at different steps, with
 /// lists of different lengths) give bit-identical tablets.
 #[test]
 fn the_trajectory_does_not_depend_on_the_skin() {
     let run_with = |skin_fraction| {
-        let dem = DemConfig {
+        settled_and_rotated(DemConfig {
             skin_fraction: Some(skin_fraction),
             ..DemConfig::default()
-        };
-        let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
-        sim.fill(&mut |_| {}).expect("fills");
-        sim.run_steps(8000);
-        sim.start_rotation();
-        sim.run_steps(4000);
-        sim
+        })
     };
     let (thin, thick) = (run_with(0.1), run_with(0.5));
     assert!(thin.bed.neighbours.builds > thick.bed.neighbours.builds + 10);
@@ -681,16 +685,10 @@ fn the_trajectory_does_not_depend_on_the_skin() {
 #[test]
 fn the_trajectory_does_not_depend_on_the_inner_skin() {
     let run_with = |share| {
-        let dem = DemConfig {
+        settled_and_rotated(DemConfig {
             inner_skin_share: Some(share),
             ..DemConfig::default()
-        };
-        let mut sim = Simulation::new(&quick_setup(120, dem)).expect("valid");
-        sim.fill(&mut |_| {}).expect("fills");
-        sim.run_steps(8000);
-        sim.start_rotation();
-        sim.run_steps(4000);
-        sim
+        })
     };
     let without = run_with(0.0);
     assert!(

@@ -324,8 +324,12 @@ impl Stepper<'_> {
             || {
                 let law = &laws.tablet_pan;
                 let (position, radius) = (&spheres.position, &spheres.radius);
-                let (tablet_sorted, flags) = (&inner.wall_sort, &mut inner.wall_inner);
-                let owner = &spheres.owner;
+                let sorting = WallSorting {
+                    sort: wall_sort,
+                    tablet_sorted: &inner.wall_sort,
+                    inner: &mut inner.wall_inner,
+                    owner: &spheres.owner,
+                };
                 if let Some(mesh) = pan.mesh_wall() {
                     nearby.prepare(mesh, mesh_history.len());
                     let walls = WallCandidates {
@@ -345,17 +349,14 @@ impl Stepper<'_> {
                         let local = wall.turn.to_pan_frame(position[s]);
                         mesh.may_come_within(local, radius[s] + skin_m)
                     };
-                    let sorting = WallSorting {
-                        sort: wall_sort,
-                        tablet_sorted,
-                        inner: flags,
-                        owner,
-                        near,
-                    };
-                    wall_forces(walls, sorting, |s, history, scratch: &mut MeshScratch| {
-                        let bodies = (bodies.spheres, bodies.tablets);
-                        mesh_wall_contact(s, history, bodies, &wall, scratch)
-                    });
+                    wall_forces(
+                        walls,
+                        (sorting, near),
+                        |s, history, scratch: &mut MeshScratch| {
+                            let bodies = (bodies.spheres, bodies.tablets);
+                            mesh_wall_contact(s, history, bodies, &wall, scratch)
+                        },
+                    );
                 } else {
                     let mut nothing_kept = vec![(); wall_history.len()];
                     let walls = WallCandidates {
@@ -366,14 +367,7 @@ impl Stepper<'_> {
                     };
                     let near =
                         |s: usize, skin_m: f64| pan.wall_gap_m(position[s], radius[s]) < skin_m;
-                    let sorting = WallSorting {
-                        sort: wall_sort,
-                        tablet_sorted,
-                        inner: flags,
-                        owner,
-                        near,
-                    };
-                    wall_forces(walls, sorting, |s, (history, ()), _: &mut ()| {
+                    wall_forces(walls, (sorting, near), |s, (history, ()), _: &mut ()| {
                         let (spheres, tablets) = (bodies.spheres, bodies.tablets);
                         wall_contact(s, history, spheres, tablets, pan, law, dt_s)
                     });
@@ -865,18 +859,30 @@ fn mark_touching(run: OverlapTest, position: &[DVec3], hits: &mut [u32]) -> usiz
     let mut count = 0;
     for k in 0..n {
         let touches = pair_touches(run.pairs[k], reach_sq[k], position);
-        hits[count] = k as u32;
-        count += usize::from(touches);
-        // One branch, taken only by a pair that stopped touching at this
-        // step (rare, so predicted); a branch on `touches` itself would go
-        // either way from pair to pair.
-        let stopped = u8::from(touching[k]) > u8::from(touches);
-        if stopped {
-            history[k] = ContactHistory::default();
-        }
-        touching[k] = touches;
+        count = mark_pair(k, touches, (touching, history), (hits, count));
     }
     count
+}
+
+/// Marks pair `k` of a run touching or not (emptying its history if it
+/// stopped touching at this step) and writes it to `hits` after the
+/// `count` there, kept when it touches; returns the new count. No branch
+/// on `touches`, which goes either way from pair to pair: only one taken
+/// by a pair that stopped touching (rare, so predicted).
+#[inline(always)]
+fn mark_pair(
+    k: usize,
+    touches: bool,
+    (touching, history): (&mut [bool], &mut [ContactHistory]),
+    (hits, count): (&mut [u32], usize),
+) -> usize {
+    hits[count] = k as u32;
+    let stopped = u8::from(touching[k]) > u8::from(touches);
+    if stopped {
+        history[k] = ContactHistory::default();
+    }
+    touching[k] = touches;
+    count + usize::from(touches)
 }
 
 /// [`mark_touching`], and the inner list ([`inner`]) of skin `skin_m` made
@@ -901,15 +907,9 @@ fn mark_touching_listing(
     for k in 0..n {
         let distance_sq = pair_distance_sq(run.pairs[k], position);
         let touches = distance_sq < reach_sq[k];
-        hits[count] = k as u32;
-        count += usize::from(touches);
+        count = mark_pair(k, touches, (touching, history), (hits, count));
         inner[inner_count] = k as u32;
         inner_count += usize::from(within_inner_skin(distance_sq, reach_sq[k], skin_m));
-        let stopped = u8::from(touching[k]) > u8::from(touches);
-        if stopped {
-            history[k] = ContactHistory::default();
-        }
-        touching[k] = touches;
     }
     (count, inner_count)
 }
@@ -934,13 +934,7 @@ fn mark_touching_of(
     for &k in inner {
         let k = k as usize;
         let touches = pair_touches(pairs[k], reach_sq[k], position);
-        hits[count] = k as u32;
-        count += usize::from(touches);
-        let stopped = u8::from(touching[k]) > u8::from(touches);
-        if stopped {
-            history[k] = ContactHistory::default();
-        }
-        touching[k] = touches;
+        count = mark_pair(k, touches, (touching, history), (hits, count));
     }
     count
 }
@@ -982,25 +976,25 @@ struct WallCandidates<'a, H, C> {
 
 /// How the wall kernel sorts the candidates at a step ([`inner`]): the
 /// step's [`WallSort`], the tablets sorted at this step, each candidate's
-/// flag (within the inner skin at its tablet's last sorting), the spheres'
-/// tablets, and whether a sphere is within a distance (m) of a wall.
-struct WallSorting<'a, N> {
+/// flag (within the inner skin at its tablet's last sorting), and the
+/// spheres' tablets.
+struct WallSorting<'a> {
     sort: WallSort,
     tablet_sorted: &'a [bool],
     inner: &'a mut [bool],
     owner: &'a [u32],
-    near: N,
 }
 
 /// The walls' force and torque on the candidate spheres by `kernel`
 /// (sphere, its history and what else it keeps, scratch of the work item),
 /// updating their histories; the work is split by runs of spheres. A
 /// candidate is computed when its tablet is sorted at this step (and is
-/// then flagged inner or not) or when it is flagged inner; the others'
+/// then flagged inner or not, by `near`: whether a sphere is within a
+/// distance, m, of a wall) or when it is flagged inner; the others'
 /// records stay the zero of their sorting.
 fn wall_forces<H: Send, C: Send, S: Default>(
     walls: WallCandidates<H, C>,
-    sorting: WallSorting<impl Fn(usize, f64) -> bool + Sync>,
+    (sorting, near): (WallSorting, impl Fn(usize, f64) -> bool + Sync),
     kernel: impl Fn(usize, (&mut H, &mut C), &mut S) -> WallOutput + Sync,
 ) {
     walls
@@ -1013,7 +1007,6 @@ fn wall_forces<H: Send, C: Send, S: Default>(
         tablet_sorted,
         inner: mut flags,
         owner,
-        near,
     } = sorting;
     let sorted = sort != WallSort::Off;
     let runs = walls
