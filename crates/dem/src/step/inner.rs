@@ -127,7 +127,7 @@ pub(crate) struct InnerList {
     /// Whether it must be made before the next overlap test.
     stale: bool,
     /// Per listed pair slot: the pair kernel's work item that starts at
-    /// pair `p` keeps its inner pairs (indices into the whole pair list,
+    /// pair `p` keeps its inner pairs (indices into its own pairs,
     /// ascending) from slot `p` on.
     pub(crate) pairs: Vec<u32>,
     /// Per work item of the pair kernel, how many inner pairs it keeps.
