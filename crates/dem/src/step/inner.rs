@@ -137,7 +137,7 @@ pub(crate) struct InnerList {
     wall_poses: Vec<Pose>,
     /// Whether each tablet's wall candidates are sorted at this step
     /// (written by the tablet pass).
-    pub(crate) wall_sort: Vec<bool>,
+    pub(crate) tablets_sorted: Vec<bool>,
     /// Per wall candidate, whether it was within the inner skin of a wall
     /// at its tablet's last sorting.
     pub(crate) wall_inner: Vec<bool>,
@@ -155,7 +155,7 @@ pub(crate) enum WallSort {
         /// The inner skin, m.
         skin_m: f64,
     },
-    /// The candidates of the tablets marked in [`InnerList::wall_sort`],
+    /// The candidates of the tablets marked in [`InnerList::tablets_sorted`],
     /// sorted within `skin_m`, and the inner ones of the others.
     ByTablet {
         /// The inner skin, m.
@@ -208,7 +208,7 @@ impl InnerList {
     /// The tablets have moved by `motion` since the making: stale once a
     /// sphere may have moved half the inner skin.
     pub(crate) fn note_motion(&mut self, motion: Motion) {
-        if self.due(motion) {
+        if reached(motion, half_skin_limit_m(self.skin_m)) {
             self.stale = true;
         }
     }
@@ -246,14 +246,14 @@ impl InnerList {
         let tablet_count = bed.tablets.len();
         if !self.walls_stale
             && self.wall_poses.len() == tablet_count
-            && self.wall_sort.len() == tablet_count
+            && self.tablets_sorted.len() == tablet_count
             && self.wall_inner.len() == bed.walls
         {
             return WallSort::ByTablet { skin_m };
         }
         self.wall_poses = poses_of(bed.tablets, bed.spheres, Some(bed.pan.turn()));
-        self.wall_sort.clear();
-        self.wall_sort.resize(tablet_count, true);
+        self.tablets_sorted.clear();
+        self.tablets_sorted.resize(tablet_count, true);
         self.wall_inner.clear();
         self.wall_inner.resize(bed.walls, true);
         self.walls_stale = false;
@@ -264,27 +264,21 @@ impl InnerList {
     /// the poses of the inner list's making (if made for these tablets),
     /// and, when every tablet's candidates were sorted and none is due
     /// for a sorting of all, the poses at their last sorting, where it
-    /// writes which tablets' candidates it sorts, and the limit of
-    /// [`InnerList::due`].
+    /// writes which tablets' candidates it sorts, and the motion that makes a
+    /// tablet due.
     pub(crate) fn tablet_pass_view(&mut self, tablet_count: usize) -> TabletPassView<'_> {
         let walls_known = !self.walls_stale
             && self.skin_m > 0.0
             && self.wall_poses.len() == tablet_count
-            && self.wall_sort.len() == tablet_count;
+            && self.tablets_sorted.len() == tablet_count;
         TabletPassView {
             poses: (self.poses.len() == tablet_count).then_some(self.poses.as_slice()),
             walls: walls_known.then_some(WallPoses {
                 poses: &mut self.wall_poses,
-                sort: &mut self.wall_sort,
+                sorted: &mut self.tablets_sorted,
                 limit_m: half_skin_limit_m(self.skin_m),
             }),
         }
-    }
-
-    /// Whether a sphere moved by `motion` since the making may have moved
-    /// half the inner skin.
-    fn due(&self, motion: Motion) -> bool {
-        reached(motion, half_skin_limit_m(self.skin_m))
     }
 
     /// The tablets renumbered (tablet `order[r]` to index `r`): the poses
@@ -315,7 +309,7 @@ pub(crate) struct TabletPassView<'a> {
 /// whether each is sorted at this step.
 pub(crate) struct WallPoses<'a> {
     pub(crate) poses: &'a mut [Pose],
-    pub(crate) sort: &'a mut [bool],
+    pub(crate) sorted: &'a mut [bool],
     /// A tablet is sorted once a sphere may have moved this far, m.
     pub(crate) limit_m: f64,
 }

@@ -326,7 +326,7 @@ impl Stepper<'_> {
                 let (position, radius) = (&spheres.position, &spheres.radius);
                 let sorting = WallSorting {
                     sort: wall_sort,
-                    tablet_sorted: &inner.wall_sort,
+                    tablet_sorted: &inner.tablets_sorted,
                     inner: &mut inner.wall_inner,
                     owner: &spheres.owner,
                 };
@@ -497,11 +497,12 @@ impl<'a> TabletChunk<'a> {
             let (mine, rest) = std::mem::take(&mut spheres).split_at_mut(end - taken);
             let my_walls = walls.as_mut().map(|walls| {
                 let (poses, other_poses) = std::mem::take(&mut walls.poses).split_at_mut(x.len());
-                let (sort, other_sort) = std::mem::take(&mut walls.sort).split_at_mut(x.len());
-                (walls.poses, walls.sort) = (other_poses, other_sort);
+                let (sorted, other_sorted) =
+                    std::mem::take(&mut walls.sorted).split_at_mut(x.len());
+                (walls.poses, walls.sorted) = (other_poses, other_sorted);
                 WallPoses {
                     poses,
-                    sort,
+                    sorted,
                     limit_m: walls.limit_m,
                 }
             });
@@ -573,7 +574,7 @@ impl<'a> TabletChunk<'a> {
         let (x, q) = (self.state.position[i], self.state.orientation[i]);
         let x_pan = pass.wall_turn.to_pan_frame(x);
         let due = may_have_reached(walls.poses[i].motion(x_pan, q), walls.limit_m);
-        walls.sort[i] = due;
+        walls.sorted[i] = due;
         if due {
             walls.poses[i].reset(x_pan, q);
         }
