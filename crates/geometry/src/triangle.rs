@@ -21,7 +21,9 @@ pub enum TriangleRegion {
 }
 
 /// The point of triangle `[a, b, c]` closest to `p`, and where on the
-/// triangle it lies (Ericson 2005, 5.1.5).
+/// triangle it lies (Ericson 2005, 5.1.5). Inlined across crates: the
+/// mesh walls call it for every sphere near a wall at every step.
+#[inline]
 pub fn closest_point_on_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> (DVec3, TriangleRegion) {
     let (ab, ac, ap) = (b - a, c - a, p - a);
     let (d1, d2) = (ab.dot(ap), ac.dot(ap));
