@@ -9,7 +9,16 @@ beds is a replica: per shape and quantity, the mean paired difference (quick - s
 with its standard error combining the pairs' scatter with each pair's own error (DerSimonian-Laird,
 as crates/coating/src/replicas.rs; written here again in Python).
 
-usage: quick_vs_study.py OUT        (prints a markdown table; exit 0 always)
+With quick beds that have no study bed (quick_vs_study.sh with QUICK_ONLY=1), every quick bed
+of a shape is also set against every study bed of it, unpaired: the mean over the quick beds
+minus the mean over the study beds, each mean with its combined standard error, the two added
+in quadrature. A quick bed costs about a sixth of a study bed (filling and settling included:
+2.5 against 15 minutes of one core for the flat tablet), so many of them make their mean's error
+small and the difference's error is then nearly that of the study beds alone (pairs differ by the
+scatter of both; the beds of a pair decorrelate within a second of rotation, so pairing gains
+little).
+
+usage: quick_vs_study.py OUT        (prints markdown tables; exit 0 always)
 """
 import json
 import math
@@ -117,6 +126,57 @@ def replicated(out):
                 shape, quantity, len(values), each, mean, se, 2 * se))
 
 
+def bed_values(run):
+    """(quantity, value, its standard error) of one bed: its bed metrics and ratios."""
+    out = []
+    for key in ("com_angle_deg", "repose_angle_deg"):
+        value = run["bed"].get(key)
+        if value is None:
+            continue
+        se = (run["bed"][key + "_std"] or 0.0) / math.sqrt(run["bed"][key + "_neff"] or 1.0)
+        out.append((key, value, se))
+    for p in run["sweep"]["points"]:
+        if p["thickness_ratio"] is not None:
+            out.append(("thickness ratio at %g deg" % p["spray_angle_deg"], p["thickness_ratio"],
+                        p["thickness_ratio_stderr"]))
+    return out
+
+
+def unpaired(out):
+    """Per shape: every quick bed against every study bed (see the module's documentation)."""
+    import re
+    beds = {}
+    for run_dir in sorted(out.glob("*-s*-*")):
+        m = re.match(r"(.+)-s(\d+)-(quick|study)$", run_dir.name)
+        if not m or not (run_dir / "sweep.json").exists() or not (run_dir / "bed.json").exists():
+            continue
+        run = {"bed": load(run_dir / "bed.json"), "sweep": load(run_dir / "sweep.json")}
+        beds.setdefault(m.group(1), {}).setdefault(m.group(3), []).append(bed_values(run))
+    rows = []
+    for shape, runs in sorted(beds.items()):
+        if not runs.get("quick") or not runs.get("study"):
+            continue
+        quantities = [q for q, _, _ in runs["quick"][0]]
+        for quantity in quantities:
+            means = {}
+            for preset in ("quick", "study"):
+                values = [(v, s) for run in runs[preset] for q, v, s in run if q == quantity]
+                means[preset] = (len(values),) + combine([v for v, _ in values],
+                                                         [s for _, s in values])
+            (nq, mq, sq), (ns, ms, ss) = means["quick"], means["study"]
+            se = math.hypot(sq, ss)
+            rows.append("| %s | %s | %d | %.3f +- %.3f | %d | %.3f +- %.3f | %+.3f | %.3f | %.3f |" % (
+                shape, quantity, nq, mq, sq, ns, ms, ss, mq - ms, se, 2 * se))
+    if not rows:
+        return
+    print()
+    print("| shape | quantity | quick beds | quick mean | study beds | study mean "
+          "| difference (quick - study) | SE | 2 SE |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for row in rows:
+        print(row)
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -129,13 +189,13 @@ def main():
         shape = quick_dir.name[:-len("-quick")]
         study_dir = out / (shape + "-study")
         if not (study_dir / "sweep.json").exists():
-            print("| %s | (study run missing) | | | | | |" % shape)
             continue
         rows = bed_rows(load(quick_dir / "bed.json"), load(study_dir / "bed.json"))
         rows += ratio_rows(load(quick_dir / "sweep.json"), load(study_dir / "sweep.json"))
         for row in rows:
             print("| %s | %s |" % (shape, " | ".join(row)))
     replicated(out)
+    unpaired(out)
     return 0
 
 

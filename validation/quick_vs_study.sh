@@ -8,15 +8,19 @@
 #   at 30 and 60 degrees (thickness ratio with its batch-means standard error).
 #   Outputs: OUT/SHAPE-{quick,study}/{trajectory.pctraj,trajectory.csv,bed.json,sweep.json}; with
 #   SEED, OUT/SHAPE-sSEED-{quick,study}/ (one pair of beds per seed: the pairs are replicas).
-#   PANCOAT=path runs another build.
+#   PANCOAT=path runs another build. QUICK_ONLY=1 runs only the quick bed (with SEED: one more
+#   quick replica; quick_vs_study.py sets all quick beds against all study beds as well as pair
+#   by pair; a quick bed costs about a sixth of a study bed, so extra ones shrink the error).
 #   Tabulate with: python3 validation/quick_vs_study.py OUT
-#   Run time at the study's stiffness: 3 s of rotation of 1000 tablets is 3e6 steps x 7000
-#   spheres, about 40 minutes on one core of the 2-core reference machine.
+#   Run time at the study's stiffness: 3 s of rotation of 1000 tablets is 3e6 steps; with the
+#   13-sphere flat clump about 15 minutes on one core of the 2-core reference machine (3,400
+#   steps/s; the pair 21 minutes in all, 2026-12-22); 38 minutes on 2026-12-15 with the
+#   7-sphere clump and the DEM of then.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 if [[ $# -lt 2 ]]; then
-  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out="$1"; shape="$2"; rotation="${3:-3}"; count="${4:-1000}"; seed="${5:-}"
@@ -35,5 +39,5 @@ run_case() {
   "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
 }
 run_case quick --save-bed "$bed"
-run_case study --preset paper --bed "$bed"
+[[ "${QUICK_ONLY:-0}" == 1 ]] || run_case study --preset paper --bed "$bed"
 echo "quick_vs_study.sh: $name done in $out"
