@@ -5,18 +5,18 @@ differ by at most two combined standard errors (std / sqrt(neff)); thickness rat
 sweep, batch-means standard errors) likewise.
 
 With several seeds (quick_vs_study.sh ... SEED: folders SHAPE-sSEED-{quick,study}), each pair of
-beds is a replica: per shape and quantity, the mean paired difference (quick - study) over the seeds
-with its standard error combining the pairs' scatter with each pair's own error (DerSimonian-Laird,
-as crates/coating/src/replicas.rs; written here again in Python).
+beds is a replica: per shape and quantity, the mean paired difference (quick - study) over the
+seeds, with the standard error of the pairs' scatter and a Student-t interval (see `replicated`),
+for the ratios over all frames and over the frames from t = 1 s (sweep_late.json or
+late/sweep.json, when there).
 
-With quick beds that have no study bed (quick_vs_study.sh with QUICK_ONLY=1), every quick bed
-of a shape is also set against every study bed of it, unpaired: the mean over the quick beds
-minus the mean over the study beds, each mean with its combined standard error, the two added
-in quadrature. A quick bed costs about a sixth of a study bed (filling and settling included:
-2.5 against 15 minutes of one core for the flat tablet), so many of them make their mean's error
-small and the difference's error is then nearly that of the study beds alone (pairs differ by the
-scatter of both; the beds of a pair decorrelate within a second of rotation, so pairing gains
-little).
+Every quick bed of a shape is also set against every study bed of it, unpaired: the mean over
+the quick beds minus the mean over the study beds, each mean with its standard error combining
+the beds' scatter with their own errors (DerSimonian-Laird, as crates/coating/src/replicas.rs;
+written here again in Python, validation/replica_stats.py), the two added in quadrature. That is
+the error of two independent samples; the beds of a pair move together, so for pairs it is
+larger than the paired one, and it is the table to read when quick beds without a study bed are
+added (quick_vs_study.sh with QUICK_ONLY=1).
 
 usage: quick_vs_study.py OUT        (prints markdown tables; exit 0 always)
 """
@@ -73,8 +73,19 @@ def ratio_rows(quick, study):
     return rows
 
 
-def paired_differences(quick, study):
-    """(quantity, difference, its standard error) of one pair of beds."""
+# Two-sided 95 % quantiles of Student's t for 1-30 degrees of freedom (standard tables).
+T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+       2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+       2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def t95(dof):
+    """Two-sided 95 % quantile of Student's t (1.96 beyond the table)."""
+    return T95[dof - 1] if dof <= len(T95) else 1.96
+
+
+def paired_values(quick, study):
+    """(quantity, quick value, study value, the pair's batch-means error of the difference)."""
     out = []
     for key in ("com_angle_deg", "repose_angle_deg"):
         a, b = quick["bed"].get(key), study["bed"].get(key)
@@ -82,20 +93,53 @@ def paired_differences(quick, study):
             continue
         sa = (quick["bed"][key + "_std"] or 0.0) / math.sqrt(quick["bed"][key + "_neff"] or 1.0)
         sb = (study["bed"][key + "_std"] or 0.0) / math.sqrt(study["bed"][key + "_neff"] or 1.0)
-        out.append((key, a - b, math.hypot(sa, sb)))
-    by_angle = {p["spray_angle_deg"]: p for p in study["sweep"]["points"]}
-    for p in quick["sweep"]["points"]:
-        q = by_angle.get(p["spray_angle_deg"])
-        if q is None or None in (p["thickness_ratio"], q["thickness_ratio"]):
+        out.append((key, a, b, math.hypot(sa, sb)))
+    for sweep, window in (("sweep", "all frames"), ("sweep_late", "frames from 1 s")):
+        if sweep not in quick or sweep not in study:
             continue
-        out.append(("thickness ratio at %g deg" % p["spray_angle_deg"],
-                    p["thickness_ratio"] - q["thickness_ratio"],
-                    math.hypot(p["thickness_ratio_stderr"], q["thickness_ratio_stderr"])))
+        by_angle = {p["spray_angle_deg"]: p for p in study[sweep]["points"]}
+        for p in quick[sweep]["points"]:
+            q = by_angle.get(p["spray_angle_deg"])
+            if q is None or None in (p["thickness_ratio"], q["thickness_ratio"]):
+                continue
+            out.append(("thickness ratio at %g deg, %s" % (p["spray_angle_deg"], window),
+                        p["thickness_ratio"], q["thickness_ratio"],
+                        math.hypot(p["thickness_ratio_stderr"], q["thickness_ratio_stderr"])))
     return out
 
 
+def load_run(run_dir):
+    """A bed's bed.json, sweep.json and, when there, sweep_late.json (or late/sweep.json)."""
+    run = {"bed": load(run_dir / "bed.json"), "sweep": load(run_dir / "sweep.json")}
+    for late in (run_dir / "sweep_late.json", run_dir / "late" / "sweep.json"):
+        if late.exists():
+            run["sweep_late"] = load(late)
+            break
+    return run
+
+
+def correlation(xs, ys):
+    """Pearson's correlation of two lists (nan when either does not vary)."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    sxx = sum((x - mx) ** 2 for x in xs)
+    syy = sum((y - my) ** 2 for y in ys)
+    return sxy / math.sqrt(sxx * syy) if sxx > 0 and syy > 0 else float("nan")
+
+
 def replicated(out):
-    """Per shape with seeds: the mean paired difference over the seeds."""
+    """Per shape with seeds: the mean paired difference over the seeds.
+
+    The pairs are independent (each seed fills its own bed), so the mean difference's standard
+    error is the pairs' scatter, sd / sqrt(n), with a Student-t interval. The two beds of a pair
+    are not independent of each other: they start from one settled bed, agree tablet by tablet
+    for about half a second and keep the bed's slow state (which tablets lie where, how they lie)
+    for longer, so their ratios move together from seed to seed (the correlation column). The
+    batch-means column is what the pair's own errors would give if its two beds were
+    independent (DerSimonian-Laird over the pairs): larger than the scatter where they move
+    together.
+    """
     import re
     shapes = {}
     for quick_dir in sorted(out.glob("*-s*-quick")):
@@ -103,27 +147,37 @@ def replicated(out):
         study_dir = out / (quick_dir.name[:-len("-quick")] + "-study")
         if not m or not (study_dir / "sweep.json").exists():
             continue
-        pair = [{"bed": load(d / "bed.json"), "sweep": load(d / "sweep.json")}
-                for d in (quick_dir, study_dir)]
-        shapes.setdefault(m.group(1), []).append((int(m.group(2)), paired_differences(*pair)))
+        values = paired_values(load_run(quick_dir), load_run(study_dir))
+        shapes.setdefault(m.group(1), []).append((int(m.group(2)), values))
     if not shapes:
         return
     print()
-    print("| shape | quantity | seeds | each pair's difference (quick - study) | mean difference | combined SE | 2 SE |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
-    for shape, pairs in shapes.items():
-        quantities = [q for q, _, _ in pairs[0][1]]
+    print("| shape | quantity | pairs | each pair's difference (quick - study), by seed "
+          "| mean difference | SE (pairs' scatter) | 95 % interval (t) "
+          "| SE if the beds of a pair were independent | correlation of quick and study |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for shape, pairs in sorted(shapes.items()):
+        pairs.sort()
+        quantities = []
+        for _, values in pairs:
+            quantities += [q for q, _, _, _ in values if q not in quantities]
         for quantity in quantities:
-            values, errors = [], []
-            for _, diffs in pairs:
-                for q, d, s in diffs:
-                    if q == quantity:
-                        values.append(d)
-                        errors.append(s)
-            mean, se = combine(values, errors)
-            each = ", ".join("%+.3f" % v for v in values)
-            print("| %s | %s | %d | %s | %+.3f | %.3f | %.3f |" % (
-                shape, quantity, len(values), each, mean, se, 2 * se))
+            rows = [(a, b, s) for _, values in pairs for q, a, b, s in values if q == quantity]
+            n = len(rows)
+            diffs = [a - b for a, b, _ in rows]
+            mean = sum(diffs) / n
+            each = ", ".join("%+.3f" % d for d in diffs)
+            _, independent = combine(diffs, [s for _, _, s in rows])
+            if n < 2:
+                print("| %s | %s | 1 | %s | %+.3f | - | - | %.3f | - |" % (
+                    shape, quantity, each, mean, independent))
+                continue
+            sd = math.sqrt(sum((d - mean) ** 2 for d in diffs) / (n - 1))
+            se = sd / math.sqrt(n)
+            half = t95(n - 1) * se
+            rho = correlation([a for a, _, _ in rows], [b for _, b, _ in rows])
+            print("| %s | %s | %d | %s | %+.3f | %.3f | %+.3f to %+.3f | %.3f | %.2f |" % (
+                shape, quantity, n, each, mean, se, mean - half, mean + half, independent, rho))
 
 
 def bed_values(run):
@@ -135,10 +189,11 @@ def bed_values(run):
             continue
         se = (run["bed"][key + "_std"] or 0.0) / math.sqrt(run["bed"][key + "_neff"] or 1.0)
         out.append((key, value, se))
-    for p in run["sweep"]["points"]:
-        if p["thickness_ratio"] is not None:
-            out.append(("thickness ratio at %g deg" % p["spray_angle_deg"], p["thickness_ratio"],
-                        p["thickness_ratio_stderr"]))
+    for sweep, window in (("sweep", "all frames"), ("sweep_late", "frames from 1 s")):
+        for p in run.get(sweep, {}).get("points", []):
+            if p["thickness_ratio"] is not None:
+                out.append(("thickness ratio at %g deg, %s" % (p["spray_angle_deg"], window),
+                            p["thickness_ratio"], p["thickness_ratio_stderr"]))
     return out
 
 
@@ -150,7 +205,7 @@ def unpaired(out):
         m = re.match(r"(.+)-s(\d+)-(quick|study)$", run_dir.name)
         if not m or not (run_dir / "sweep.json").exists() or not (run_dir / "bed.json").exists():
             continue
-        run = {"bed": load(run_dir / "bed.json"), "sweep": load(run_dir / "sweep.json")}
+        run = load_run(run_dir)
         beds.setdefault(m.group(1), {}).setdefault(m.group(3), []).append(bed_values(run))
     rows = []
     for shape, runs in sorted(beds.items()):

@@ -6,7 +6,10 @@
 #   bed over to the study's stiffness (E 5 GPa / 210 GPa, dt 1e-6 s; stiffness ramped in steps of
 #   10) and rotates it as long. Each trajectory is converted to CSV for bed_metrics.py and swept
 #   at 30 and 60 degrees (thickness ratio with its batch-means standard error).
-#   Outputs: OUT/SHAPE-{quick,study}/{trajectory.pctraj,trajectory.csv,bed.json,sweep.json}; with
+#   The sweep is made twice: over all frames (sweep.json) and over the frames from the bed
+#   metrics' start, t = 1 s (late/sweep.json; the CSV without the earlier frames, swept with
+#   --shape SHAPE in the default pan, which is the run's).
+#   Outputs: OUT/SHAPE-{quick,study}/{trajectory.pctraj,trajectory.csv,bed.json,sweep.json,late/}; with
 #   SEED, OUT/SHAPE-sSEED-{quick,study}/ (one pair of beds per seed: the pairs are replicas).
 #   PANCOAT=path runs another build. QUICK_ONLY=1 runs only the quick bed (with SEED: one more
 #   quick replica; quick_vs_study.py sets all quick beds against all study beds as well as pair
@@ -20,7 +23,7 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/.." && pwd)"
 if [[ $# -lt 2 ]]; then
-  sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 fi
 out="$1"; shape="$2"; rotation="${3:-3}"; count="${4:-1000}"; seed="${5:-}"
@@ -37,6 +40,12 @@ run_case() {
   "$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv"
   python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start "$start" > "$dir/bed.json"
   "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
+  # The same sweep over the frames from t = START (the pair's beds are alike to the tablet for
+  # the first half second, which pulls the pair's difference towards 0).
+  awk -F, -v start="$start" 'NR == 1 || $1 + 0 >= start - 1e-9' "$dir/trajectory.csv" > "$dir/late.csv"
+  mkdir -p "$dir/late"
+  "$pancoat" sweep "$dir/late.csv" --shape "$shape" --spray-angle 30 --spray-angle 60 --out "$dir/late" --force > "$dir/late/sweep.txt" 2>&1
+  rm -f "$dir/late.csv"
 }
 run_case quick --save-bed "$bed"
 [[ "${QUICK_ONLY:-0}" == 1 ]] || run_case study --preset paper --bed "$bed"
