@@ -14,9 +14,9 @@ Every quick bed of a shape is also set against every study bed of it, unpaired: 
 the quick beds minus the mean over the study beds, each mean with its standard error combining
 the beds' scatter with their own errors (DerSimonian-Laird, as crates/coating/src/replicas.rs;
 written here again in Python, validation/replica_stats.py), the two added in quadrature. That is
-the error of two independent samples; the beds of a pair move together, so for pairs it is
-larger than the paired one, and it is the table to read when quick beds without a study bed are
-added (quick_vs_study.sh with QUICK_ONLY=1).
+the error of two independent samples (larger than the paired one where the beds of a pair move
+together), and the table to read when quick beds without a study bed are added
+(quick_vs_study.sh with QUICK_ONLY=1).
 
 usage: quick_vs_study.py OUT        (prints markdown tables; exit 0 always)
 """
@@ -133,12 +133,12 @@ def replicated(out):
 
     The pairs are independent (each seed fills its own bed), so the mean difference's standard
     error is the pairs' scatter, sd / sqrt(n), with a Student-t interval. The two beds of a pair
-    are not independent of each other: they start from one settled bed, agree tablet by tablet
-    for about half a second and keep the bed's slow state (which tablets lie where, how they lie)
-    for longer, so their ratios move together from seed to seed (the correlation column). The
-    batch-means column is what the pair's own errors would give if its two beds were
-    independent (DerSimonian-Laird over the pairs): larger than the scatter where they move
-    together.
+    need not be independent of each other: they start from one settled bed and agree tablet by
+    tablet for about half a second, so their ratios may move together from seed to seed (the
+    correlation column); the scatter of the differences holds whatever that correlation is.
+    The column before it is what the pairs' own batch-means errors would give if the two beds
+    of a pair were independent (DerSimonian-Laird over the pairs); the two agree when the beds
+    of a pair are nearly independent.
     """
     import re
     shapes = {}
