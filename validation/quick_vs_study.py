@@ -129,7 +129,9 @@ def correlation(xs, ys):
 
 
 def replicated(out):
-    """Per shape with seeds: the mean paired difference over the seeds.
+    """Per shape with seeds: the mean paired difference over the seeds, of the quick bed and of
+    each bed at a stiffness between (SHAPE-sSEED-eSCALE, validation/stiffness_between.sh) against
+    the study bed of the same seed.
 
     The pairs are independent (each seed fills its own bed), so the mean difference's standard
     error is the pairs' scatter, sd / sqrt(n), with a Student-t interval. The two beds of a pair
@@ -142,22 +144,25 @@ def replicated(out):
     """
     import re
     shapes = {}
-    for quick_dir in sorted(out.glob("*-s*-quick")):
-        m = re.match(r"(.+)-s(\d+)-quick$", quick_dir.name)
-        study_dir = out / (quick_dir.name[:-len("-quick")] + "-study")
-        if not m or not (study_dir / "sweep.json").exists():
+    for run_dir in sorted(out.glob("*-s*-*")):
+        m = re.match(r"(.+)-s(\d+)-(quick|e[0-9.e+-]+)$", run_dir.name)
+        if not m or not (run_dir / "sweep.json").exists():
             continue
-        values = paired_values(load_run(quick_dir), load_run(study_dir))
-        shapes.setdefault(m.group(1), []).append((int(m.group(2)), values))
+        study_dir = out / ("%s-s%s-study" % (m.group(1), m.group(2)))
+        if not (study_dir / "sweep.json").exists():
+            continue
+        values = paired_values(load_run(run_dir), load_run(study_dir))
+        shapes.setdefault((m.group(1), m.group(3)), []).append((int(m.group(2)), values))
     if not shapes:
         return
     print()
-    print("| shape | quantity | pairs | each pair's difference (quick - study), by seed "
+    print("| shape | beds | quantity | pairs | each pair's difference, by seed "
           "| mean difference | SE (pairs' scatter) | 95 % interval (t) "
-          "| SE if the beds of a pair were independent | correlation of quick and study |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for shape, pairs in sorted(shapes.items()):
+          "| SE if the beds of a pair were independent | correlation of the pair's beds |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for (shape, label), pairs in sorted(shapes.items(), key=lambda item: (item[0][0], item[0][1] != "quick", item[0][1])):
         pairs.sort()
+        beds = "%s - study" % label
         quantities = []
         for _, values in pairs:
             quantities += [q for q, _, _, _ in values if q not in quantities]
@@ -169,15 +174,16 @@ def replicated(out):
             each = ", ".join("%+.3f" % d for d in diffs)
             _, independent = combine(diffs, [s for _, _, s in rows])
             if n < 2:
-                print("| %s | %s | 1 | %s | %+.3f | - | - | %.3f | - |" % (
-                    shape, quantity, each, mean, independent))
+                print("| %s | %s | %s | 1 | %s | %+.3f | - | - | %.3f | - |" % (
+                    shape, beds, quantity, each, mean, independent))
                 continue
             sd = math.sqrt(sum((d - mean) ** 2 for d in diffs) / (n - 1))
             se = sd / math.sqrt(n)
             half = t95(n - 1) * se
             rho = correlation([a for a, _, _ in rows], [b for _, b, _ in rows])
-            print("| %s | %s | %d | %s | %+.3f | %.3f | %+.3f to %+.3f | %.3f | %.2f |" % (
-                shape, quantity, n, each, mean, se, mean - half, mean + half, independent, rho))
+            print("| %s | %s | %s | %d | %s | %+.3f | %.3f | %+.3f to %+.3f | %.3f | %.2f |" % (
+                shape, beds, quantity, n, each, mean, se, mean - half, mean + half, independent,
+                rho))
 
 
 def bed_values(run):
