@@ -24,6 +24,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -33,6 +34,11 @@ from replica_stats import combine  # noqa: E402
 def load(path):
     with open(path) as f:
         return json.load(f)
+
+
+def metric_error(bed, key):
+    """The standard error of a bed metric of bed_metrics.py: its std / sqrt(neff)."""
+    return (bed[key + "_std"] or 0.0) / math.sqrt(bed[key + "_neff"] or 1.0)
 
 
 def bed_rows(quick, study):
@@ -45,8 +51,7 @@ def bed_rows(quick, study):
         if a is None or b is None:
             rows.append((name, "-", "-", "-", "-", "missing"))
             continue
-        sa = (quick[key + "_std"] or 0.0) / math.sqrt(quick[key + "_neff"] or 1.0)
-        sb = (study[key + "_std"] or 0.0) / math.sqrt(study[key + "_neff"] or 1.0)
+        sa, sb = metric_error(quick, key), metric_error(study, key)
         d, se2 = a - b, 2.0 * math.hypot(sa, sb)
         rows.append((name, "%.2f +- %.2f" % (a, sa), "%.2f +- %.2f" % (b, sb), "%+.2f" % d,
                      "%.2f" % se2, "yes" if abs(d) <= se2 else "**no**"))
@@ -85,27 +90,11 @@ def t95(dof):
 
 
 def paired_values(quick, study):
-    """(quantity, quick value, study value, the pair's batch-means error of the difference)."""
-    out = []
-    for key in ("com_angle_deg", "repose_angle_deg"):
-        a, b = quick["bed"].get(key), study["bed"].get(key)
-        if a is None or b is None:
-            continue
-        sa = (quick["bed"][key + "_std"] or 0.0) / math.sqrt(quick["bed"][key + "_neff"] or 1.0)
-        sb = (study["bed"][key + "_std"] or 0.0) / math.sqrt(study["bed"][key + "_neff"] or 1.0)
-        out.append((key, a, b, math.hypot(sa, sb)))
-    for sweep, window in (("sweep", "all frames"), ("sweep_late", "frames from 1 s")):
-        if sweep not in quick or sweep not in study:
-            continue
-        by_angle = {p["spray_angle_deg"]: p for p in study[sweep]["points"]}
-        for p in quick[sweep]["points"]:
-            q = by_angle.get(p["spray_angle_deg"])
-            if q is None or None in (p["thickness_ratio"], q["thickness_ratio"]):
-                continue
-            out.append(("thickness ratio at %g deg, %s" % (p["spray_angle_deg"], window),
-                        p["thickness_ratio"], q["thickness_ratio"],
-                        math.hypot(p["thickness_ratio_stderr"], q["thickness_ratio_stderr"])))
-    return out
+    """(quantity, quick value, study value, the pair's batch-means error of the difference) of
+    each quantity both beds have (see `bed_values`)."""
+    in_study = {q: (v, e) for q, v, e in bed_values(study)}
+    return [(q, v, in_study[q][0], math.hypot(e, in_study[q][1]))
+            for q, v, e in bed_values(quick) if q in in_study]
 
 
 def load_run(run_dir):
@@ -142,7 +131,6 @@ def replicated(out):
     of a pair were independent (DerSimonian-Laird over the pairs); the two agree when the beds
     of a pair are nearly independent.
     """
-    import re
     shapes = {}
     for run_dir in sorted(out.glob("*-s*-*")):
         m = re.match(r"(.+)-s(\d+)-(quick|e[0-9.e+-]+)$", run_dir.name)
@@ -193,8 +181,7 @@ def bed_values(run):
         value = run["bed"].get(key)
         if value is None:
             continue
-        se = (run["bed"][key + "_std"] or 0.0) / math.sqrt(run["bed"][key + "_neff"] or 1.0)
-        out.append((key, value, se))
+        out.append((key, value, metric_error(run["bed"], key)))
     for sweep, window in (("sweep", "all frames"), ("sweep_late", "frames from 1 s")):
         for p in run.get(sweep, {}).get("points", []):
             if p["thickness_ratio"] is not None:
@@ -205,7 +192,6 @@ def bed_values(run):
 
 def unpaired(out):
     """Per shape: every quick bed against every study bed (see the module's documentation)."""
-    import re
     beds = {}
     for run_dir in sorted(out.glob("*-s*-*")):
         m = re.match(r"(.+)-s(\d+)-(quick|study)$", run_dir.name)

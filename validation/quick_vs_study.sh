@@ -34,18 +34,13 @@ mkdir -p "$out"
 bed="$out/$name-bed.json"
 start="$(python3 -c "print(min(1.0, $rotation / 3.0))")"   # bed metrics from 1 s (the bed's start-up excluded)
 tag="$name"
+source "$here/measure_bed.sh"
 run_case() {
   local dir="$out/$tag-$1"; shift
   "$pancoat" simulate --shape "$shape" --tablets "$count" --duration "$rotation" --out "$dir" --quiet --force ${seed:+--seed "$seed"} "$@"
-  "$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv"
-  python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start "$start" > "$dir/bed.json"
-  "$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
-  # The same sweep over the frames from t = START (the pair's beds are alike to the tablet for
-  # the first half second, which pulls the pair's difference towards 0).
-  awk -F, -v start="$start" 'NR == 1 || $1 + 0 >= start - 1e-9' "$dir/trajectory.csv" > "$dir/late.csv"
-  mkdir -p "$dir/late"
-  "$pancoat" sweep "$dir/late.csv" --shape "$shape" --spray-angle 30 --spray-angle 60 --out "$dir/late" --force > "$dir/late/sweep.txt" 2>&1
-  rm -f "$dir/late.csv"
+  # The sweep from t = START as well: the pair's beds are alike to the tablet for the first half
+  # second, which pulls the pair's difference towards 0.
+  measure_bed "$pancoat" "$dir" "$shape" "$start"
 }
 run_case quick --save-bed "$bed"
 [[ "${QUICK_ONLY:-0}" == 1 ]] || run_case study --preset paper --bed "$bed"

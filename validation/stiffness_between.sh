@@ -22,7 +22,7 @@ pancoat="${PANCOAT:-$root/target/release/pancoat}"
 bed="$out/$shape-s$seed-bed.json"
 [[ -e "$bed" ]] || { echo "stiffness_between.sh: no settled bed $bed (run quick_vs_study.sh $out $shape 3 1000 $seed first)" >&2; exit 1; }
 dir="$out/$shape-s$seed-e$scale"
-mkdir -p "$dir/late"
+mkdir -p "$dir"
 # The default config with the stiffness and time step set in its [dem] table, and without its
 # clump's sphere count (which then follows --shape, as in quick_vs_study.sh's runs).
 "$pancoat" config --print-default \
@@ -30,10 +30,6 @@ mkdir -p "$dir/late"
   > "$dir/config.toml"
 start="$(python3 -c "print(min(1.0, $rotation / 3.0))")"
 "$pancoat" simulate "$dir/config.toml" --shape "$shape" --duration "$rotation" --bed "$bed" --out "$dir" --quiet --force
-"$pancoat" trajectory convert "$dir/trajectory.pctraj" "$dir/trajectory.csv"
-python3 "$here/bed_metrics.py" "$dir/trajectory.csv" --format csv --start "$start" > "$dir/bed.json"
-"$pancoat" sweep "$dir/trajectory.pctraj" --spray-angle 30 --spray-angle 60 --out "$dir" --force > "$dir/sweep.txt"
-awk -F, -v start="$start" 'NR == 1 || $1 + 0 >= start - 1e-9' "$dir/trajectory.csv" > "$dir/late.csv"
-"$pancoat" sweep "$dir/late.csv" --shape "$shape" --spray-angle 30 --spray-angle 60 --out "$dir/late" --force > "$dir/late/sweep.txt" 2>&1
-rm -f "$dir/late.csv"
+source "$here/measure_bed.sh"
+measure_bed "$pancoat" "$dir" "$shape" "$start"
 echo "stiffness_between.sh: $shape-s$seed-e$scale done in $out"
