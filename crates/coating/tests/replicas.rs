@@ -170,3 +170,46 @@ fn coatings_of_replicas_combine_into_their_mean() {
     assert_eq!(setup.series.time_s.len(), 6);
     assert!(combine_results(&[], &[]).is_err());
 }
+
+/// The average tablet's pattern variance over replicas: the mean of theirs,
+/// and the error of that mean, which falls as 1 / sqrt(n) (not the mean of
+/// the replicas' own errors, which would not shrink with more replicas).
+#[test]
+fn the_pattern_variance_of_replicas_is_known_to_their_combined_error() {
+    let positions = [DVec3::new(0.018, -0.012, 0.0)];
+    let run = coat(&positions, 0.5);
+    let with_pattern = |patterns: &[f64], stderr: f64| -> Vec<CoatingResults> {
+        patterns
+            .iter()
+            .map(|&p| {
+                let mut r = run.clone();
+                r.setups[0]
+                    .average_tablet_spread
+                    .within_region_pattern_variance = p;
+                r.setups[0]
+                    .average_tablet_spread
+                    .within_region_pattern_variance_stderr = stderr;
+                r
+            })
+            .collect()
+    };
+    let spread_of = |runs: &[CoatingResults]| {
+        combine_results(runs, &[1, 2, 3, 4])
+            .expect("combines")
+            .setups[0]
+            .average_tablet_spread
+    };
+    // Four replicas that agree within their own errors (1e-4 each): the
+    // error of the mean is 1e-4 / sqrt(4).
+    let close = spread_of(&with_pattern(&[1.0e-3, 1.01e-3, 0.99e-3, 1.0e-3], 1e-4));
+    assert!((close.within_region_pattern_variance - 1.0e-3).abs() < 1e-15);
+    assert!((close.within_region_pattern_variance_stderr - 5e-5).abs() < 1e-12);
+    // Four that scatter more (sample variance 0.08e-6 / 3): sd / sqrt(4).
+    let apart = spread_of(&with_pattern(&[1.0e-3, 1.2e-3, 0.8e-3, 1.0e-3], 1e-4));
+    let expected = (0.08e-6f64 / 3.0).sqrt() / 2.0;
+    assert!(
+        (apart.within_region_pattern_variance_stderr - expected).abs() < 1e-12,
+        "{} vs {expected}",
+        apart.within_region_pattern_variance_stderr
+    );
+}

@@ -268,16 +268,33 @@ fn mean_summary(set: &[&ShapeSummary]) -> ShapeSummary {
     }
 }
 
+/// The average tablet's spread over the replicas: every part the mean of
+/// the replicas' values; the pattern variance's standard error that of
+/// their mean, combined as every other quantity's ([`combine`]: each
+/// replica's own error, from the three pairings of its quarters, with the
+/// scatter between the replicas), so that it falls as one over the square
+/// root of the replicas, as the mean's error does.
 fn mean_spread(set: &[&SetupResult]) -> AverageTabletSpread {
     let mean = |f: fn(&AverageTabletSpread) -> f64| {
         mean_of(set.iter().map(|r| f(&r.average_tablet_spread)))
     };
+    let pattern = combine(
+        &set.iter()
+            .map(|r| r.average_tablet_spread.within_region_pattern_variance)
+            .collect::<Vec<_>>(),
+        &set.iter()
+            .map(|r| {
+                r.average_tablet_spread
+                    .within_region_pattern_variance_stderr
+            })
+            .collect::<Vec<_>>(),
+    );
     AverageTabletSpread {
         within_region_rsd: mean(|s| s.within_region_rsd),
         within_region_noise_rsd: mean(|s| s.within_region_noise_rsd),
         within_region_pattern_rsd: mean(|s| s.within_region_pattern_rsd),
-        within_region_pattern_variance: mean(|s| s.within_region_pattern_variance),
-        within_region_pattern_variance_stderr: mean(|s| s.within_region_pattern_variance_stderr),
+        within_region_pattern_variance: pattern.mean,
+        within_region_pattern_variance_stderr: pattern.stderr,
         rsd_average_tablet_noise_free: mean(|s| s.rsd_average_tablet_noise_free),
         rsd_average_tablet_even: mean(|s| s.rsd_average_tablet_even),
         rsd_average_tablet_odd: mean(|s| s.rsd_average_tablet_odd),

@@ -256,7 +256,8 @@ pub struct AverageTabletSpread {
     pub within_region_pattern_variance: f64,
     /// Its standard error: the spread (sample standard deviation) of the
     /// estimates from the three ways of pairing the quarters `k mod 4` of
-    /// the tablets into halves.
+    /// the tablets into halves; over replicas, the combined error of their
+    /// mean ([`crate::analysis::replicas::combine`]).
     pub within_region_pattern_variance_stderr: f64,
     /// Eq. 9 without the noise: sqrt(Eq. 12^2 + pattern variance).
     pub rsd_average_tablet_noise_free: f64,
