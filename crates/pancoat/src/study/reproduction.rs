@@ -9,6 +9,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Context;
+use pancoat_coating::analysis::replicas::{combine, ReplicaStat};
 use pancoat_coating::CoatingResults;
 use pancoat_geometry::io::write_atomically;
 use pancoat_geometry::ShapeName;
@@ -248,6 +249,14 @@ pub struct Row {
     pub within_region_noise_rsd: f64,
     /// Eq. 9 without the noise.
     pub rsd_average_tablet_noise_free: f64,
+    /// With replicas, each replica's thickness ratio and its own standard
+    /// error, in seed order (empty for one run): the claims that take two
+    /// angles together pair them replica by replica.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub replica_thickness_ratios: Vec<(f64, f64)>,
+    /// With replicas, each replica's Eq. 12 and its own standard error.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub replica_rsd_cap_band: Vec<(f64, f64)>,
 }
 
 /// The rows of one shape's results, beside the study's beta of `shape`.
@@ -279,8 +288,51 @@ pub fn rows(shape: ShapeName, results: &CoatingResults) -> Vec<Row> {
                 .within_region_pattern_variance_stderr,
             within_region_noise_rsd: s.average_tablet_spread.within_region_noise_rsd,
             rsd_average_tablet_noise_free: s.average_tablet_spread.rsd_average_tablet_noise_free,
+            replica_thickness_ratios: s
+                .replicas
+                .as_ref()
+                .map_or_else(Vec::new, |r| value_and_error(&r.thickness_ratio)),
+            replica_rsd_cap_band: s
+                .replicas
+                .as_ref()
+                .map_or_else(Vec::new, |r| value_and_error(&r.rsd_cap_band)),
         })
         .collect()
+}
+
+/// Each replica's value and its own standard error.
+fn value_and_error(stat: &ReplicaStat) -> Vec<(f64, f64)> {
+    stat.replicas
+        .iter()
+        .copied()
+        .zip(stat.replica_stderrs.iter().copied())
+        .collect()
+}
+
+/// The standard error of `value_of(a, b)` (linear in both, or linearised
+/// about the means), taken replica by replica: with replicas of both
+/// `first` and `second` (the same beds at two angles), each replica's
+/// value with its own error (the two added in quadrature with weights
+/// `weights`), combined as every quantity over replicas, so that the beds'
+/// correlation between the two angles counts; without replicas (or with
+/// lists that do not pair), the two standard errors `errors` added in
+/// quadrature with the same weights.
+fn paired_stderr(
+    first: &[(f64, f64)],
+    second: &[(f64, f64)],
+    weights: (f64, f64),
+    errors: (f64, f64),
+) -> f64 {
+    let (wa, wb) = weights;
+    if first.len() < 2 || first.len() != second.len() {
+        return (wa * errors.0).hypot(wb * errors.1);
+    }
+    let (values, stderrs): (Vec<f64>, Vec<f64>) = first
+        .iter()
+        .zip(second)
+        .map(|(&(a, sa), &(b, sb))| (wa * a + wb * b, (wa * sa).hypot(wb * sb)))
+        .unzip();
+    combine(&values, &stderrs).stderr
 }
 
 /// The study's claims (Sections 3.1, 4.2, 4.3, Appendix A) checked on the
@@ -301,7 +353,9 @@ pub fn rows(shape: ShapeName, results: &CoatingResults) -> Vec<Row> {
 /// larger at 30 than at 60 deg for the biconvex tablet and smaller for the
 /// flat and star tablets (Section 4.3); the biconvex tablet's alpha within
 /// 1.7-2.2 (Fig. 10). Every interval is two standard errors wide on each
-/// side (with replicas, their combined errors).
+/// side (with replicas, their combined errors; the RSD order and the
+/// interpolated optimum, which take 30 and 60 deg of the same beds
+/// together, pair them replica by replica: `paired_stderr`).
 pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> Vec<Check> {
     let mut out = Vec::new();
     let mut add = |claim: String, pancoat: String, verdict: Verdict| {
@@ -401,7 +455,12 @@ pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> V
         };
         if let Some(larger) = larger_at_30 {
             let difference = r30.rsd_cap_band - r60.rsd_cap_band;
-            let sigma = r30.rsd_cap_band_stderr.hypot(r60.rsd_cap_band_stderr);
+            let sigma = paired_stderr(
+                &r30.replica_rsd_cap_band,
+                &r60.replica_rsd_cap_band,
+                (1.0, -1.0),
+                (r30.rsd_cap_band_stderr, r60.rsd_cap_band_stderr),
+            );
             let signed = if larger { difference } else { -difference };
             add(
                 format!(
@@ -451,14 +510,19 @@ pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> V
 
 /// Where the line through the ratios at 30 and 60 deg reaches 1 (the
 /// study's "linear approximation", Section 4.2), with its standard
-/// uncertainty from theirs.
+/// uncertainty from theirs (linearised; with replicas, replica by replica,
+/// see [`paired_stderr`]).
 fn interpolated_optimum(r30: &Row, r60: &Row) -> (f64, f64) {
     let (a, b) = (r30.thickness_ratio, r60.thickness_ratio);
-    let (sa, sb) = (r30.thickness_ratio_stderr, r60.thickness_ratio_stderr);
     let angle = 30.0 + 30.0 * (1.0 - a) / (b - a);
     // d angle / d a = 30 (1 - b) / (b - a)^2, d angle / d b = -30 (1 - a) / (b - a)^2.
     let scale = 30.0 / (b - a).powi(2);
-    let sigma = scale * ((1.0 - b) * sa).hypot((1.0 - a) * sb);
+    let sigma = paired_stderr(
+        &r30.replica_thickness_ratios,
+        &r60.replica_thickness_ratios,
+        (scale * (1.0 - b), -scale * (1.0 - a)),
+        (r30.thickness_ratio_stderr, r60.thickness_ratio_stderr),
+    );
     (angle, sigma)
 }
 
@@ -639,6 +703,8 @@ mod tests {
             normalised_sample_ratio_cone: cyl,
             rsd_average_tablet: rsd9,
             rsd_cap_band: rsd12,
+            replica_thickness_ratios: Vec::new(),
+            replica_rsd_cap_band: Vec::new(),
         }
     }
 
@@ -745,6 +811,78 @@ mod tests {
         r.within_region_pattern_variance = 0.06f64.powi(2) - 0.02f64.powi(2);
         r.within_region_pattern_variance_stderr = 1e-5;
         assert_eq!(eq12_verdict(&r), Verdict::Fails);
+    }
+
+    /// Four replicas of `mean + offsets`, each with its own error `error`.
+    fn replicas(mean: f64, offsets: [f64; 4], error: f64) -> Vec<(f64, f64)> {
+        offsets.iter().map(|d| (mean + d, error)).collect()
+    }
+
+    #[test]
+    fn two_angles_of_the_same_beds_are_paired_replica_by_replica() {
+        let spread = [-0.015, -0.005, 0.005, 0.015];
+        let mut rows = [
+            row(30.0, 0.85, 0.85, 0.10, 0.035),
+            row(60.0, 1.10, 1.10, 0.05, 0.045),
+        ];
+        // Each angle alone: sd 0.0129 over sqrt(4); the two in quadrature
+        // (0.0091) leave -0.010 undecided.
+        rows[0].rsd_cap_band_stderr = (0.0005f64 / 3.0).sqrt() / 2.0;
+        rows[1].rsd_cap_band_stderr = rows[0].rsd_cap_band_stderr;
+        let order = |rows: &[Row]| {
+            checks("flat", rows, None)
+                .into_iter()
+                .find(|c| c.claim.contains("smaller at 30 deg"))
+                .map(|c| c.verdict)
+        };
+        assert_eq!(order(&rows), Some(Verdict::Undecided));
+        // Beds that raise Eq. 12 at both angles alike: every replica's
+        // difference is -0.010, known to sqrt(2) x 0.001 / sqrt(4).
+        rows[0].replica_rsd_cap_band = replicas(0.035, spread, 0.001);
+        rows[1].replica_rsd_cap_band = replicas(0.045, spread, 0.001);
+        let paired = paired_stderr(
+            &rows[0].replica_rsd_cap_band,
+            &rows[1].replica_rsd_cap_band,
+            (1.0, -1.0),
+            (1.0, 1.0),
+        );
+        assert!(
+            (paired - 2f64.sqrt() * 0.001 / 2.0).abs() < 1e-12,
+            "{paired}"
+        );
+        assert_eq!(order(&rows), Some(Verdict::Holds));
+        // Beds that move them apart: the differences -0.04 ... +0.02 scatter
+        // by sd sqrt(0.002 / 3), over sqrt(4).
+        let reversed = [0.015, 0.005, -0.005, -0.015];
+        rows[1].replica_rsd_cap_band = replicas(0.045, reversed, 0.001);
+        let apart = paired_stderr(
+            &rows[0].replica_rsd_cap_band,
+            &rows[1].replica_rsd_cap_band,
+            (1.0, -1.0),
+            (1.0, 1.0),
+        );
+        assert!(
+            (apart - (0.002f64 / 3.0).sqrt() / 2.0).abs() < 1e-12,
+            "{apart}"
+        );
+        assert_eq!(order(&rows), Some(Verdict::Undecided));
+        // The interpolated optimum of ratios 0.85 and 1.10 that move
+        // together by d: angle - 48 = -(48 + 72) d to first order, so its
+        // error is 120 sd(d) / sqrt(4) (the angles alone in quadrature
+        // would give 86.5 sd(d) / 2).
+        let moves = [-0.02, -0.01, 0.01, 0.02];
+        rows[0].replica_thickness_ratios = replicas(0.85, moves, 1e-4);
+        rows[1].replica_thickness_ratios = replicas(1.10, moves, 1e-4);
+        let (angle, sigma) = interpolated_optimum(&rows[0], &rows[1]);
+        let sd = (2.0 * (0.0004 + 0.0001) / 3.0f64).sqrt();
+        assert!((angle - 48.0).abs() < 1e-9);
+        assert!((sigma - 120.0 * sd / 2.0).abs() < 1e-9, "{sigma}");
+        // Without replicas: the two errors (0.01 each) in quadrature.
+        let (_, single) = interpolated_optimum(
+            &row(30.0, 0.85, 0.85, 0.1, 0.09),
+            &row(60.0, 1.10, 1.10, 0.05, 0.001),
+        );
+        assert!((single - 0.01 * 48f64.hypot(72.0)).abs() < 1e-9, "{single}");
     }
 
     #[test]
