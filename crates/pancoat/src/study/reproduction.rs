@@ -257,6 +257,14 @@ pub struct Row {
     /// With replicas, each replica's Eq. 12 and its own standard error.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub replica_rsd_cap_band: Vec<(f64, f64)>,
+    /// With replicas, each replica's normalised sample ratio (cylinder
+    /// rays) and its own standard error.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub replica_normalised_sample_ratio_cylinder: Vec<(f64, f64)>,
+    /// With replicas, each replica's normalised sample ratio (cone rays)
+    /// and its own standard error.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub replica_normalised_sample_ratio_cone: Vec<(f64, f64)>,
 }
 
 /// The rows of one shape's results, beside the study's beta of `shape`.
@@ -296,6 +304,15 @@ pub fn rows(shape: ShapeName, results: &CoatingResults) -> Vec<Row> {
                 .replicas
                 .as_ref()
                 .map_or_else(Vec::new, |r| value_and_error(&r.rsd_cap_band)),
+            replica_normalised_sample_ratio_cylinder: s
+                .replicas
+                .as_ref()
+                .map_or_else(Vec::new, |r| {
+                    value_and_error(&r.normalised_sample_ratio_cylinder)
+                }),
+            replica_normalised_sample_ratio_cone: s.replicas.as_ref().map_or_else(Vec::new, |r| {
+                value_and_error(&r.normalised_sample_ratio_cone)
+            }),
         })
         .collect()
 }
@@ -339,8 +356,9 @@ fn paired_stderr(
 /// rows of one shape, each with its uncertainty (two standard errors):
 /// - the thickness ratio below (above) 1: its interval below (above) 1;
 /// - a normalised sample ratio within 5 % of the thickness ratio: the
-///   interval of their relative difference (standard errors added in
-///   quadrature) inside +-5 %;
+///   interval of their relative difference (linearised, the two standard
+///   errors added in quadrature; with replicas, the two ratios of each bed
+///   paired) inside +-5 %;
 /// - Eq. 12 within 0.02 of Eq. 9: holds when the measured difference is
 ///   within 0.02; otherwise judged on Eq. 9 with the noise taken out,
 ///   sqrt(Eq. 12^2 + P), over P +- 2 s_P (P the within-region pattern's
@@ -353,9 +371,10 @@ fn paired_stderr(
 /// larger at 30 than at 60 deg for the biconvex tablet and smaller for the
 /// flat and star tablets (Section 4.3); the biconvex tablet's alpha within
 /// 1.7-2.2 (Fig. 10). Every interval is two standard errors wide on each
-/// side (with replicas, their combined errors; the RSD order and the
-/// interpolated optimum, which take 30 and 60 deg of the same beds
-/// together, pair them replica by replica: `paired_stderr`).
+/// side (with replicas, their combined errors; the claims that take two
+/// numbers of the same beds together, a sample ratio against the
+/// thickness ratio, the RSD order and the interpolated optimum over 30 and
+/// 60 deg, pair them replica by replica: `paired_stderr`).
 pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> Vec<Check> {
     let mut out = Vec::new();
     let mut add = |claim: String, pancoat: String, verdict: Verdict| {
@@ -392,20 +411,29 @@ pub fn checks(shape: &str, shape_rows: &[Row], sweep: Option<&SweepResult>) -> V
                 Verdict::at_most(-ratio - 2.0 * sigma, -ratio + 2.0 * sigma, -1.0),
             );
         }
-        for (kind, value, value_sigma) in [
+        for (kind, value, value_sigma, per_replica) in [
             (
                 "cylinder",
                 r.normalised_sample_ratio_cylinder,
                 r.normalised_sample_ratio_cylinder_stderr,
+                &r.replica_normalised_sample_ratio_cylinder,
             ),
             (
                 "cone",
                 r.normalised_sample_ratio_cone,
                 r.normalised_sample_ratio_cone_stderr,
+                &r.replica_normalised_sample_ratio_cone,
             ),
         ] {
+            // (value - ratio) / ratio, linearised about the means: the
+            // sample and thickness ratios of one bed paired replica by replica.
             let error = (value - ratio) / ratio;
-            let error_sigma = value_sigma.hypot(sigma) / ratio;
+            let error_sigma = paired_stderr(
+                per_replica,
+                &r.replica_thickness_ratios,
+                (1.0 / ratio, -value / (ratio * ratio)),
+                (value_sigma, sigma),
+            );
             add(
                 format!("{angle:.0} deg: normalised sample ratio ({kind}) within 5 % of the thickness ratio"),
                 format!(
@@ -705,6 +733,8 @@ mod tests {
             rsd_cap_band: rsd12,
             replica_thickness_ratios: Vec::new(),
             replica_rsd_cap_band: Vec::new(),
+            replica_normalised_sample_ratio_cylinder: Vec::new(),
+            replica_normalised_sample_ratio_cone: Vec::new(),
         }
     }
 
@@ -877,6 +907,27 @@ mod tests {
         let sd = (2.0 * (0.0004 + 0.0001) / 3.0f64).sqrt();
         assert!((angle - 48.0).abs() < 1e-9);
         assert!((sigma - 120.0 * sd / 2.0).abs() < 1e-9, "{sigma}");
+        // A sample ratio 4 % under the thickness ratio in every bed, whose
+        // ratios scatter by 0.03: paired, the difference is known to the
+        // runs' own errors and lies within 5 %; taken apart, it would not be.
+        let beds = [-0.03, -0.01, 0.01, 0.03];
+        let mut r = row(30.0, 0.90, 0.864, 0.1, 0.09);
+        r.replica_thickness_ratios = replicas(0.90, beds, 1e-3);
+        r.replica_normalised_sample_ratio_cylinder =
+            beds.iter().map(|d| (0.96 * (0.90 + d), 1e-3)).collect();
+        (
+            r.thickness_ratio_stderr,
+            r.normalised_sample_ratio_cylinder_stderr,
+        ) = (0.0129, 0.0124);
+        let cylinder = |r: &Row| {
+            checks("flat", std::slice::from_ref(r), None)
+                .into_iter()
+                .find(|c| c.claim.contains("(cylinder)"))
+                .map(|c| c.verdict)
+        };
+        assert_eq!(cylinder(&r), Some(Verdict::Holds));
+        r.replica_thickness_ratios.clear();
+        assert_eq!(cylinder(&r), Some(Verdict::Undecided));
         // Without replicas: the two errors (0.01 each) in quadrature.
         let (_, single) = interpolated_optimum(
             &row(30.0, 0.85, 0.85, 0.1, 0.09),
