@@ -868,14 +868,17 @@ mod tests {
         assert_eq!(order(&rows), Some(Verdict::Undecided));
         // Beds that raise Eq. 12 at both angles alike: every replica's
         // difference is -0.010, known to sqrt(2) x 0.001 / sqrt(4).
+        let difference_error = |rows: &[Row]| {
+            paired_stderr(
+                &rows[0].replica_rsd_cap_band,
+                &rows[1].replica_rsd_cap_band,
+                (1.0, -1.0),
+                (1.0, 1.0),
+            )
+        };
         rows[0].replica_rsd_cap_band = replicas(0.035, spread, 0.001);
         rows[1].replica_rsd_cap_band = replicas(0.045, spread, 0.001);
-        let paired = paired_stderr(
-            &rows[0].replica_rsd_cap_band,
-            &rows[1].replica_rsd_cap_band,
-            (1.0, -1.0),
-            (1.0, 1.0),
-        );
+        let paired = difference_error(&rows);
         assert!(
             (paired - 2f64.sqrt() * 0.001 / 2.0).abs() < 1e-12,
             "{paired}"
@@ -885,12 +888,7 @@ mod tests {
         // by sd sqrt(0.002 / 3), over sqrt(4).
         let reversed = [0.015, 0.005, -0.005, -0.015];
         rows[1].replica_rsd_cap_band = replicas(0.045, reversed, 0.001);
-        let apart = paired_stderr(
-            &rows[0].replica_rsd_cap_band,
-            &rows[1].replica_rsd_cap_band,
-            (1.0, -1.0),
-            (1.0, 1.0),
-        );
+        let apart = difference_error(&rows);
         assert!(
             (apart - (0.002f64 / 3.0).sqrt() / 2.0).abs() < 1e-12,
             "{apart}"
