@@ -251,7 +251,7 @@ pub struct Row {
     pub rsd_average_tablet_noise_free: f64,
     /// With replicas, each replica's thickness ratio and its own standard
     /// error, in seed order (empty for one run): the claims that take two
-    /// angles together pair them replica by replica.
+    /// numbers of the same beds together pair them replica by replica.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub replica_thickness_ratios: Vec<(f64, f64)>,
     /// With replicas, each replica's Eq. 12 and its own standard error.
@@ -326,14 +326,14 @@ fn value_and_error(stat: &ReplicaStat) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The standard error of `value_of(a, b)` (linear in both, or linearised
-/// about the means), taken replica by replica: with replicas of both
-/// `first` and `second` (the same beds at two angles), each replica's
-/// value with its own error (the two added in quadrature with weights
-/// `weights`), combined as every quantity over replicas, so that the beds'
-/// correlation between the two angles counts; without replicas (or with
-/// lists that do not pair), the two standard errors `errors` added in
-/// quadrature with the same weights.
+/// The standard error of `wa a + wb b` (`weights` = `(wa, wb)`; a linear
+/// combination of two numbers of the same beds, or one linearised about
+/// their means), taken replica by replica: with each replica's `a` in
+/// `first` and `b` in `second` (value and own error), each replica's
+/// combination with its own error (the two in quadrature, weighted), all
+/// combined as every quantity over replicas, so that the beds' correlation
+/// between `a` and `b` counts; without replicas (or with lists that do not
+/// pair), the two standard errors `errors` in quadrature, weighted.
 fn paired_stderr(
     first: &[(f64, f64)],
     second: &[(f64, f64)],
