@@ -3,8 +3,8 @@
 # usage: reproduce_rays.sh REPRODUCTION SWEEPS [RAYS]
 #   For every REPRODUCTION/SHAPE/replica-K/trajectory.pctraj, sweeps it at 30 and 60 degrees
 #   with RAYS rays of each type per frame (default 6000; the study used 6) into
-#   SWEEPS/SHAPE-replica-K/ (sweep.json, sweep.csv, sweep.log, rays.txt), skipping replicas already swept at
-#   that ray count, then prints validation/replica_rays.py's table (each replica's relative
+#   SWEEPS/SHAPE-replica-K/ (sweep.json, sweep.csv, sweep.log, rays.txt), skipping replicas
+#   already swept at that ray count, then prints validation/replica_rays.py's table (each replica's relative
 #   difference of the normalised sample ratio from the thickness ratio, their mean, the
 #   standard error from the replicas' scatter, and "within 5 %" on two standard errors, as
 #   pancoat reproduce judges). Runs on one thread (RAYON_NUM_THREADS=1), niced; PANCOAT=path

@@ -9,7 +9,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Context;
-use pancoat_coating::analysis::replicas::{combine, ReplicaStat};
+use pancoat_coating::analysis::replicas::{combine, ReplicaStat, ReplicaStats};
+use pancoat_coating::analysis::results::SetupResult;
 use pancoat_coating::CoatingResults;
 use pancoat_geometry::io::write_atomically;
 use pancoat_geometry::ShapeName;
@@ -296,34 +297,29 @@ pub fn rows(shape: ShapeName, results: &CoatingResults) -> Vec<Row> {
                 .within_region_pattern_variance_stderr,
             within_region_noise_rsd: s.average_tablet_spread.within_region_noise_rsd,
             rsd_average_tablet_noise_free: s.average_tablet_spread.rsd_average_tablet_noise_free,
-            replica_thickness_ratios: s
-                .replicas
-                .as_ref()
-                .map_or_else(Vec::new, |r| value_and_error(&r.thickness_ratio)),
-            replica_rsd_cap_band: s
-                .replicas
-                .as_ref()
-                .map_or_else(Vec::new, |r| value_and_error(&r.rsd_cap_band)),
-            replica_normalised_sample_ratio_cylinder: s
-                .replicas
-                .as_ref()
-                .map_or_else(Vec::new, |r| {
-                    value_and_error(&r.normalised_sample_ratio_cylinder)
-                }),
-            replica_normalised_sample_ratio_cone: s.replicas.as_ref().map_or_else(Vec::new, |r| {
-                value_and_error(&r.normalised_sample_ratio_cone)
+            replica_thickness_ratios: per_replica(s, |r| &r.thickness_ratio),
+            replica_rsd_cap_band: per_replica(s, |r| &r.rsd_cap_band),
+            replica_normalised_sample_ratio_cylinder: per_replica(s, |r| {
+                &r.normalised_sample_ratio_cylinder
+            }),
+            replica_normalised_sample_ratio_cone: per_replica(s, |r| {
+                &r.normalised_sample_ratio_cone
             }),
         })
         .collect()
 }
 
-/// Each replica's value and its own standard error.
-fn value_and_error(stat: &ReplicaStat) -> Vec<(f64, f64)> {
-    stat.replicas
-        .iter()
-        .copied()
-        .zip(stat.replica_stderrs.iter().copied())
-        .collect()
+/// Each replica's value of the quantity `stat` picks and its own standard
+/// error (empty for a set-up of one run).
+fn per_replica(setup: &SetupResult, stat: fn(&ReplicaStats) -> &ReplicaStat) -> Vec<(f64, f64)> {
+    setup.replicas.as_ref().map_or_else(Vec::new, |r| {
+        let stat = stat(r);
+        stat.replicas
+            .iter()
+            .copied()
+            .zip(stat.replica_stderrs.iter().copied())
+            .collect()
+    })
 }
 
 /// The standard error of `wa a + wb b` (`weights` = `(wa, wb)`; a linear
