@@ -34,7 +34,7 @@ use std::collections::VecDeque;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
-use glam::DVec3;
+use glam::{DVec3, Vec4};
 use pancoat_geometry::mesh::vertex_bounds;
 use pancoat_geometry::pan::{PanMesh, TabletSide};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -66,13 +66,91 @@ pub enum CellClass {
     Outside,
 }
 
-/// A triangle's plane (`normal . x = offset`) and bounding sphere, m.
+/// A triangle's plane and the lines of its three edges in that plane, in
+/// single precision, lane by lane (lane 0: the plane, `normal . x =
+/// offset`; lanes 1-3: the edges, with unit normals in the plane pointing
+/// out of the triangle), m: one cache line per triangle, from which the
+/// kernel's filter bounds a point's distance to the triangle from below
+/// (see [`TrianglePlanes::may_come_within`]) in a few four-lane operations.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct TriangleBounds {
-    normal: DVec3,
-    offset: f64,
-    centroid: DVec3,
-    radius: f64,
+#[repr(C, align(64))]
+struct TrianglePlanes {
+    x: Vec4,
+    y: Vec4,
+    z: Vec4,
+    offset: Vec4,
+}
+
+impl TrianglePlanes {
+    /// The planes of `corners`, whose unit normal is `normal` (zero for a
+    /// degenerate triangle, whose edges then bound nothing).
+    fn new(corners: [DVec3; 3], normal: DVec3) -> Self {
+        let mut lanes = [(DVec3::ZERO, f64::INFINITY); 4];
+        lanes[0] = (normal, normal.dot(corners[0]));
+        for e in 0..3 {
+            let (start, end) = (corners[e], corners[(e + 1) % 3]);
+            let outward = (end - start).cross(normal).normalize_or_zero();
+            if outward != DVec3::ZERO {
+                lanes[e + 1] = (outward, outward.dot(start));
+            }
+        }
+        let lane = |f: &dyn Fn((DVec3, f64)) -> f64| Vec4::from_array(lanes.map(|l| f(l) as f32));
+        TrianglePlanes {
+            x: lane(&|(n, _)| n.x),
+            y: lane(&|(n, _)| n.y),
+            z: lane(&|(n, _)| n.z),
+            offset: lane(&|(_, o)| o),
+        }
+    }
+
+    /// Whether the triangle may come closer than `distance_m` to `p`
+    /// (false only when it cannot): the squared distance is at least the
+    /// plane distance squared plus the square of how far `p`'s projection
+    /// lies outside the farthest edge line (Pythagoras in the plane), each
+    /// taken `slack_m` nearer than computed to cover the single
+    /// precision (see [`MeshWall::planes_slack_m`]).
+    #[inline]
+    fn may_come_within(&self, p: &SplatPoint, distance_m: f32, slack_m: f32) -> bool {
+        let lane = self.x * p.x + self.y * p.y + self.z * p.z - self.offset;
+        let across = at_least_zero(lane.x.abs() - slack_m);
+        let farthest_edge = larger(larger(lane.y, lane.z), lane.w);
+        let outside = at_least_zero(farthest_edge - slack_m);
+        across * across + outside * outside < distance_m * distance_m
+    }
+}
+
+/// A point's coordinates, each in all four lanes (see
+/// [`TrianglePlanes::may_come_within`]).
+struct SplatPoint {
+    x: Vec4,
+    y: Vec4,
+    z: Vec4,
+}
+
+impl SplatPoint {
+    fn new(p: DVec3) -> Self {
+        SplatPoint {
+            x: Vec4::splat(p.x as f32),
+            y: Vec4::splat(p.y as f32),
+            z: Vec4::splat(p.z as f32),
+        }
+    }
+}
+
+/// The larger of `a` and `b` (neither is NaN here).
+#[inline]
+fn larger(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `x`, or zero where `x` is negative.
+#[inline]
+fn at_least_zero(x: f32) -> f32 {
+    larger(x, 0.0)
 }
 
 /// Triangles a sphere keeps in its [`NearbyTriangles`] at most (the list
@@ -145,9 +223,13 @@ pub struct MeshWall {
     pub mesh: Arc<PanMesh>,
     /// Its triangles as the contact code reads them.
     triangles: Vec<WallTriangle>,
-    /// Each triangle's plane (its unit normal towards the tablets) and
-    /// bounding sphere, side by side for the kernel's quick tests.
-    bounds: Vec<TriangleBounds>,
+    /// Each triangle's unit normal (towards the tablets).
+    normals: Vec<DVec3>,
+    /// Each triangle's plane and edge lines for the kernel's filter.
+    planes: Vec<TrianglePlanes>,
+    /// How much nearer than computed the filter takes each of a
+    /// triangle's planes, m (see [`MeshWall::planes_slack_m`]).
+    planes_slack_m: f32,
     /// Distance within which a cell lists a triangle, m.
     reach_m: f64,
     /// Corner of cell (0, 0, 0), m.
@@ -192,24 +274,11 @@ impl MeshWall {
                 corners: mesh.corners(t),
             })
             .collect();
-        let bounds = triangles
+        let normals: Vec<DVec3> = (0..triangles.len()).map(|k| mesh.normal(k)).collect();
+        let planes = triangles
             .iter()
-            .enumerate()
-            .map(|(k, t)| {
-                let normal = mesh.normal(k);
-                let centroid = (t.corners[0] + t.corners[1] + t.corners[2]) / 3.0;
-                let radius = t
-                    .corners
-                    .iter()
-                    .map(|c| (*c - centroid).length())
-                    .fold(0.0, f64::max);
-                TriangleBounds {
-                    normal,
-                    offset: normal.dot(t.corners[0]),
-                    centroid,
-                    radius,
-                }
-            })
+            .zip(&normals)
+            .map(|(t, &normal)| TrianglePlanes::new(t.corners, normal))
             .collect();
         let cell_m = CELL_PER_REACH * reach_m;
         let (low, high) = vertex_bounds(&mesh.vertices);
@@ -222,7 +291,9 @@ impl MeshWall {
         let mut wall = MeshWall {
             mesh,
             triangles,
-            bounds,
+            normals,
+            planes,
+            planes_slack_m: 0.0,
             reach_m,
             origin,
             cell_m,
@@ -234,6 +305,7 @@ impl MeshWall {
             cells_from_surface: Vec::new(),
             id: NEXT_WALL_ID.fetch_add(1, Ordering::Relaxed),
         };
+        wall.planes_slack_m = wall.planes_slack_m();
         wall.bin_triangles();
         match wall.mesh.tablet_side {
             TabletSide::Normals => wall.classify_cells(),
@@ -353,7 +425,7 @@ impl MeshWall {
             .map(|&t| {
                 segment_crossing(
                     &self.triangles[t as usize],
-                    self.bounds[t as usize].normal,
+                    self.normals[t as usize],
                     from,
                     to,
                 )
@@ -582,7 +654,7 @@ impl MeshWall {
             self.cell_list(self.cell_index(ijk)).iter().any(|&t| {
                 segment_crossing(
                     &self.triangles[t as usize],
-                    self.bounds[t as usize].normal,
+                    self.normals[t as usize],
                     from,
                     to,
                 ) != 0
@@ -700,23 +772,44 @@ impl MeshWall {
         found: &mut Vec<MeshContact>,
         kept: &mut Vec<MeshContact>,
     ) {
+        let (splat, radius_f32) = (SplatPoint::new(centre), radius_m as f32);
         let near = self
             .candidates(centre)
             .iter()
             .map(|&t| t as usize)
-            .filter(|&t| self.may_touch(t, centre, radius_m));
+            .filter(|&t| self.may_touch_splat(t, &splat, radius_f32));
         sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
     }
 
-    /// Two cheap tests of whether a sphere (`centre`, `radius_m`) can touch
-    /// triangle `t`: it must cut the triangle's plane and its bounding
-    /// sphere (both hold for a sphere that touches it).
+    /// The cheap test of whether a sphere (`centre`, `radius_m`) can touch
+    /// triangle `t` ([`TrianglePlanes::may_come_within`]: true for every
+    /// sphere that touches it).
     #[inline]
     fn may_touch(&self, t: usize, centre: DVec3, radius_m: f64) -> bool {
-        let b = &self.bounds[t];
-        let reach = radius_m + b.radius;
-        (b.normal.dot(centre) - b.offset).abs() < radius_m
-            && (centre - b.centroid).length_squared() < reach * reach
+        self.may_touch_splat(t, &SplatPoint::new(centre), radius_m as f32)
+    }
+
+    /// [`MeshWall::may_touch`] of a centre already split into lanes.
+    #[inline]
+    fn may_touch_splat(&self, t: usize, centre: &SplatPoint, radius_m: f32) -> bool {
+        self.planes[t].may_come_within(centre, radius_m, self.planes_slack_m)
+    }
+
+    /// The slack of the single-precision filter, m: an upper bound of the
+    /// rounding of each lane of [`TrianglePlanes::may_come_within`] (the
+    /// normal, the point and the offset each rounded to single precision,
+    /// relative error 2^-24, and a dot product of three terms) for every
+    /// point the kernel tests, which lies in the grid or within the reach
+    /// of it: about eight units of 2^-24 of the largest distance from the
+    /// origin, taken eight times over (32 units of 2^-23).
+    fn planes_slack_m(&self) -> f32 {
+        let far = self.origin.abs().max((self.origin + self.extent()).abs()).length() + self.reach_m;
+        (32.0 * f64::from(f32::EPSILON) * far) as f32
+    }
+
+    /// The grid's extent along x, y, z, m.
+    fn extent(&self) -> DVec3 {
+        DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.cell_m
     }
 
     /// Whether triangle `t` comes closer than `distance_m` to `p`: the cheap
@@ -754,10 +847,11 @@ impl MeshWall {
             kept.clear();
             return;
         }
+        let (splat, radius_f32) = (SplatPoint::new(centre), radius_m as f32);
         let near = listed
             .iter()
             .map(|&t| t as usize)
-            .filter(|&t| self.may_touch(t, centre, radius_m));
+            .filter(|&t| self.may_touch_splat(t, &splat, radius_f32));
         sphere_mesh_contacts_into(centre, radius_m, &self.triangles, near, found, kept);
     }
 
@@ -909,5 +1003,74 @@ fn segment_crossing(triangle: &WallTriangle, normal: DVec3, from: DVec3, to: DVe
         -1
     } else {
         1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pancoat_geometry::triangle::{closest_point_on_triangle, TriangleRegion};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_vector(rng: &mut ChaCha8Rng, scale: f64) -> DVec3 {
+        DVec3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        ) * scale
+    }
+
+    /// Triangles of every shape (slivers and needles among them) 0.1 m
+    /// from the origin, points about them at up to a few sphere radii:
+    /// the single-precision filter never turns away a triangle closer
+    /// than the distance asked (the reference is the closest point of the
+    /// geometry crate, which its own tests check against a sampled
+    /// triangle), and it does turn away triangles beyond it when the
+    /// point lies over the face or off one edge, where the bound is the
+    /// distance itself.
+    #[test]
+    fn the_planes_filter_keeps_every_triangle_within_reach() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let radius_m = 0.0015;
+        let slack_m = (32.0 * f64::from(f32::EPSILON) * 0.2) as f32;
+        let (mut kept_close, mut dropped_far, mut far) = (0, 0, 0);
+        for _ in 0..40_000 {
+            let base = DVec3::new(0.1, -0.05, 0.07) + random_vector(&mut rng, 0.01);
+            let third_size_m = rng.gen_range(1e-5..0.004);
+            let corners = [
+                base,
+                base + random_vector(&mut rng, 0.004),
+                base + random_vector(&mut rng, third_size_m),
+            ];
+            let normal = (corners[1] - corners[0])
+                .cross(corners[2] - corners[0])
+                .normalize_or_zero();
+            let planes = TrianglePlanes::new(corners, normal);
+            let p = corners[0] + random_vector(&mut rng, 0.006);
+            let (q, region) = closest_point_on_triangle(p, corners);
+            let distance_m = (q - p).length();
+            let may = planes.may_come_within(&SplatPoint::new(p), radius_m as f32, slack_m);
+            if distance_m < radius_m {
+                assert!(may, "{corners:?}: {p} is {distance_m:e} m away");
+                kept_close += 1;
+            } else if distance_m > 1.001 * radius_m && !matches!(region, TriangleRegion::Vertex(_)) {
+                far += 1;
+                dropped_far += usize::from(!may);
+            }
+        }
+        assert!(kept_close > 1000, "only {kept_close} close cases");
+        assert!(far > 10_000, "only {far} far cases");
+        assert_eq!(dropped_far, far, "kept {} of {far} far triangles", far - dropped_far);
+    }
+
+    /// A degenerate triangle (its corners on a line) bounds nothing: the
+    /// filter passes it to the closest-point test.
+    #[test]
+    fn a_degenerate_triangle_is_never_filtered_out() {
+        let corners = [DVec3::ZERO, DVec3::X * 0.001, DVec3::X * 0.002];
+        let planes = TrianglePlanes::new(corners, DVec3::ZERO);
+        let p = SplatPoint::new(DVec3::new(0.0015, 0.0004, 0.0));
+        assert!(planes.may_come_within(&p, 0.0005, 0.0));
     }
 }
