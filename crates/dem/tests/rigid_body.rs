@@ -187,3 +187,34 @@ fn eccentric_clump_impact_matches_the_impulse_law() {
     let energy_after = sim.kinetic_energy();
     assert!((energy_after / energy_before - 1.0).abs() < 1e-4);
 }
+
+/// A free sphere (isotropic inertia) spinning about an oblique axis at
+/// 500 rad/s, 0.05 rad per step: its angular velocity stays what it was
+/// given and its orientation after 2000 steps is the closed-form turn
+/// about that fixed axis by `|omega| t` (glam's axis-angle quaternion),
+/// within 1e-12 rad; the five-turn splitting of the non-spherical rotor
+/// is off by about 0.01 rad here, so a sphere sent through it fails this.
+#[test]
+fn a_free_sphere_turns_about_its_fixed_axis_at_its_rate() {
+    let sphere = ShapeTemplate::sphere(0.0015, 1200.0).expect("a sphere");
+    let dt_s = 1e-4;
+    let mut sim = empty_simulation(sphere, any_materials(), dt_s);
+    let omega = DVec3::new(300.0, -200.0, 346.41);
+    add(&mut sim, DVec3::ZERO, DVec3::ZERO, omega);
+    sim.refresh();
+    let steps = 2000;
+    sim.run_steps(steps);
+    let turned = DQuat::from_axis_angle(omega.normalize(), omega.length() * dt_s * steps as f64);
+    let q = sim.bed.tablets.orientation[0];
+    // Twice the vector part of the quaternion between them: the angle, rad.
+    let error = 2.0 * (q * turned.inverse()).xyz().length();
+    assert!(
+        error < 1e-12,
+        "orientation {q} against {turned}: {error:e} rad apart"
+    );
+    let spin = sim.bed.tablets.angular_velocity[0];
+    assert!(
+        (spin - omega).length() < 1e-12 * omega.length(),
+        "omega {spin} against {omega}"
+    );
+}

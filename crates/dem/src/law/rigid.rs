@@ -131,6 +131,44 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     (sin, cos)
 }
 
+/// Whether `moments` are one moment three times (a solid sphere, or any
+/// body of isotropic inertia): its free rotation is then a turn about a
+/// fixed axis (see [`isotropic_spin`]).
+#[inline]
+pub fn is_isotropic(moments: DVec3) -> bool {
+    moments.x == moments.y && moments.y == moments.z
+}
+
+/// One free-rotor step of `dt_s` for a body whose principal moments are
+/// all `moment` (see [`is_isotropic`]), exactly: its angular velocity
+/// `omega = L / I` (world frame) stays fixed, and it turns by `|omega| dt`
+/// about it, `q <- (cos(|omega| dt / 2), sin(|omega| dt / 2) omega /
+/// |omega|) q`. The splitting of [`free_rotor_steps`] gives the same turn
+/// to its order (`O(dt^3)` per step), in five turns. Returns the new
+/// orientation and the angular velocity.
+#[inline]
+pub fn isotropic_spin(
+    orientation: DQuat,
+    momentum: DVec3,
+    moment: f64,
+    dt_s: f64,
+) -> (DQuat, DVec3) {
+    let omega = momentum / moment;
+    let rate = omega.length();
+    if rate == 0.0 {
+        return (orientation, omega);
+    }
+    let (sin_half, cos_half) = sin_cos(0.5 * rate * dt_s);
+    let axis = omega / rate;
+    let turn = DQuat::from_xyzw(
+        sin_half * axis.x,
+        sin_half * axis.y,
+        sin_half * axis.z,
+        cos_half,
+    );
+    ((turn * orientation).normalize(), omega)
+}
+
 /// The body-frame angular momentum `q^-1 L` of world momentum `momentum`.
 pub fn body_momentum(orientation: DQuat, momentum: DVec3) -> DVec3 {
     orientation.inverse() * momentum
@@ -138,7 +176,11 @@ pub fn body_momentum(orientation: DQuat, momentum: DVec3) -> DVec3 {
 
 /// World-frame angular velocity `omega = q (L_body / I)` from the world
 /// angular momentum `momentum` and orientation `orientation`.
+/// For isotropic moments, `L / I` itself (as [`isotropic_spin`]).
 pub fn angular_velocity(orientation: DQuat, momentum: DVec3, moments: DVec3) -> DVec3 {
+    if is_isotropic(moments) {
+        return momentum / moments.x;
+    }
     let body = body_momentum(orientation, momentum);
     orientation * (body / moments)
 }

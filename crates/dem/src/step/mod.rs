@@ -56,6 +56,28 @@ const SIDE_SIGN: [f64; 2] = [1.0, -1.0];
 /// Tablets whose free-rotor steps run side by side.
 const ROTOR_LANES: usize = 4;
 
+/// Up to [`ROTOR_LANES`] tablets of a chunk gathered for the free rotor:
+/// each lane's tablet, orientation, body-frame momentum and moments.
+struct RotorLanes {
+    tablet: [usize; ROTOR_LANES],
+    orientation: [DQuat; ROTOR_LANES],
+    body: [DVec3; ROTOR_LANES],
+    moments: [DVec3; ROTOR_LANES],
+    count: usize,
+}
+
+impl Default for RotorLanes {
+    fn default() -> Self {
+        RotorLanes {
+            tablet: [0; ROTOR_LANES],
+            orientation: [DQuat::IDENTITY; ROTOR_LANES],
+            body: [DVec3::ZERO; ROTOR_LANES],
+            moments: [DVec3::ONE; ROTOR_LANES],
+            count: 0,
+        }
+    }
+}
+
 /// Spheres per work item of the wall kernel.
 const SPHERES_PER_CHUNK: usize = 512;
 
@@ -532,36 +554,77 @@ impl<'a> TabletChunk<'a> {
     /// than half the skin, and how far the tablets have moved since the
     /// inner list was made ([`Pose::motion`]). The free rotor
     /// runs for [`ROTOR_LANES`] tablets side by side (see
-    /// [`rigid::free_rotor_steps`]).
+    /// [`rigid::free_rotor_steps`]); a body of isotropic inertia (a loose
+    /// sphere) turns exactly about its angular velocity instead
+    /// ([`rigid::isotropic_spin`]). Each body's result is its own, whatever
+    /// the bodies beside it.
     fn advance(mut self, pass: &TabletPass) -> (bool, Motion) {
         let mut moved = pass.reference.is_none();
         let mut motion = Motion::default();
         let count = self.state.position.len();
-        for start in (0..count).step_by(ROTOR_LANES) {
-            let lanes = (count - start).min(ROTOR_LANES);
-            let mut orientation = [DQuat::IDENTITY; ROTOR_LANES];
-            let mut body = [DVec3::ZERO; ROTOR_LANES];
-            let mut moments = [DVec3::ONE; ROTOR_LANES];
-            for lane in 0..lanes {
-                let i = start + lane;
-                self.kick_and_move(i, pass);
-                let k = self.first_tablet + i;
-                orientation[lane] = self.state.orientation[i];
-                body[lane] =
-                    rigid::body_momentum(self.state.orientation[i], self.state.momentum[i]);
-                moments[lane] = pass.moments[k];
+        let mut lanes = RotorLanes::default();
+        for i in 0..count {
+            self.kick_and_move(i, pass);
+            let k = self.first_tablet + i;
+            let moments = pass.moments[k];
+            if rigid::is_isotropic(moments) {
+                let (q, l) = (self.state.orientation[i], self.state.momentum[i]);
+                let (q, omega) = rigid::isotropic_spin(q, l, moments.x, pass.dt_s);
+                self.state.orientation[i] = q;
+                self.state.angular_velocity[i] = omega;
+                self.finish(i, pass, (&mut moved, &mut motion));
+                continue;
             }
-            rigid::free_rotor_steps(&mut orientation, &mut body, &moments, pass.dt_s);
-            for lane in 0..lanes {
-                let i = start + lane;
-                self.state.orientation[i] = orientation[lane];
-                self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
-                moved |= self.place_spheres(i, pass);
-                motion = motion.max(self.motion(i, pass));
-                self.mark_wall_sort(i, pass);
+            let lane = lanes.count;
+            lanes.tablet[lane] = i;
+            lanes.orientation[lane] = self.state.orientation[i];
+            lanes.body[lane] =
+                rigid::body_momentum(self.state.orientation[i], self.state.momentum[i]);
+            lanes.moments[lane] = moments;
+            lanes.count += 1;
+            if lanes.count == ROTOR_LANES {
+                self.turn_lanes(&mut lanes, pass, (&mut moved, &mut motion));
             }
         }
+        if lanes.count > 0 {
+            self.turn_lanes(&mut lanes, pass, (&mut moved, &mut motion));
+        }
         (moved, motion)
+    }
+
+    /// The free rotor over the tablets gathered in `lanes` (the unused
+    /// lanes turn an identity at rest), then each one finished; `lanes`
+    /// is emptied.
+    fn turn_lanes(
+        &mut self,
+        lanes: &mut RotorLanes,
+        pass: &TabletPass,
+        found: (&mut bool, &mut Motion),
+    ) {
+        let RotorLanes {
+            tablet,
+            orientation,
+            body,
+            moments,
+            count,
+        } = lanes;
+        rigid::free_rotor_steps(orientation, body, moments, pass.dt_s);
+        for lane in 0..*count {
+            let i = tablet[lane];
+            self.state.orientation[i] = orientation[lane];
+            self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
+            self.finish(i, pass, (&mut *found.0, &mut *found.1));
+        }
+        *lanes = RotorLanes::default();
+    }
+
+    /// Tablet `i` of the chunk, turned: its sphere centres, its motion
+    /// since the inner list, its wall sorting; `moved` and `motion` take
+    /// its part.
+    fn finish(&mut self, i: usize, pass: &TabletPass, (moved, motion): (&mut bool, &mut Motion)) {
+        *moved |= self.place_spheres(i, pass);
+        *motion = motion.max(self.motion(i, pass));
+        self.mark_wall_sort(i, pass);
     }
 
     /// Whether tablet `i` of the chunk has its wall candidates sorted at
@@ -612,12 +675,20 @@ impl<'a> TabletChunk<'a> {
     /// whether one has moved more than half the skin since the last build.
     fn place_spheres(&mut self, i: usize, pass: &TabletPass) -> bool {
         let k = self.first_tablet + i;
-        let (x, rotation) = (
-            self.state.position[i],
-            DMat3::from_quat(self.state.orientation[i]),
-        );
+        let spheres = pass.first_sphere[k] as usize..pass.first_sphere[k + 1] as usize;
+        let x = self.state.position[i];
+        if spheres.len() == 1 && pass.offsets[spheres.start] == DVec3::ZERO {
+            // A loose sphere: its centre is the body's (what the rotation
+            // of a zero offset gives, to the bit).
+            let s = spheres.start;
+            self.spheres[s - self.first_sphere] = x;
+            return pass.reference.is_some_and(|reference| {
+                (x - reference[s]).length_squared() > pass.rebuild_limit_sq
+            });
+        }
+        let rotation = DMat3::from_quat(self.state.orientation[i]);
         let mut moved = false;
-        for s in pass.first_sphere[k] as usize..pass.first_sphere[k + 1] as usize {
+        for s in spheres {
             let centre = sphere_centre(x, &rotation, pass.offsets[s]);
             self.spheres[s - self.first_sphere] = centre;
             if let Some(reference) = pass.reference {

@@ -803,13 +803,22 @@ impl MeshWall {
     /// of it: about eight units of 2^-24 of the largest distance from the
     /// origin, taken eight times over (32 units of 2^-23).
     fn planes_slack_m(&self) -> f32 {
-        let far = self.origin.abs().max((self.origin + self.extent()).abs()).length() + self.reach_m;
+        let far = self
+            .origin
+            .abs()
+            .max((self.origin + self.extent()).abs())
+            .length()
+            + self.reach_m;
         (32.0 * f64::from(f32::EPSILON) * far) as f32
     }
 
     /// The grid's extent along x, y, z, m.
     fn extent(&self) -> DVec3 {
-        DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) * self.cell_m
+        DVec3::new(
+            self.dims[0] as f64,
+            self.dims[1] as f64,
+            self.dims[2] as f64,
+        ) * self.cell_m
     }
 
     /// Whether triangle `t` comes closer than `distance_m` to `p`: the cheap
@@ -1054,14 +1063,20 @@ mod tests {
             if distance_m < radius_m {
                 assert!(may, "{corners:?}: {p} is {distance_m:e} m away");
                 kept_close += 1;
-            } else if distance_m > 1.001 * radius_m && !matches!(region, TriangleRegion::Vertex(_)) {
+            } else if distance_m > 1.001 * radius_m && !matches!(region, TriangleRegion::Vertex(_))
+            {
                 far += 1;
                 dropped_far += usize::from(!may);
             }
         }
         assert!(kept_close > 1000, "only {kept_close} close cases");
         assert!(far > 10_000, "only {far} far cases");
-        assert_eq!(dropped_far, far, "kept {} of {far} far triangles", far - dropped_far);
+        assert_eq!(
+            dropped_far,
+            far,
+            "kept {} of {far} far triangles",
+            far - dropped_far
+        );
     }
 
     /// A degenerate triangle (its corners on a line) bounds nothing: the
