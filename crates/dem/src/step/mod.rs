@@ -56,28 +56,6 @@ const SIDE_SIGN: [f64; 2] = [1.0, -1.0];
 /// Tablets whose free-rotor steps run side by side.
 const ROTOR_LANES: usize = 4;
 
-/// Up to [`ROTOR_LANES`] tablets of a chunk gathered for the free rotor:
-/// each lane's tablet, orientation, body-frame momentum and moments.
-struct RotorLanes {
-    tablet: [usize; ROTOR_LANES],
-    orientation: [DQuat; ROTOR_LANES],
-    body: [DVec3; ROTOR_LANES],
-    moments: [DVec3; ROTOR_LANES],
-    count: usize,
-}
-
-impl Default for RotorLanes {
-    fn default() -> Self {
-        RotorLanes {
-            tablet: [0; ROTOR_LANES],
-            orientation: [DQuat::IDENTITY; ROTOR_LANES],
-            body: [DVec3::ZERO; ROTOR_LANES],
-            moments: [DVec3::ONE; ROTOR_LANES],
-            count: 0,
-        }
-    }
-}
-
 /// Spheres per work item of the wall kernel.
 const SPHERES_PER_CHUNK: usize = 512;
 
@@ -558,78 +536,70 @@ impl<'a> TabletChunk<'a> {
     /// sphere) turns exactly about its angular velocity instead
     /// ([`rigid::isotropic_spin`]). Each body's result is its own, whatever
     /// the bodies beside it.
-    fn advance(mut self, pass: &TabletPass) -> (bool, Motion) {
+    fn advance(self, pass: &TabletPass) -> (bool, Motion) {
+        let tablets = self.first_tablet..self.first_tablet + self.state.position.len();
+        if pass.moments[tablets]
+            .iter()
+            .any(|&m| rigid::is_isotropic(m))
+        {
+            self.advance_with::<true>(pass)
+        } else {
+            self.advance_with::<false>(pass)
+        }
+    }
+
+    /// [`TabletChunk::advance`], with `SPINS` when the chunk holds a body
+    /// of isotropic inertia (the chunk of tablets alone is then compiled
+    /// without the test).
+    fn advance_with<const SPINS: bool>(mut self, pass: &TabletPass) -> (bool, Motion) {
         let mut moved = pass.reference.is_none();
         let mut motion = Motion::default();
         let count = self.state.position.len();
-        let mut lanes = RotorLanes::default();
-        for i in 0..count {
-            self.kick_and_move(i, pass);
-            let k = self.first_tablet + i;
-            let moments = pass.moments[k];
-            if rigid::is_isotropic(moments) {
+        for start in (0..count).step_by(ROTOR_LANES) {
+            let lanes = (count - start).min(ROTOR_LANES);
+            let mut orientation = [DQuat::IDENTITY; ROTOR_LANES];
+            let mut body = [DVec3::ZERO; ROTOR_LANES];
+            let mut moments = [DVec3::ONE; ROTOR_LANES];
+            let mut spins = [false; ROTOR_LANES];
+            for lane in 0..lanes {
+                let i = start + lane;
+                self.kick_and_move(i, pass);
+                let k = self.first_tablet + i;
                 let (q, l) = (self.state.orientation[i], self.state.momentum[i]);
-                let (q, omega) = rigid::isotropic_spin(q, l, moments.x, pass.dt_s);
-                self.state.orientation[i] = q;
-                self.state.angular_velocity[i] = omega;
-                self.finish(i, pass, (&mut moved, &mut motion));
-                continue;
+                if SPINS && rigid::is_isotropic(pass.moments[k]) {
+                    let (q, omega) = rigid::isotropic_spin(q, l, pass.moments[k].x, pass.dt_s);
+                    self.state.orientation[i] = q;
+                    self.state.angular_velocity[i] = omega;
+                    spins[lane] = true;
+                    continue;
+                }
+                orientation[lane] = q;
+                body[lane] = rigid::body_momentum(q, l);
+                moments[lane] = pass.moments[k];
             }
-            let lane = lanes.count;
-            lanes.tablet[lane] = i;
-            lanes.orientation[lane] = self.state.orientation[i];
-            lanes.body[lane] =
-                rigid::body_momentum(self.state.orientation[i], self.state.momentum[i]);
-            lanes.moments[lane] = moments;
-            lanes.count += 1;
-            if lanes.count == ROTOR_LANES {
-                self.turn_lanes(&mut lanes, pass, (&mut moved, &mut motion));
+            if !SPINS || spins[..lanes].contains(&false) {
+                // The lanes of spinning bodies turn an identity at rest.
+                rigid::free_rotor_steps(&mut orientation, &mut body, &moments, pass.dt_s);
             }
-        }
-        if lanes.count > 0 {
-            self.turn_lanes(&mut lanes, pass, (&mut moved, &mut motion));
+            for lane in 0..lanes {
+                let i = start + lane;
+                if !(SPINS && spins[lane]) {
+                    self.state.orientation[i] = orientation[lane];
+                    self.state.angular_velocity[i] =
+                        orientation[lane] * (body[lane] / moments[lane]);
+                }
+                moved |= self.place_spheres::<SPINS>(i, pass);
+                motion = motion.max(self.motion(i, pass));
+                self.mark_wall_sort(i, pass);
+            }
         }
         (moved, motion)
-    }
-
-    /// The free rotor over the tablets gathered in `lanes` (the unused
-    /// lanes turn an identity at rest), then each one finished; `lanes`
-    /// is emptied.
-    fn turn_lanes(
-        &mut self,
-        lanes: &mut RotorLanes,
-        pass: &TabletPass,
-        found: (&mut bool, &mut Motion),
-    ) {
-        let RotorLanes {
-            tablet,
-            orientation,
-            body,
-            moments,
-            count,
-        } = lanes;
-        rigid::free_rotor_steps(orientation, body, moments, pass.dt_s);
-        for lane in 0..*count {
-            let i = tablet[lane];
-            self.state.orientation[i] = orientation[lane];
-            self.state.angular_velocity[i] = orientation[lane] * (body[lane] / moments[lane]);
-            self.finish(i, pass, (&mut *found.0, &mut *found.1));
-        }
-        *lanes = RotorLanes::default();
-    }
-
-    /// Tablet `i` of the chunk, turned: its sphere centres, its motion
-    /// since the inner list, its wall sorting; `moved` and `motion` take
-    /// its part.
-    fn finish(&mut self, i: usize, pass: &TabletPass, (moved, motion): (&mut bool, &mut Motion)) {
-        *moved |= self.place_spheres(i, pass);
-        *motion = motion.max(self.motion(i, pass));
-        self.mark_wall_sort(i, pass);
     }
 
     /// Whether tablet `i` of the chunk has its wall candidates sorted at
     /// this step: when its spheres may have moved half the inner skin in
     /// the pan's frame since the last sorting (its pose is then reset).
+    #[inline(always)]
     fn mark_wall_sort(&mut self, i: usize, pass: &TabletPass) {
         let Some(walls) = &mut self.walls else {
             return;
@@ -645,6 +615,7 @@ impl<'a> TabletChunk<'a> {
 
     /// How far tablet `i` of the chunk has moved since the inner list was
     /// made.
+    #[inline(always)]
     fn motion(&self, i: usize, pass: &TabletPass) -> Motion {
         let Some(poses) = pass.poses else {
             return Motion::UNKNOWN;
@@ -656,6 +627,7 @@ impl<'a> TabletChunk<'a> {
     /// Tablet `i` of the chunk: the sum of its loads and the previous
     /// step's second half kick (when the loads are fresh), this step's
     /// first half kick, and the drift of its centre of mass.
+    #[inline(always)]
     fn kick_and_move(&mut self, i: usize, pass: &TabletPass) {
         let k = self.first_tablet + i;
         let (mass, h) = (pass.mass[k], pass.half_dt_s);
@@ -672,12 +644,15 @@ impl<'a> TabletChunk<'a> {
     }
 
     /// The sphere centres of tablet `i` of the chunk from its pose;
-    /// whether one has moved more than half the skin since the last build.
-    fn place_spheres(&mut self, i: usize, pass: &TabletPass) -> bool {
+    /// whether one has moved more than half the skin since the last build
+    /// (with `SPINS`, a single sphere at the centre of mass is placed
+    /// without a rotation).
+    #[inline(always)]
+    fn place_spheres<const SPINS: bool>(&mut self, i: usize, pass: &TabletPass) -> bool {
         let k = self.first_tablet + i;
         let spheres = pass.first_sphere[k] as usize..pass.first_sphere[k + 1] as usize;
         let x = self.state.position[i];
-        if spheres.len() == 1 && pass.offsets[spheres.start] == DVec3::ZERO {
+        if SPINS && spheres.len() == 1 && pass.offsets[spheres.start] == DVec3::ZERO {
             // A loose sphere: its centre is the body's (what the rotation
             // of a zero offset gives, to the bit).
             let s = spheres.start;
