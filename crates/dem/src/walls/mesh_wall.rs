@@ -181,6 +181,11 @@ pub struct NearbyTriangles {
     count: u32,
     /// The first `count` are the listed triangles.
     triangles: [u32; NEARBY_KEPT],
+    /// The distance of the nearest listed triangle from `reference`, m
+    /// (infinite when none is listed): a sphere whose centre has moved
+    /// less than this less its radius touches none (see
+    /// [`NearbyTriangles::clear_of`]).
+    nearest_m: f64,
 }
 
 impl Default for NearbyTriangles {
@@ -189,6 +194,7 @@ impl Default for NearbyTriangles {
             reference: DVec3::ZERO,
             count: Self::UNLISTED,
             triangles: [0; NEARBY_KEPT],
+            nearest_m: f64::INFINITY,
         }
     }
 }
@@ -206,6 +212,18 @@ impl NearbyTriangles {
     fn holds(&self, centre: DVec3, range_m: f64) -> bool {
         self.count != Self::UNLISTED
             && (centre - self.reference).length_squared() < range_m * range_m
+    }
+
+    /// Whether a sphere of `radius_m` at `centre` surely touches none of
+    /// the listed triangles: each is at least `nearest_m - |centre -
+    /// reference|` from the centre (the triangle inequality), and that
+    /// exceeds the radius by `margin_m`, far above the rounding of the
+    /// distances, so that the contact test of every listed triangle would
+    /// have found it out of reach too.
+    #[inline]
+    fn clear_of(&self, centre: DVec3, radius_m: f64, margin_m: f64) -> bool {
+        let room_m = self.nearest_m - radius_m - margin_m;
+        room_m > 0.0 && (centre - self.reference).length_squared() < room_m * room_m
     }
 
     /// The listed triangles (`None`: too many to keep).
@@ -825,10 +843,25 @@ impl MeshWall {
     /// tests of [`MeshWall::may_touch`] first, then its closest point.
     #[inline]
     fn is_within(&self, t: usize, p: DVec3, distance_m: f64) -> bool {
-        self.may_touch(t, p, distance_m) && {
-            let (q, _) = closest_point(&self.triangles[t], p);
-            (q - p).length_squared() < distance_m * distance_m
+        self.distance_within(t, p, distance_m).is_some()
+    }
+
+    /// The distance of triangle `t` from `p` when it is closer than
+    /// `distance_m`, m (the tests of [`MeshWall::is_within`]).
+    #[inline]
+    fn distance_within(&self, t: usize, p: DVec3, distance_m: f64) -> Option<f64> {
+        if !self.may_touch(t, p, distance_m) {
+            return None;
         }
+        let (q, _) = closest_point(&self.triangles[t], p);
+        let distance_sq = (q - p).length_squared();
+        (distance_sq < distance_m * distance_m).then(|| distance_sq.sqrt())
+    }
+
+    /// The margin of [`NearbyTriangles::clear_of`], m: a billionth of the
+    /// reach, some 1e5 times the rounding of a distance in the pan.
+    fn clear_margin_m(&self) -> f64 {
+        1e-9 * self.reach_m
     }
 
     /// [`MeshWall::contacts_into`] with the sphere's [`NearbyTriangles`]:
@@ -851,8 +884,8 @@ impl MeshWall {
         let Some(listed) = nearby.listed() else {
             return self.contacts_into(centre, radius_m, found, kept);
         };
-        if listed.is_empty() {
-            // Most spheres, away from the walls.
+        if listed.is_empty() || nearby.clear_of(centre, radius_m, self.clear_margin_m()) {
+            // Most spheres, away from the walls or not yet at them.
             kept.clear();
             return;
         }
@@ -882,16 +915,18 @@ impl MeshWall {
             nearby.count = NearbyTriangles::TOO_MANY;
             return;
         }
+        nearby.nearest_m = f64::INFINITY;
         for &t in self.candidates(centre) {
-            if !self.is_within(t as usize, centre, self.reach_m) {
+            let Some(distance_m) = self.distance_within(t as usize, centre, self.reach_m) else {
                 continue;
-            }
+            };
             if nearby.count as usize == NEARBY_KEPT {
                 nearby.count = NearbyTriangles::TOO_MANY;
                 return;
             }
             nearby.triangles[nearby.count as usize] = t;
             nearby.count += 1;
+            nearby.nearest_m = nearby.nearest_m.min(distance_m);
         }
     }
 
