@@ -232,7 +232,8 @@ pub fn mesh_wall_contact(
         tablets.angular_velocity[t],
     );
     let mut output = WallOutput::default();
-    let mut next = MeshHistory::default();
+    let previous_count = usize::from(history.count);
+    history.count = 0;
     for (k, contact) in contacts.iter().enumerate() {
         let kinematics = mesh_contact_kinematics(
             contact,
@@ -248,10 +249,14 @@ pub fn mesh_wall_contact(
         output.force += force;
         output.torque += (contact_point - tablets.position[t]).cross(force);
         if k < kept {
-            next.contacts[k] = (contact.normal, spring);
-            next.count += 1;
+            history.contacts[k] = (contact.normal, spring);
+            history.count += 1;
         }
     }
-    *history = next;
+    // The slots no longer used read as a fresh history's (checkpoints
+    // compare equal).
+    for slot in &mut history.contacts[kept..previous_count.max(kept)] {
+        *slot = (DVec3::ZERO, DVec3::ZERO);
+    }
     output
 }
