@@ -94,12 +94,11 @@ impl TrianglePlanes {
                 lanes[e + 1] = (outward, outward.dot(start));
             }
         }
-        let lane = |f: &dyn Fn((DVec3, f64)) -> f64| Vec4::from_array(lanes.map(|l| f(l) as f32));
         TrianglePlanes {
-            x: lane(&|(n, _)| n.x),
-            y: lane(&|(n, _)| n.y),
-            z: lane(&|(n, _)| n.z),
-            offset: lane(&|(_, o)| o),
+            x: Vec4::from_array(lanes.map(|(n, _)| n.x as f32)),
+            y: Vec4::from_array(lanes.map(|(n, _)| n.y as f32)),
+            z: Vec4::from_array(lanes.map(|(n, _)| n.z as f32)),
+            offset: Vec4::from_array(lanes.map(|(_, o)| o as f32)),
         }
     }
 
@@ -108,7 +107,7 @@ impl TrianglePlanes {
     /// plane distance squared plus the square of how far `p`'s projection
     /// lies outside the farthest edge line (Pythagoras in the plane), each
     /// taken `slack_m` nearer than computed to cover the single
-    /// precision (see [`MeshWall::planes_slack_m`]).
+    /// precision (see [`planes_slack_m`]).
     #[inline]
     fn may_come_within(&self, p: &SplatPoint, distance_m: f32, slack_m: f32) -> bool {
         let lane = self.x * p.x + self.y * p.y + self.z * p.z - self.offset;
@@ -135,6 +134,16 @@ impl SplatPoint {
             z: Vec4::splat(p.z as f32),
         }
     }
+}
+
+/// The slack of the single-precision filter for points at most `far_m`
+/// from the origin, m: an upper bound of the rounding of each lane of
+/// [`TrianglePlanes::may_come_within`] (the normal, the point and the
+/// offset each rounded to single precision, relative error 2^-24, and a dot
+/// product of three terms), about eight units of 2^-24 of `far_m`, taken
+/// eight times over (32 units of 2^-23).
+fn planes_slack_m(far_m: f64) -> f32 {
+    (32.0 * f64::from(f32::EPSILON) * far_m) as f32
 }
 
 /// The larger of `a` and `b` (neither is NaN here).
@@ -246,7 +255,8 @@ pub struct MeshWall {
     /// Each triangle's plane and edge lines for the kernel's filter.
     planes: Vec<TrianglePlanes>,
     /// How much nearer than computed the filter takes each of a
-    /// triangle's planes, m (see [`MeshWall::planes_slack_m`]).
+    /// triangle's planes, m (see [`planes_slack_m`]): for every point the
+    /// kernel tests, which lies in the grid or within the reach of it.
     planes_slack_m: f32,
     /// Distance within which a cell lists a triangle, m.
     reach_m: f64,
@@ -306,12 +316,14 @@ impl MeshWall {
             .ceil()
             .to_array()
             .map(|n| (n as usize).max(1));
+        let grid_end = origin + DVec3::from_array(dims.map(|n| n as f64)) * cell_m;
+        let farthest_m = origin.abs().max(grid_end.abs()).length() + reach_m;
         let mut wall = MeshWall {
             mesh,
             triangles,
             normals,
             planes,
-            planes_slack_m: 0.0,
+            planes_slack_m: planes_slack_m(farthest_m),
             reach_m,
             origin,
             cell_m,
@@ -323,7 +335,6 @@ impl MeshWall {
             cells_from_surface: Vec::new(),
             id: NEXT_WALL_ID.fetch_add(1, Ordering::Relaxed),
         };
-        wall.planes_slack_m = wall.planes_slack_m();
         wall.bin_triangles();
         match wall.mesh.tablet_side {
             TabletSide::Normals => wall.classify_cells(),
@@ -813,32 +824,6 @@ impl MeshWall {
         self.planes[t].may_come_within(centre, radius_m, self.planes_slack_m)
     }
 
-    /// The slack of the single-precision filter, m: an upper bound of the
-    /// rounding of each lane of [`TrianglePlanes::may_come_within`] (the
-    /// normal, the point and the offset each rounded to single precision,
-    /// relative error 2^-24, and a dot product of three terms) for every
-    /// point the kernel tests, which lies in the grid or within the reach
-    /// of it: about eight units of 2^-24 of the largest distance from the
-    /// origin, taken eight times over (32 units of 2^-23).
-    fn planes_slack_m(&self) -> f32 {
-        let far = self
-            .origin
-            .abs()
-            .max((self.origin + self.extent()).abs())
-            .length()
-            + self.reach_m;
-        (32.0 * f64::from(f32::EPSILON) * far) as f32
-    }
-
-    /// The grid's extent along x, y, z, m.
-    fn extent(&self) -> DVec3 {
-        DVec3::new(
-            self.dims[0] as f64,
-            self.dims[1] as f64,
-            self.dims[2] as f64,
-        ) * self.cell_m
-    }
-
     /// Whether triangle `t` comes closer than `distance_m` to `p`: the cheap
     /// tests of [`MeshWall::may_touch`] first, then its closest point.
     #[inline]
@@ -1077,7 +1062,7 @@ mod tests {
     fn the_planes_filter_keeps_every_triangle_within_reach() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let radius_m = 0.0015;
-        let slack_m = (32.0 * f64::from(f32::EPSILON) * 0.2) as f32;
+        let slack_m = planes_slack_m(0.2);
         let (mut kept_close, mut dropped_far, mut far) = (0, 0, 0);
         for _ in 0..40_000 {
             let base = DVec3::new(0.1, -0.05, 0.07) + random_vector(&mut rng, 0.01);
