@@ -25,10 +25,13 @@ usage: optimum_at_study_stiffness.py REPRODUCTION_JSON PAIRS_DIR [SHAPE]
 Prints a markdown table; exit 2 on bad input.
 """
 import json
+import os
 import pathlib
 import random
-import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from quick_vs_study import load_run, paired_values  # noqa: E402
 
 DRAWS = 20000
 SEED = 20261225
@@ -54,27 +57,18 @@ def replica_ratios(reproduction, shape):
     return list(zip(at30, at60))
 
 
-def sweep_ratio(sweep, angle):
-    for point in sweep["points"]:
-        if point["spray_angle_deg"] == angle:
-            return point["thickness_ratio"]
-    return None
-
-
 def pair_offsets(pairs_dir, shape):
-    """Each pair's (offset at 30 deg, offset at 60 deg): quick minus study, all frames."""
+    """Each pair's (offset at 30 deg, offset at 60 deg): quick minus study, all frames, as
+    quick_vs_study.py pairs and reads them."""
+    keys = ["thickness ratio at %g deg, all frames" % angle for angle in (30, 60)]
     offsets = []
     for quick in sorted(pairs_dir.glob("%s-s*-quick" % shape)):
-        m = re.match(r".+-s(\d+)-quick$", quick.name)
-        study = pairs_dir / ("%s-s%s-study" % (shape, m.group(1)))
-        if not (quick / "sweep.json").exists() or not (study / "sweep.json").exists():
+        study = quick.with_name(quick.name[:-len("quick")] + "study")
+        if not all((d / f).exists() for d in (quick, study) for f in ("bed.json", "sweep.json")):
             continue
-        q = json.loads((quick / "sweep.json").read_text())
-        s = json.loads((study / "sweep.json").read_text())
-        values = [sweep_ratio(q, a) for a in (30.0, 60.0)] + [sweep_ratio(s, a) for a in (30.0, 60.0)]
-        if None in values:
-            continue
-        offsets.append((values[0] - values[2], values[1] - values[3]))
+        offset = {name: a - b for name, a, b, _ in paired_values(load_run(quick), load_run(study))}
+        if all(key in offset for key in keys):
+            offsets.append(tuple(offset[key] for key in keys))
     return offsets
 
 

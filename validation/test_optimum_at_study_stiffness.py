@@ -58,9 +58,10 @@ def test_the_command_reads_pancoat_outputs():
             for preset, (a, b) in (("quick", (q30, q60)), ("study", (s30, s60))):
                 folder = tmp / "pairs" / ("flat-s%d-%s" % (seed, preset))
                 folder.mkdir(parents=True)
-                points = [{"spray_angle_deg": 30.0, "thickness_ratio": a},
-                          {"spray_angle_deg": 60.0, "thickness_ratio": b}]
+                points = [{"spray_angle_deg": 30.0, "thickness_ratio": a, "thickness_ratio_stderr": 0.01},
+                          {"spray_angle_deg": 60.0, "thickness_ratio": b, "thickness_ratio_stderr": 0.01}]
                 (folder / "sweep.json").write_text(json.dumps({"points": points}))
+                (folder / "bed.json").write_text("{}")
         out = io.StringIO()
         with redirect_stdout(out):
             rc = opt.main(["x", str(tmp / "reproduction.json"), str(tmp / "pairs")])
